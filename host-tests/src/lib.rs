@@ -1,0 +1,2 @@
+//! std host harness for the `rollchain` kernel.
+pub mod sim;

@@ -1,0 +1,229 @@
+//! Run-time sized access to the const-generic kernel: one monomorphisation per chain length
+//! `L = 1..=256` (f64, wall friction by value, angles kept), behind a trait object.
+
+use rollchain::{Angles, Chain, Compression, Constant, Control, Forces, Oscillating, Params, StepError, WallFriction};
+
+/// Largest chain length the host programs accept.
+pub const MAX_CYLINDERS: usize = 256;
+
+/// A compression drive chosen at run time: constant or `mean + A cos(w t')`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Drive {
+    /// `C(t') = C`.
+    Constant(Constant<f64>),
+    /// `C(t') = mean + A cos(w t')`.
+    Oscillating(Oscillating<f64>),
+}
+
+impl Compression<f64> for Drive {
+    #[inline]
+    fn at(&self, t: f64) -> f64 {
+        match self {
+            Drive::Constant(c) => c.at(t),
+            Drive::Oscillating(o) => o.at(t),
+        }
+    }
+}
+
+/// Everything that defines a run, in reduced units.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scene {
+    /// Number of cylinders `L`, 1..=256.
+    pub cylinders: usize,
+    /// Cylinder-cylinder friction `mu`.
+    pub mu: f64,
+    /// Cylinder-plane friction `mu'`.
+    pub mu_plane: f64,
+    /// Cylinder-wall friction `mu''`.
+    pub mu_wall: f64,
+    /// Which force the compression imposes.
+    pub control: Control,
+    /// Mean compression `C` (m g).
+    pub compression: f64,
+    /// Drive amplitude `A` (m g).
+    pub amplitude: f64,
+    /// Drive angular frequency `w = 2 pi nu` (g / v_p).
+    pub angular_frequency: f64,
+    /// Reduced time step.
+    pub dt: f64,
+    /// Number of steps.
+    pub steps: u64,
+    /// Initial reduced angular velocities (empty: at rest).
+    pub omega0: Vec<f64>,
+}
+
+impl Scene {
+    /// A scene with frictionless walls, total control, constant compression, from rest.
+    pub fn new(cylinders: usize, mu: f64, mu_plane: f64, compression: f64, dt: f64, steps: u64) -> Self {
+        Self {
+            cylinders,
+            mu,
+            mu_plane,
+            mu_wall: 0.0,
+            control: Control::Total,
+            compression,
+            amplitude: 0.0,
+            angular_frequency: 0.0,
+            dt,
+            steps,
+            omega0: Vec::new(),
+        }
+    }
+    /// The compression drive of this scene.
+    pub fn drive(&self) -> Result<Drive, rollchain::ParamError> {
+        if self.amplitude == 0.0 {
+            Ok(Drive::Constant(Constant::new(self.compression)?))
+        } else {
+            Ok(Drive::Oscillating(Oscillating::new(
+                self.compression,
+                self.amplitude,
+                self.angular_frequency,
+            )?))
+        }
+    }
+}
+
+/// Forces of one solve with run-time length (index `k` of `normal`/`tangential` is contact
+/// `k = 0..=L`; index `i - 1` of the others is cylinder `i`).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct DynForces {
+    /// `C(t')`.
+    pub compression: f64,
+    /// `N_0..N_L`.
+    pub normal: Vec<f64>,
+    /// `T_0..T_L`.
+    pub tangential: Vec<f64>,
+    /// `R_1..R_L`.
+    pub reaction: Vec<f64>,
+    /// `S_1..S_L`.
+    pub plane: Vec<f64>,
+    /// `d omega'_i / d t'`.
+    pub accel: Vec<f64>,
+}
+
+impl DynForces {
+    fn fill<const L: usize>(&mut self, f: &Forces<f64, L>) {
+        self.compression = f.compression;
+        self.normal.clear();
+        self.normal.push(f.n_left);
+        self.normal.extend_from_slice(&f.normal);
+        self.tangential.clear();
+        self.tangential.push(f.t_left);
+        self.tangential.extend_from_slice(&f.tangential);
+        self.reaction.clear();
+        self.reaction.extend_from_slice(&f.reaction);
+        self.plane.clear();
+        self.plane.extend_from_slice(&f.plane);
+        self.accel.clear();
+        self.accel.extend_from_slice(&f.accel);
+    }
+}
+
+/// A chain of run-time length.
+pub trait DynChain {
+    /// One step; with `forces`, also the forces of the solve at the start of the step.
+    fn step(&mut self, forces: Option<&mut DynForces>) -> Result<(), StepError>;
+    /// Current forces without stepping.
+    fn forces(&self) -> Result<DynForces, StepError>;
+    /// `omega'_1..omega'_L`.
+    fn omega(&self) -> &[f64];
+    /// `theta'_1..theta'_L`.
+    fn theta(&self) -> &[f64];
+    /// `t'`.
+    fn time(&self) -> f64;
+}
+
+type HostChain<const L: usize> = Chain<f64, L, Drive, WallFriction<f64>, Angles<f64, L>>;
+
+impl<const L: usize> DynChain for HostChain<L> {
+    fn step(&mut self, forces: Option<&mut DynForces>) -> Result<(), StepError> {
+        match forces {
+            None => Chain::step(self),
+            Some(out) => {
+                let mut f = Forces::default();
+                self.step_observed(&mut f)?;
+                out.fill(&f);
+                Ok(())
+            }
+        }
+    }
+    fn forces(&self) -> Result<DynForces, StepError> {
+        let f = Chain::forces(self)?;
+        let mut out = DynForces::default();
+        out.fill(&f);
+        Ok(out)
+    }
+    fn omega(&self) -> &[f64] {
+        Chain::omega(self)
+    }
+    fn theta(&self) -> &[f64] {
+        self.angles()
+    }
+    fn time(&self) -> f64 {
+        Chain::time(self)
+    }
+}
+
+/// Why a scene could not be built.
+#[derive(Debug, Clone, PartialEq)]
+pub enum BuildError {
+    /// `L` outside 1..=256.
+    Cylinders(usize),
+    /// `omega0` has the wrong length.
+    Omega0Length {
+        /// Given length.
+        given: usize,
+        /// Expected `L`.
+        expected: usize,
+    },
+    /// A kernel parameter was rejected.
+    Param(rollchain::ParamError),
+}
+
+impl core::fmt::Display for BuildError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            BuildError::Cylinders(l) => write!(f, "--cylinders {l} is out of range 1..={MAX_CYLINDERS}"),
+            BuildError::Omega0Length { given, expected } => {
+                write!(f, "--omega0 has {given} values, expected {expected} (one per cylinder)")
+            }
+            BuildError::Param(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl std::error::Error for BuildError {}
+
+impl From<rollchain::ParamError> for BuildError {
+    fn from(e: rollchain::ParamError) -> Self {
+        BuildError::Param(e)
+    }
+}
+
+fn build_fixed<const L: usize>(scene: &Scene) -> Result<Box<dyn DynChain>, BuildError> {
+    let params = Params::with_wall_friction(scene.mu, scene.mu_plane, scene.mu_wall)?;
+    let mut chain = Chain::<f64, L, Drive, WallFriction<f64>>::new(params, scene.control, scene.drive()?, scene.dt)?
+        .with_angles();
+    if !scene.omega0.is_empty() {
+        let mut w = [0.0; L];
+        if scene.omega0.len() != L {
+            return Err(BuildError::Omega0Length {
+                given: scene.omega0.len(),
+                expected: L,
+            });
+        }
+        w.copy_from_slice(&scene.omega0);
+        chain.set_omega(w)?;
+    }
+    Ok(Box::new(chain))
+}
+
+/// Builds the chain of a scene.
+pub fn build(scene: &Scene) -> Result<Box<dyn DynChain>, BuildError> {
+    seq_macro::seq!(N in 1..=256 {
+        match scene.cylinders {
+            #( N => build_fixed::<N>(scene), )*
+            l => Err(BuildError::Cylinders(l)),
+        }
+    })
+}

@@ -1,0 +1,226 @@
+//! The chain: configuration (coefficients, control, schedule, time step) apart from the state
+//! (angular velocities, optional angles, step count), and the paper's explicit step.
+//!
+//! State is the `L` reduced angular velocities `omega' = omega R / v_p`, the `L` reduced
+//! angles when [`Angles`] is chosen, and the step count; the time `t' = n dt` is derived
+//! from the count, so it never accumulates round-off.
+
+use crate::drives::{Compression, Constant};
+use crate::error::{ParamError, StepError};
+use crate::float::Float;
+use crate::forces::{diagnose, solve, ForceSink, Forces};
+use crate::params::{finite, positive, Control, Frictionless, Params, Walls};
+
+/// What the chain keeps of the rotation angles, chosen by type.
+pub trait Rotation<F: Float, const L: usize>: Clone + core::fmt::Debug {
+    /// Starting value (all angles zero).
+    fn start() -> Self;
+    /// Advances over one step from `old` to `new` angular velocities.
+    fn advance(&mut self, old: &[F; L], new: &[F; L], half_dt: F);
+}
+
+/// Angles are not kept (zero-sized, no cost). Default.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct NoAngles;
+
+impl<F: Float, const L: usize> Rotation<F, L> for NoAngles {
+    #[inline(always)]
+    fn start() -> Self {
+        NoAngles
+    }
+    #[inline(always)]
+    fn advance(&mut self, _: &[F; L], _: &[F; L], _: F) {}
+}
+
+/// Reduced rotation angles `theta'_i = integral of omega'_i dt'` (multiply by
+/// `v_p^2 / (g R)` for radians, see [`crate::SiScales`]).
+///
+/// The step holds the acceleration constant over `[t'_n, t'_n + dt]`, so `omega'` is linear in
+/// time there and the trapezoid `theta' += dt (omega'_n + omega'_{n+1}) / 2` is its exact
+/// integral.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Angles<F, const L: usize>(pub [F; L]);
+
+impl<F: Float, const L: usize> Rotation<F, L> for Angles<F, L> {
+    fn start() -> Self {
+        Angles([F::ZERO; L])
+    }
+    #[inline(always)]
+    fn advance(&mut self, old: &[F; L], new: &[F; L], half_dt: F) {
+        for ((theta, &w0), &w1) in self.0.iter_mut().zip(old).zip(new) {
+            *theta += half_dt * (w0 + w1);
+        }
+    }
+}
+
+/// A confined chain of `L >= 1` cylinders (`L = 0` does not compile).
+///
+/// * `F`: `f32` or `f64`;
+/// * `S`: compression schedule ([`Constant`] by default);
+/// * `W`: wall friction ([`Frictionless`] by default);
+/// * `A`: angle keeping ([`NoAngles`] by default, or [`Angles`]).
+///
+/// ```
+/// use rollchain::{Chain, Constant, Control, Params};
+/// let params = Params::new(0.4, 0.3)?;
+/// let mut chain = Chain::<f64, 2>::new(params, Control::Total, Constant::new(4.0)?, 0.001)?;
+/// chain.run(1000)?;
+/// // both cylinders spun up at 2 mu' from rest during the first steps
+/// assert!(chain.omega()[0] > 0.0);
+/// # Ok::<(), Box<dyn core::error::Error>>(())
+/// ```
+#[derive(Clone, Debug)]
+pub struct Chain<
+    F: Float,
+    const L: usize,
+    S: Compression<F> = Constant<F>,
+    W: Walls<F> = Frictionless,
+    A: Rotation<F, L> = NoAngles,
+> {
+    params: Params<F, W>,
+    control: Control,
+    schedule: S,
+    dt: F,
+    half_dt: F,
+    omega: [F; L],
+    angles: A,
+    steps: u64,
+}
+
+impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>> Chain<F, L, S, W, NoAngles> {
+    const NONEMPTY: () = assert!(L > 0, "a chain needs at least one cylinder (L >= 1)");
+
+    /// A chain at rest (`omega' = 0`) at `t' = 0`. `dt`: reduced time step `dt' > 0`, finite.
+    pub fn new(params: Params<F, W>, control: Control, schedule: S, dt: F) -> Result<Self, ParamError> {
+        #[allow(clippy::let_unit_value)]
+        let () = Self::NONEMPTY;
+        let dt = positive("dt", dt)?;
+        Ok(Self {
+            params,
+            control,
+            schedule,
+            dt,
+            half_dt: dt * F::HALF,
+            omega: [F::ZERO; L],
+            angles: NoAngles,
+            steps: 0,
+        })
+    }
+
+    /// Keep the rotation angles from now on (starting at zero).
+    pub fn with_angles(self) -> Chain<F, L, S, W, Angles<F, L>> {
+        Chain {
+            params: self.params,
+            control: self.control,
+            schedule: self.schedule,
+            dt: self.dt,
+            half_dt: self.half_dt,
+            omega: self.omega,
+            angles: Angles::start(),
+            steps: self.steps,
+        }
+    }
+}
+
+impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>> Chain<F, L, S, W, Angles<F, L>> {
+    /// Reduced rotation angles `theta'_i` (index `i - 1`).
+    pub fn angles(&self) -> &[F; L] {
+        &self.angles.0
+    }
+}
+
+impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>, A: Rotation<F, L>> Chain<F, L, S, W, A> {
+    /// Sets the reduced angular velocities (index `i - 1`); each must be finite. On error the
+    /// chain is unchanged.
+    pub fn set_omega(&mut self, omega: [F; L]) -> Result<(), ParamError> {
+        for (j, &w) in omega.iter().enumerate() {
+            finite("omega", w).map_err(|e| e.at(j + 1))?;
+        }
+        self.omega = omega;
+        Ok(())
+    }
+
+    /// Builder form of [`Chain::set_omega`].
+    pub fn with_omega(mut self, omega: [F; L]) -> Result<Self, ParamError> {
+        self.set_omega(omega)?;
+        Ok(self)
+    }
+
+    /// Reduced angular velocities `omega'_i = omega_i R / v_p` (index `i - 1`).
+    pub fn omega(&self) -> &[F; L] {
+        &self.omega
+    }
+    /// Reduced time `t' = n dt'`.
+    pub fn time(&self) -> F {
+        F::from_u64(self.steps) * self.dt
+    }
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+    /// Reduced time step `dt'`.
+    pub fn dt(&self) -> F {
+        self.dt
+    }
+    /// Friction coefficients.
+    pub fn params(&self) -> &Params<F, W> {
+        &self.params
+    }
+    /// Confinement control.
+    pub fn control(&self) -> Control {
+        self.control
+    }
+    /// Compression schedule.
+    pub fn schedule(&self) -> &S {
+        &self.schedule
+    }
+
+    /// Forces and accelerations at the current state and time, without stepping.
+    pub fn forces(&self) -> Result<Forces<F, L>, StepError> {
+        let t = self.time();
+        let c = self.schedule.at(t);
+        let mut f = Forces::default();
+        let (_, ok) = solve(&self.params, self.control, c, &self.omega, self.dt, &mut f);
+        if ok {
+            Ok(f)
+        } else {
+            Err(diagnose(&self.params, self.control, c, &self.omega, self.dt, t))
+        }
+    }
+
+    /// One explicit step of the paper (Sec. III C): `omega_{n+1} = omega_n + dt f(omega_n,
+    /// C(t'_n))` with `T = -mu sgn(v_rel) N`, `sgn(0) = 0`. On error nothing changes.
+    #[inline]
+    pub fn step(&mut self) -> Result<(), StepError> {
+        self.step_into(&mut ())
+    }
+
+    /// [`Chain::step`], also writing the forces of the solve at `t'_n` into `forces`
+    /// (left unspecified on error).
+    #[inline]
+    pub fn step_observed(&mut self, forces: &mut Forces<F, L>) -> Result<(), StepError> {
+        self.step_into(forces)
+    }
+
+    /// `n` steps, stopping at the first error (the state is that before the failed step).
+    pub fn run(&mut self, n: u64) -> Result<(), StepError> {
+        for _ in 0..n {
+            self.step()?;
+        }
+        Ok(())
+    }
+
+    #[inline(always)]
+    fn step_into<K: ForceSink<F, L>>(&mut self, sink: &mut K) -> Result<(), StepError> {
+        let t = self.time();
+        let c = self.schedule.at(t);
+        let (next, ok) = solve(&self.params, self.control, c, &self.omega, self.dt, sink);
+        if !ok {
+            return Err(diagnose(&self.params, self.control, c, &self.omega, self.dt, t));
+        }
+        self.angles.advance(&self.omega, &next, self.half_dt);
+        self.omega = next;
+        self.steps += 1;
+        Ok(())
+    }
+}

@@ -1,0 +1,137 @@
+//! Compression schedules `C(t')`: the imposed confining force (units of m g) as a function of
+//! reduced time `t' = t g / v_p`.
+//!
+//! A schedule is any type implementing [`Compression`]; a constant one evaluates no cosine.
+
+use crate::error::{ParamError, ParamProblem};
+use crate::float::Float;
+use crate::params::{finite, non_negative};
+
+/// A compression schedule: `C(t')` in units of m g. Implement it for your own drive.
+pub trait Compression<F: Float> {
+    /// The imposed force at reduced time `t`. Returning a non-finite value makes the step fail
+    /// with [`crate::StepError::NotFinite`].
+    fn at(&self, t: F) -> F;
+}
+
+/// Constant compression `C` (units of m g). Evaluates no transcendental function.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Constant<F>(F);
+
+impl<F: Float> Constant<F> {
+    /// `value`: finite (units of m g). Admissibility (positive normal forces) is checked at
+    /// every force solve, since it depends on the angular velocities.
+    pub fn new(value: F) -> Result<Self, ParamError> {
+        finite("compression", value).map(Self)
+    }
+    /// The constant value.
+    pub fn value(&self) -> F {
+        self.0
+    }
+}
+
+impl<F: Float> Compression<F> for Constant<F> {
+    #[inline(always)]
+    fn at(&self, _t: F) -> F {
+        self.0
+    }
+}
+
+/// `C(t') = mean + amplitude cos(angular_frequency t')`, the drive of the paper's Figs. 8-11
+/// (`angular_frequency = 2 pi nu` in units of `g / v_p`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Oscillating<F> {
+    mean: F,
+    amplitude: F,
+    angular_frequency: F,
+}
+
+impl<F: Float> Oscillating<F> {
+    /// `mean`, `amplitude` (units of m g), `angular_frequency` (>= 0, units of g / v_p); all finite.
+    pub fn new(mean: F, amplitude: F, angular_frequency: F) -> Result<Self, ParamError> {
+        Ok(Self {
+            mean: finite("compression", mean)?,
+            amplitude: finite("amplitude", amplitude)?,
+            angular_frequency: non_negative("angular_frequency", angular_frequency)?,
+        })
+    }
+    /// Mean compression.
+    pub fn mean(&self) -> F {
+        self.mean
+    }
+    /// Amplitude `A`.
+    pub fn amplitude(&self) -> F {
+        self.amplitude
+    }
+    /// Angular frequency `w = 2 pi nu`.
+    pub fn angular_frequency(&self) -> F {
+        self.angular_frequency
+    }
+}
+
+impl<F: Float> Compression<F> for Oscillating<F> {
+    #[inline]
+    fn at(&self, t: F) -> F {
+        self.mean + self.amplitude * (self.angular_frequency * t).cos()
+    }
+}
+
+/// Piecewise-linear compression through `K` points `(t_j, C_j)`, held constant before the
+/// first and after the last point. Slopes are precomputed, so evaluation has no division.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PiecewiseLinear<F, const K: usize> {
+    times: [F; K],
+    values: [F; K],
+    slopes: [F; K],
+}
+
+impl<F: Float, const K: usize> PiecewiseLinear<F, K> {
+    const NONEMPTY: () = assert!(K > 0, "a piecewise-linear table needs at least one point");
+
+    /// `times` strictly increasing, all finite; `values` finite (units of m g).
+    pub fn new(times: [F; K], values: [F; K]) -> Result<Self, ParamError> {
+        #[allow(clippy::let_unit_value)]
+        let () = Self::NONEMPTY;
+        for j in 0..K {
+            finite("times", times[j]).map_err(|e| e.at(j))?;
+            finite("values", values[j]).map_err(|e| e.at(j))?;
+            if j > 0 && times[j] <= times[j - 1] {
+                return Err(
+                    ParamError::new("times", times[j].to_f64(), ParamProblem::NotIncreasing).at(j),
+                );
+            }
+        }
+        let mut slopes = [F::ZERO; K];
+        for j in 0..K.saturating_sub(1) {
+            slopes[j] = (values[j + 1] - values[j]) / (times[j + 1] - times[j]);
+        }
+        Ok(Self {
+            times,
+            values,
+            slopes,
+        })
+    }
+}
+
+impl<F: Float, const K: usize> Compression<F> for PiecewiseLinear<F, K> {
+    fn at(&self, t: F) -> F {
+        // Index of the last point with times[j] <= t (binary search), or hold the first value.
+        if t <= self.times[0] {
+            return self.values[0];
+        }
+        let (mut lo, mut hi) = (0usize, K);
+        while hi - lo > 1 {
+            let mid = (lo + hi) / 2;
+            if self.times[mid] <= t {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        if lo + 1 == K {
+            self.values[lo]
+        } else {
+            self.values[lo] + self.slopes[lo] * (t - self.times[lo])
+        }
+    }
+}

@@ -1,0 +1,132 @@
+//! Typed errors. Every error names the offending parameter, contact or cylinder and the value.
+//! Values are reported as `f64` (exact for `f32` inputs).
+
+use core::fmt;
+
+/// What is wrong with a parameter value.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ParamProblem {
+    /// NaN or infinite.
+    NotFinite,
+    /// Below zero where only non-negative values are physical.
+    Negative,
+    /// Zero or below where only positive values make sense (time step, SI scales).
+    NotPositive,
+    /// `mu_k * mu_plane >= 1`: the force recurrence's denominator `1 - mu_k mu'` would vanish
+    /// or change sign, the force solve is singular (the chain can jam).
+    Singular,
+    /// Times of a piecewise-linear table are not strictly increasing.
+    NotIncreasing,
+}
+
+/// A rejected parameter: its name, its value and the problem.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParamError {
+    /// Name of the parameter as in the API (`"mu"`, `"mu_plane"`, `"mu_wall * mu_plane"`, ...).
+    pub name: &'static str,
+    /// Index into an array parameter (initial `omega`, a table row), if any.
+    pub index: Option<usize>,
+    /// The rejected value.
+    pub value: f64,
+    /// What is wrong with it.
+    pub problem: ParamProblem,
+}
+
+impl ParamError {
+    pub(crate) const fn new(name: &'static str, value: f64, problem: ParamProblem) -> Self {
+        Self {
+            name,
+            index: None,
+            value,
+            problem,
+        }
+    }
+    pub(crate) const fn at(mut self, index: usize) -> Self {
+        self.index = Some(index);
+        self
+    }
+}
+
+impl fmt::Display for ParamError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "parameter `{}`", self.name)?;
+        if let Some(i) = self.index {
+            write!(f, "[{i}]")?;
+        }
+        write!(f, " = {} ", self.value)?;
+        f.write_str(match self.problem {
+            ParamProblem::NotFinite => "is not finite",
+            ParamProblem::Negative => "is negative",
+            ParamProblem::NotPositive => "must be positive",
+            ParamProblem::Singular => {
+                "must be below 1: the force recurrence's denominator 1 - mu_k mu' must stay positive"
+            }
+            ParamProblem::NotIncreasing => "is not above the previous time of the table",
+        })
+    }
+}
+
+impl core::error::Error for ParamError {}
+
+/// A force solve that is physically inadmissible. The chain's state is left exactly as it was.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum StepError {
+    /// A normal force `N_k` (contact `k = 0..=L`, `0` and `L` are the walls) is negative:
+    /// the chain would open at that contact.
+    ChainOpens {
+        /// Contact index `k` (0 = left wall, L = right wall).
+        contact: usize,
+        /// `N_k` in units of m g.
+        normal: f64,
+        /// Reduced time `t'` at the start of the step.
+        time: f64,
+    },
+    /// A plane reaction `R_i` (cylinder `i = 1..=L`) is negative: the cylinder would lift off.
+    LiftsOff {
+        /// Cylinder index `i`, 1-based as in the paper.
+        cylinder: usize,
+        /// `R_i` in units of m g.
+        reaction: f64,
+        /// Reduced time `t'` at the start of the step.
+        time: f64,
+    },
+    /// A force, the compression or the new angular velocity is NaN or infinite.
+    NotFinite {
+        /// Which quantity: `"compression"`, `"N"`, `"R"`, `"omega"`.
+        quantity: &'static str,
+        /// Contact or cylinder index, where it applies (cylinders 1-based).
+        index: usize,
+        /// Reduced time `t'` at the start of the step.
+        time: f64,
+    },
+}
+
+impl fmt::Display for StepError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            StepError::ChainOpens {
+                contact,
+                normal,
+                time,
+            } => write!(
+                f,
+                "inadmissible at t' = {time}: normal force N_{contact} = {normal} < 0 (the chain opens)"
+            ),
+            StepError::LiftsOff {
+                cylinder,
+                reaction,
+                time,
+            } => write!(
+                f,
+                "inadmissible at t' = {time}: plane reaction R_{cylinder} = {reaction} < 0 (cylinder {cylinder} lifts off)"
+            ),
+            StepError::NotFinite {
+                quantity,
+                index,
+                time,
+            } => write!(f, "non-finite {quantity} (index {index}) at t' = {time}"),
+        }
+    }
+}
+
+impl core::error::Error for StepError {}

@@ -1,0 +1,130 @@
+//! The kernel's own floating-point trait, implemented for `f32` and `f64` only.
+//!
+//! Arithmetic is plain IEEE 754 (`+ - * /`, no fused multiply-add, no contraction), and
+//! every transcendental function goes through [`libm`], so a given input produces the same
+//! bits on every target (x86-64, Cortex-M4F, wasm32).
+
+use core::fmt::{Debug, Display};
+use core::ops::{Add, AddAssign, Div, Mul, Neg, Sub, SubAssign};
+
+mod sealed {
+    pub trait Sealed {}
+    impl Sealed for f32 {}
+    impl Sealed for f64 {}
+}
+
+/// A floating-point scalar the kernel computes in (`f32` or `f64`). Sealed.
+pub trait Float:
+    sealed::Sealed
+    + Copy
+    + Default
+    + PartialOrd
+    + Debug
+    + Display
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+    + AddAssign
+    + SubAssign
+    + 'static
+{
+    /// 0.
+    const ZERO: Self;
+    /// 1.
+    const ONE: Self;
+    /// 2.
+    const TWO: Self;
+    /// 1/2.
+    const HALF: Self;
+    /// Largest finite value.
+    const MAX: Self;
+    /// Machine epsilon.
+    const EPSILON: Self;
+
+    /// Nearest value of this type (round to nearest).
+    fn from_f64(x: f64) -> Self;
+    /// Exact widening (f32) or identity (f64).
+    fn to_f64(self) -> f64;
+    /// Conversion of a step count (exact below 2^24 for f32, 2^53 for f64).
+    fn from_u64(n: u64) -> Self;
+    /// Cosine, through `libm`.
+    fn cos(self) -> Self;
+    /// Natural logarithm, through `libm`.
+    fn ln(self) -> Self;
+    /// `ln(1 + x)`, through `libm`.
+    fn ln_1p(self) -> Self;
+    /// `exp(x) - 1`, through `libm`.
+    fn exp_m1(self) -> Self;
+    /// Exponential, through `libm`.
+    fn exp(self) -> Self;
+    /// Absolute value.
+    fn abs(self) -> Self;
+    /// `true` unless NaN or infinite.
+    fn is_finite(self) -> bool;
+
+    /// Signum with `sgn(0) = 0` (the paper's convention), as an integer in {-1, 0, 1}.
+    /// NaN maps to 0.
+    #[inline(always)]
+    fn sgn(self) -> i8 {
+        (self > Self::ZERO) as i8 - (self < Self::ZERO) as i8
+    }
+}
+
+macro_rules! impl_float {
+    ($t:ty, $cos:path, $ln:path, $ln1p:path, $expm1:path, $exp:path, $abs:path) => {
+        impl Float for $t {
+            const ZERO: Self = 0.0;
+            const ONE: Self = 1.0;
+            const TWO: Self = 2.0;
+            const HALF: Self = 0.5;
+            const MAX: Self = <$t>::MAX;
+            const EPSILON: Self = <$t>::EPSILON;
+
+            #[inline(always)]
+            fn from_f64(x: f64) -> Self {
+                x as $t
+            }
+            #[inline(always)]
+            fn to_f64(self) -> f64 {
+                self as f64
+            }
+            #[inline(always)]
+            fn from_u64(n: u64) -> Self {
+                n as $t
+            }
+            #[inline]
+            fn cos(self) -> Self {
+                $cos(self)
+            }
+            #[inline]
+            fn ln(self) -> Self {
+                $ln(self)
+            }
+            #[inline]
+            fn ln_1p(self) -> Self {
+                $ln1p(self)
+            }
+            #[inline]
+            fn exp_m1(self) -> Self {
+                $expm1(self)
+            }
+            #[inline]
+            fn exp(self) -> Self {
+                $exp(self)
+            }
+            #[inline(always)]
+            fn abs(self) -> Self {
+                $abs(self)
+            }
+            #[inline(always)]
+            fn is_finite(self) -> bool {
+                <$t>::is_finite(self)
+            }
+        }
+    };
+}
+
+impl_float!(f64, libm::cos, libm::log, libm::log1p, libm::expm1, libm::exp, libm::fabs);
+impl_float!(f32, libm::cosf, libm::logf, libm::log1pf, libm::expm1f, libm::expf, libm::fabsf);

@@ -1,0 +1,20 @@
+#![no_std]
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+#![doc = include_str!("../README.md")]
+
+mod chain;
+mod drives;
+mod error;
+mod float;
+mod forces;
+mod params;
+mod units;
+
+pub use chain::{Angles, Chain, NoAngles, Rotation};
+pub use drives::{Compression, Constant, Oscillating, PiecewiseLinear};
+pub use error::{ParamError, ParamProblem, StepError};
+pub use float::Float;
+pub use forces::{ForceSink, Forces};
+pub use params::{Control, Frictionless, Params, WallFriction, Walls};
+pub use units::SiScales;

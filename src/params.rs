@@ -1,0 +1,187 @@
+//! Friction coefficients, wall friction (by type) and the confinement control.
+//!
+//! All forces are in units of `m g`; coefficients are dimensionless.
+
+use crate::error::{ParamError, ParamProblem};
+use crate::float::Float;
+
+/// Checks that `value` is finite and non-negative.
+pub(crate) fn non_negative<F: Float>(name: &'static str, value: F) -> Result<F, ParamError> {
+    if !value.is_finite() {
+        Err(ParamError::new(name, value.to_f64(), ParamProblem::NotFinite))
+    } else if value < F::ZERO {
+        Err(ParamError::new(name, value.to_f64(), ParamProblem::Negative))
+    } else {
+        Ok(value)
+    }
+}
+
+/// Checks that `value` is finite.
+pub(crate) fn finite<F: Float>(name: &'static str, value: F) -> Result<F, ParamError> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(ParamError::new(name, value.to_f64(), ParamProblem::NotFinite))
+    }
+}
+
+/// Checks that `value` is finite and strictly positive.
+pub(crate) fn positive<F: Float>(name: &'static str, value: F) -> Result<F, ParamError> {
+    let v = finite(name, value)?;
+    if v > F::ZERO {
+        Ok(v)
+    } else {
+        Err(ParamError::new(name, v.to_f64(), ParamProblem::NotPositive))
+    }
+}
+
+/// Friction at the two confining walls (contacts `0` and `L`, coefficient `mu''`), chosen by type.
+///
+/// [`Frictionless`] (the paper's case) is zero-sized and its coefficient is the constant 0, so
+/// the wall terms fold away at compile time.
+pub trait Walls<F: Float>: Copy + core::fmt::Debug {
+    /// `true` when `mu_wall` is identically zero; the step then skips the wall terms at
+    /// compile time.
+    const FRICTIONLESS: bool = false;
+    /// The wall coefficient `mu''` (dimensionless, >= 0).
+    fn mu_wall(&self) -> F;
+}
+
+/// Frictionless walls, `mu'' = 0` (the paper's Figs. 5-11). Zero-sized.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Frictionless;
+
+impl<F: Float> Walls<F> for Frictionless {
+    const FRICTIONLESS: bool = true;
+    #[inline(always)]
+    fn mu_wall(&self) -> F {
+        F::ZERO
+    }
+}
+
+/// Coulomb friction at the walls with coefficient `mu''`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WallFriction<F>(F);
+
+impl<F: Float> WallFriction<F> {
+    /// `mu_wall`: finite, >= 0 (dimensionless).
+    pub fn new(mu_wall: F) -> Result<Self, ParamError> {
+        non_negative("mu_wall", mu_wall).map(Self)
+    }
+}
+
+impl<F: Float> Walls<F> for WallFriction<F> {
+    #[inline(always)]
+    fn mu_wall(&self) -> F {
+        self.0
+    }
+}
+
+/// Which confining force is imposed by the compression schedule `C(t')` (units of m g).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Control {
+    /// The total `N_0 + N_L = C(t')` (the paper's choice from Fig. 6 on). Default.
+    #[default]
+    Total,
+    /// The left force `N_0 = C(t')` alone; `N_L` follows from the balance.
+    Left,
+}
+
+/// Coefficients of a contact type, tabulated for the three contact-sign products
+/// `p = s_i sigma_k` in {-1, 0, 1} (index `p + 1`, a fourth slot pads the table so that
+/// `& 3` indexing needs no bounds check).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct ContactTable<F> {
+    /// `1 - mu' mu_k p`.
+    pub num: [F; 4],
+    /// `1 / (1 - mu' mu_k p)`.
+    pub inv: [F; 4],
+    /// `-mu_k sigma`, the factor with `T_k = -mu_k sigma_k N_k`, indexed by `sigma + 1`.
+    pub tan: [F; 4],
+}
+
+impl<F: Float> ContactTable<F> {
+    fn new(mu_k: F, mu_plane: F) -> Self {
+        let q = mu_k * mu_plane;
+        let num = [F::ONE + q, F::ONE, F::ONE - q, F::ONE];
+        Self {
+            num,
+            inv: [F::ONE / num[0], F::ONE, F::ONE / num[2], F::ONE],
+            tan: [mu_k, F::ZERO, -mu_k, F::ZERO],
+        }
+    }
+}
+
+/// Validated friction coefficients of the chain.
+///
+/// * `mu`: cylinder-cylinder, `mu_plane` (`mu'`): cylinder-plane, `mu_wall` (`mu''`, via `W`):
+///   cylinder-wall. All dimensionless, finite and >= 0, with `mu mu' < 1` and `mu'' mu' < 1`
+///   (the force recurrence's denominators `1 -+ mu_k mu'` stay positive).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Params<F: Float, W: Walls<F> = Frictionless> {
+    mu: F,
+    mu_plane: F,
+    walls: W,
+    pub(crate) inner: ContactTable<F>,
+    pub(crate) wall: ContactTable<F>,
+    /// `mu' s` indexed by `s + 1`.
+    pub(crate) plane: [F; 4],
+}
+
+impl<F: Float> Params<F, Frictionless> {
+    /// Frictionless walls (`mu'' = 0`), the paper's case.
+    pub fn new(mu: F, mu_plane: F) -> Result<Self, ParamError> {
+        Params::with_walls(mu, mu_plane, Frictionless)
+    }
+}
+
+impl<F: Float> Params<F, WallFriction<F>> {
+    /// Walls with Coulomb friction `mu_wall` (`mu''`).
+    pub fn with_wall_friction(mu: F, mu_plane: F, mu_wall: F) -> Result<Self, ParamError> {
+        Params::with_walls(mu, mu_plane, WallFriction::new(mu_wall)?)
+    }
+}
+
+impl<F: Float, W: Walls<F>> Params<F, W> {
+    /// Any wall type.
+    pub fn with_walls(mu: F, mu_plane: F, walls: W) -> Result<Self, ParamError> {
+        let mu = non_negative("mu", mu)?;
+        let mu_plane = non_negative("mu_plane", mu_plane)?;
+        let mu_wall = non_negative("mu_wall", walls.mu_wall())?;
+        if mu * mu_plane >= F::ONE {
+            return Err(ParamError::new(
+                "mu * mu_plane",
+                (mu * mu_plane).to_f64(),
+                ParamProblem::Singular,
+            ));
+        }
+        if mu_wall * mu_plane >= F::ONE {
+            return Err(ParamError::new(
+                "mu_wall * mu_plane",
+                (mu_wall * mu_plane).to_f64(),
+                ParamProblem::Singular,
+            ));
+        }
+        Ok(Self {
+            mu,
+            mu_plane,
+            walls,
+            inner: ContactTable::new(mu, mu_plane),
+            wall: ContactTable::new(mu_wall, mu_plane),
+            plane: [-mu_plane, F::ZERO, mu_plane, F::ZERO],
+        })
+    }
+
+    /// Cylinder-cylinder coefficient `mu`.
+    pub fn mu(&self) -> F {
+        self.mu
+    }
+    /// Cylinder-plane coefficient `mu'`.
+    pub fn mu_plane(&self) -> F {
+        self.mu_plane
+    }
+    /// Cylinder-wall coefficient `mu''`.
+    pub fn mu_wall(&self) -> F {
+        self.walls.mu_wall()
+    }
+}
