@@ -1,17 +1,235 @@
-use rollchain_host::sim::*;
-fn main() {
-    let a: Vec<String> = std::env::args().collect();
-    let l: usize = a[1].parse().unwrap();
-    let c: f64 = a[2].parse().unwrap();
-    let dt: f64 = a[3].parse().unwrap();
-    let steps: u64 = a[4].parse().unwrap();
-    let mut s = Scene::new(l, 0.4, 0.3, c, dt, steps);
-    if a.len() > 5 { s.omega0 = a[5].split(',').map(|x| x.parse().unwrap()).collect(); }
-    let mut ch = build(&s).unwrap();
-    let every = steps / 20;
-    let mut f = DynForces::default();
-    for n in 0..steps {
-        if let Err(e) = ch.step(Some(&mut f)) { println!("{e}"); break; }
-        if n % every == 0 { println!("{:8.3} {:?} N={:?}", ch.time(), ch.omega().iter().map(|x| (x*1000.0).round()/1000.0).collect::<Vec<_>>(), f.normal.iter().map(|x| (x*1000.0).round()/1000.0).collect::<Vec<_>>()); }
+//! `rollchain`: simulate the chain, reproduce the paper's figures, evaluate the oracle.
+
+use clap::{Args, Parser, Subcommand};
+use rollchain::Control;
+use rollchain_host::oracle::Coefficients;
+use rollchain_host::run::{csv_header, csv_row, run, write_csv_atomic};
+use rollchain_host::scenes;
+use rollchain_host::sim::{Scene, MAX_CYLINDERS};
+use rollchain_host::predictions;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser, Debug)]
+#[command(name = "rollchain", version, about = "A confined row of cylinders on a moving plane with Coulomb friction (Schliecker et al. 2000), in reduced units")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Integrate one chain with the paper's explicit sign-ansatz step.
+    Simulate(SimulateArgs),
+    /// Reproduce one of the paper's numerical figures (fig5 ... fig11, or all): CSV, SVG, table.
+    Scene(SceneArgs),
+    /// Evaluate the closed forms of Sec. III B / III C.
+    Oracle(OracleArgs),
+}
+
+#[derive(Args, Debug)]
+#[group(required = true, multiple = false, id = "confinement")]
+struct Confinement {
+    /// Total confinement N_0 + N_L (units of m g).
+    #[arg(long, allow_negative_numbers = true)]
+    total: Option<f64>,
+    /// Left confinement N_0 alone (units of m g).
+    #[arg(long, allow_negative_numbers = true)]
+    left: Option<f64>,
+}
+
+impl Confinement {
+    fn get(&self) -> (Control, f64) {
+        match (self.total, self.left) {
+            (Some(c), _) => (Control::Total, c),
+            (None, Some(n0)) => (Control::Left, n0),
+            (None, None) => unreachable!("clap requires one of --total, --left"),
+        }
+    }
+}
+
+#[derive(Args, Debug)]
+struct SimulateArgs {
+    /// Number of cylinders L (1..=256).
+    #[arg(long)]
+    cylinders: usize,
+    /// Cylinder-cylinder friction mu.
+    #[arg(long, allow_negative_numbers = true)]
+    mu: f64,
+    /// Cylinder-plane friction mu'.
+    #[arg(long, allow_negative_numbers = true)]
+    mu_plane: f64,
+    /// Cylinder-wall friction mu''.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    mu_wall: f64,
+    #[command(flatten)]
+    confinement: Confinement,
+    /// Drive amplitude A: compression C + A cos(W t').
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    amplitude: f64,
+    /// Drive angular frequency W = 2 pi nu (units of g / v_p).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    angular_frequency: f64,
+    /// Reduced time step dt'.
+    #[arg(long, allow_negative_numbers = true)]
+    dt: f64,
+    /// Number of steps.
+    #[arg(long)]
+    steps: u64,
+    /// Initial reduced angular velocities, comma-separated, one per cylinder (default: rest).
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    omega0: Vec<f64>,
+    /// Record every K steps in the CSV.
+    #[arg(long, default_value_t = 1)]
+    every: u64,
+    /// Write the samples to this CSV file.
+    #[arg(long)]
+    csv: Option<PathBuf>,
+    /// Include the contact forces (CSV and JSON).
+    #[arg(long)]
+    forces: bool,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args, Debug)]
+struct SceneArgs {
+    /// fig5, fig6, fig7, fig8, fig9, fig10, fig11 or all.
+    name: String,
+    /// Output directory.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+#[derive(Args, Debug)]
+struct OracleArgs {
+    /// Cylinder-cylinder friction mu.
+    #[arg(long, allow_negative_numbers = true)]
+    mu: f64,
+    /// Cylinder-plane friction mu'.
+    #[arg(long, allow_negative_numbers = true)]
+    mu_plane: f64,
+    /// Cylinder-wall friction mu''.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    mu_wall: f64,
+    /// Total confinement N_0 + N_L (needs --cylinders for the pattern prediction).
+    #[arg(long, allow_negative_numbers = true, conflicts_with = "left")]
+    total: Option<f64>,
+    /// Left confinement N_0.
+    #[arg(long, allow_negative_numbers = true)]
+    left: Option<f64>,
+    /// Number of cylinders L (1..=256), for the L-dependent predictions.
+    #[arg(long)]
+    cylinders: Option<usize>,
+    /// Print JSON (the default; kept for symmetry with `simulate --json`).
+    #[arg(long)]
+    json: bool,
+}
+
+fn simulate(a: SimulateArgs) -> Result<(), String> {
+    let (control, value) = a.confinement.get();
+    if a.cylinders == 0 || a.cylinders > MAX_CYLINDERS {
+        return Err(format!("--cylinders {} is out of range 1..={MAX_CYLINDERS}", a.cylinders));
+    }
+    if a.every == 0 {
+        return Err("--every 0 must be at least 1".into());
+    }
+    let scene = Scene {
+        cylinders: a.cylinders,
+        mu: a.mu,
+        mu_plane: a.mu_plane,
+        mu_wall: a.mu_wall,
+        control,
+        compression: value,
+        amplitude: a.amplitude,
+        angular_frequency: a.angular_frequency,
+        dt: a.dt,
+        steps: a.steps,
+        omega0: a.omega0.clone(),
+    };
+    let coeffs = Coefficients {
+        mu: a.mu,
+        mu_plane: a.mu_plane,
+        mu_wall: a.mu_wall,
+    };
+    let mut rows = Vec::new();
+    let keep = a.csv.is_some();
+    let summary = run(&scene, a.every, a.forces, |s| {
+        if keep {
+            rows.push(csv_row(s));
+        }
+    })
+    .map_err(|e| e.to_string())?;
+    if let Some(path) = &a.csv {
+        write_csv_atomic(path, &csv_header(a.cylinders, a.forces), &rows)
+            .map_err(|e| format!("--csv {}: {e}", path.display()))?;
+    }
+    let oracle = predictions(&scene, &coeffs, Some(summary.n_left_mean));
+    if a.json {
+        let mut v = serde_json::to_value(&summary).map_err(|e| e.to_string())?;
+        v["oracle"] = oracle;
+        println!("{}", serde_json::to_string(&v).map_err(|e| e.to_string())?);
+    } else {
+        println!("t' = {}  pattern {}  phase I length {}", summary.t_end, summary.pattern, summary.phase1_length);
+        println!("omega' (final) = {:?}", summary.omega);
+        println!("omega' (mean, last 10 %) = {:?}", summary.omega_mean);
+        println!("oracle: {}", oracle);
+    }
+    Ok(())
+}
+
+fn oracle(a: OracleArgs) -> Result<(), String> {
+    let coeffs = Coefficients {
+        mu: a.mu,
+        mu_plane: a.mu_plane,
+        mu_wall: a.mu_wall,
+    };
+    rollchain::Params::with_wall_friction(a.mu, a.mu_plane, a.mu_wall).map_err(|e| e.to_string())?;
+    let (control, value) = match (a.total, a.left) {
+        (Some(c), _) => (Control::Total, c),
+        (None, Some(n)) => (Control::Left, n),
+        (None, None) => (Control::Total, f64::NAN),
+    };
+    if let Some(l) = a.cylinders {
+        if l == 0 || l > MAX_CYLINDERS {
+            return Err(format!("--cylinders {l} is out of range 1..={MAX_CYLINDERS}"));
+        }
+    }
+    if !value.is_nan() && !value.is_finite() {
+        return Err(format!("--total/--left {value} is not finite"));
+    }
+    let v = rollchain_host::oracle_report(&coeffs, control, value, a.cylinders);
+    let _ = a.json;
+    println!("{}", serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?);
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand) {
+                let _ = e.print();
+                return if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand { ExitCode::from(2) } else { ExitCode::SUCCESS };
+            }
+            let text = e.render().to_string();
+            let line = text.lines().next().unwrap_or("error: bad arguments");
+            eprintln!("{line}");
+            return ExitCode::from(2);
+        }
+    };
+    let result = match cli.command {
+        Command::Simulate(a) => simulate(a),
+        Command::Scene(a) => scenes::run_named(&a.name, &a.out),
+        Command::Oracle(a) => oracle(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(msg) => {
+            eprintln!("error: {msg}");
+            ExitCode::FAILURE
+        }
     }
 }

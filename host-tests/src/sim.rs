@@ -85,7 +85,7 @@ impl Scene {
 
 /// Forces of one solve with run-time length (index `k` of `normal`/`tangential` is contact
 /// `k = 0..=L`; index `i - 1` of the others is cylinder `i`).
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
 pub struct DynForces {
     /// `C(t')`.
     pub compression: f64,

@@ -1,0 +1,214 @@
+//! Running a [`Scene`] with sampling, summary statistics and atomic CSV output.
+
+use crate::sim::{build, BuildError, DynForces, Scene};
+use rollchain::StepError;
+use serde::Serialize;
+use std::io::Write;
+use std::path::Path;
+
+/// One recorded instant.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sample {
+    /// `t'`.
+    pub t: f64,
+    /// `omega'_i`.
+    pub omega: Vec<f64>,
+    /// `theta'_i`.
+    pub theta: Vec<f64>,
+    /// Forces of the solve at `t'` (when requested).
+    pub forces: Option<DynForces>,
+}
+
+/// What a run produced.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Summary {
+    /// Final `t'`.
+    pub t_end: f64,
+    /// Steps taken.
+    pub steps: u64,
+    /// Final `omega'`.
+    pub omega: Vec<f64>,
+    /// Mean of `omega'` over the last 10 % of the steps (at least one step).
+    pub omega_mean: Vec<f64>,
+    /// Final `theta'`.
+    pub theta: Vec<f64>,
+    /// `+` (mean above 0.9), `-` (below -0.9), `?` otherwise, per cylinder.
+    pub pattern: String,
+    /// Leading `+` of the pattern: cylinders rolling with the plane from the left (phase I).
+    pub phase1_length: usize,
+    /// Mean `N_0` over the last 10 % of the steps.
+    pub n_left_mean: f64,
+    /// Forces at the final state (with `--forces`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub forces: Option<DynForces>,
+}
+
+/// A run failed: building, stepping or writing.
+#[derive(Debug)]
+pub enum RunError {
+    /// Bad scene.
+    Build(BuildError),
+    /// Inadmissible step.
+    Step(StepError),
+    /// I/O.
+    Io(std::io::Error),
+}
+
+impl core::fmt::Display for RunError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            RunError::Build(e) => write!(f, "{e}"),
+            RunError::Step(e) => write!(f, "{e}"),
+            RunError::Io(e) => write!(f, "{e}"),
+        }
+    }
+}
+impl std::error::Error for RunError {}
+impl From<BuildError> for RunError {
+    fn from(e: BuildError) -> Self {
+        RunError::Build(e)
+    }
+}
+impl From<StepError> for RunError {
+    fn from(e: StepError) -> Self {
+        RunError::Step(e)
+    }
+}
+impl From<std::io::Error> for RunError {
+    fn from(e: std::io::Error) -> Self {
+        RunError::Io(e)
+    }
+}
+
+/// Classifies mean angular velocities into the pattern string.
+pub fn pattern_of(omega_mean: &[f64]) -> String {
+    omega_mean
+        .iter()
+        .map(|&w| {
+            if w > 0.9 {
+                '+'
+            } else if w < -0.9 {
+                '-'
+            } else {
+                '?'
+            }
+        })
+        .collect()
+}
+
+/// Runs `scene`, calling `record` at `t' = 0` and every `every` steps (and at the end), with
+/// forces when `forces` is set. Stops at the first inadmissible step.
+pub fn run(
+    scene: &Scene,
+    every: u64,
+    forces: bool,
+    mut record: impl FnMut(&Sample),
+) -> Result<Summary, RunError> {
+    let mut chain = build(scene)?;
+    let l = scene.cylinders;
+    let every = every.max(1);
+    let tail = (scene.steps / 10).max(1);
+    let mut sum = vec![0.0; l];
+    let mut n_left_sum = 0.0;
+    let mut f = DynForces::default();
+    let sample = |chain: &dyn crate::sim::DynChain, f: Option<DynForces>| Sample {
+        t: chain.time(),
+        omega: chain.omega().to_vec(),
+        theta: chain.theta().to_vec(),
+        forces: f,
+    };
+    let initial_forces = if forces { Some(chain.forces()?) } else { None };
+    record(&sample(chain.as_ref(), initial_forces));
+    for n in 1..=scene.steps {
+        let in_tail = n > scene.steps - tail.min(scene.steps);
+        let want_forces = in_tail || (forces && n % every == 0);
+        chain.step(if want_forces { Some(&mut f) } else { None })?;
+        if in_tail {
+            for (s, w) in sum.iter_mut().zip(chain.omega()) {
+                *s += w;
+            }
+            n_left_sum += f.normal[0];
+        }
+        if n % every == 0 || n == scene.steps {
+            let fs = if forces { Some(chain.forces()?) } else { None };
+            record(&sample(chain.as_ref(), fs));
+        }
+    }
+    let count = tail.min(scene.steps).max(1) as f64;
+    let omega_mean: Vec<f64> = if scene.steps == 0 {
+        chain.omega().to_vec()
+    } else {
+        sum.iter().map(|s| s / count).collect()
+    };
+    let pattern = pattern_of(&omega_mean);
+    let phase1_length = pattern.chars().take_while(|&c| c == '+').count();
+    let final_forces = if forces { Some(chain.forces()?) } else { None };
+    Ok(Summary {
+        t_end: chain.time(),
+        steps: scene.steps,
+        omega: chain.omega().to_vec(),
+        omega_mean,
+        theta: chain.theta().to_vec(),
+        pattern,
+        phase1_length,
+        n_left_mean: if scene.steps == 0 { f64::NAN } else { n_left_sum / count },
+        forces: final_forces,
+    })
+}
+
+/// CSV header for `l` cylinders.
+pub fn csv_header(l: usize, forces: bool) -> Vec<String> {
+    let mut h = vec!["t".to_string()];
+    h.extend((1..=l).map(|i| format!("omega{i}")));
+    h.extend((1..=l).map(|i| format!("theta{i}")));
+    if forces {
+        h.push("compression".into());
+        h.extend((0..=l).map(|k| format!("N{k}")));
+        h.extend((0..=l).map(|k| format!("T{k}")));
+        h.extend((1..=l).map(|i| format!("R{i}")));
+        h.extend((1..=l).map(|i| format!("S{i}")));
+    }
+    h
+}
+
+/// CSV row of a sample.
+pub fn csv_row(s: &Sample) -> Vec<f64> {
+    let mut r = vec![s.t];
+    r.extend(&s.omega);
+    r.extend(&s.theta);
+    if let Some(f) = &s.forces {
+        r.push(f.compression);
+        r.extend(&f.normal);
+        r.extend(&f.tangential);
+        r.extend(&f.reaction);
+        r.extend(&f.plane);
+    }
+    r
+}
+
+/// Writes `rows` to `path` through a temporary file renamed at the end, so a failure leaves
+/// no partial file.
+pub fn write_csv_atomic(path: &Path, header: &[String], rows: &[Vec<f64>]) -> Result<(), RunError> {
+    let tmp = path.with_extension("csv.partial");
+    let result = (|| -> Result<(), RunError> {
+        let file = std::fs::File::create(&tmp)?;
+        let mut w = csv::Writer::from_writer(std::io::BufWriter::new(file));
+        w.write_record(header).map_err(std::io::Error::from)?;
+        for r in rows {
+            w.write_record(r.iter().map(|x| format!("{x:e}"))).map_err(std::io::Error::from)?;
+        }
+        let mut inner = w.into_inner().map_err(|e| std::io::Error::other(e.to_string()))?;
+        inner.flush()?;
+        Ok(())
+    })();
+    match result {
+        Ok(()) => {
+            std::fs::rename(&tmp, path)?;
+            Ok(())
+        }
+        Err(e) => {
+            let _ = std::fs::remove_file(&tmp);
+            Err(e)
+        }
+    }
+}

@@ -1,0 +1,1 @@
+pub fn run_named(_n:&str,_o:&std::path::Path)->Result<(),String>{Err("todo".into())}
