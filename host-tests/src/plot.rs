@@ -1,1 +1,125 @@
+//! SVG plots (plotters, SVG backend), written atomically.
 
+use plotters::prelude::*;
+use std::path::Path;
+
+/// One curve: label and points.
+pub type Series = (String, Vec<(f64, f64)>);
+
+fn write_atomic(path: &Path, text: &str) -> Result<(), String> {
+    let tmp = path.with_extension("svg.partial");
+    std::fs::write(&tmp, text).map_err(|e| format!("{}: {e}", tmp.display()))?;
+    std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+fn bounds(series: &[Series]) -> (f64, f64, f64, f64) {
+    let mut b = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    for (_, pts) in series {
+        for &(x, y) in pts {
+            b.0 = b.0.min(x);
+            b.1 = b.1.max(x);
+            b.2 = b.2.min(y);
+            b.3 = b.3.max(y);
+        }
+    }
+    if !(b.0 < b.1) {
+        b.1 = b.0 + 1.0;
+    }
+    if !(b.2 < b.3) {
+        b.3 = b.2 + 1.0;
+    }
+    b
+}
+
+/// A line plot of `series` (e.g. `omega'` against `t'`).
+pub fn lines(path: &Path, title: &str, x_label: &str, y_label: &str, series: &[Series]) -> Result<(), String> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (900, 560)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let (x0, x1, y0, y1) = bounds(series);
+        let pad = 0.05 * (y1 - y0);
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 20))
+            .margin(15)
+            .x_label_area_size(40)
+            .y_label_area_size(55)
+            .build_cartesian_2d(x0..x1, (y0 - pad)..(y1 + pad))
+            .map_err(|e| e.to_string())?;
+        chart
+            .configure_mesh()
+            .x_desc(x_label)
+            .y_desc(y_label)
+            .draw()
+            .map_err(|e| e.to_string())?;
+        for (k, (label, pts)) in series.iter().enumerate() {
+            let color = Palette99::pick(k).to_rgba();
+            chart
+                .draw_series(LineSeries::new(pts.iter().copied(), color.stroke_width(1)))
+                .map_err(|e| e.to_string())?
+                .label(label.clone())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color));
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(|e| e.to_string())?;
+        root.present().map_err(|e| e.to_string())?;
+    }
+    write_atomic(path, &svg)
+}
+
+/// The paper's polar angle-time representation (Figs. 2, 9-11): one circle per cylinder, the
+/// distance from its centre is `t' / t_max`, the polar angle is the rotation angle scaled so
+/// that a cylinder rolling at `omega' = 1` for the whole run makes `turns` turns.
+/// `angles[i]` holds `(t', theta'_i)`.
+pub fn polar(path: &Path, title: &str, t_max: f64, turns: f64, angles: &[Vec<(f64, f64)>]) -> Result<(), String> {
+    let scale = 2.0 * std::f64::consts::PI * turns / t_max;
+    let series: Vec<Series> = angles
+        .iter()
+        .enumerate()
+        .map(|(i, pts)| {
+            let cx = 2.4 * i as f64;
+            let curve = pts
+                .iter()
+                .map(|&(t, th)| {
+                    let r = t / t_max;
+                    let phi = th * scale;
+                    (cx + r * phi.cos(), r * phi.sin())
+                })
+                .collect();
+            (format!("cylinder {}", i + 1), curve)
+        })
+        .collect();
+    let mut svg = String::new();
+    {
+        let n = angles.len().max(1) as f64;
+        let width = (180.0 * n).clamp(400.0, 1800.0) as u32;
+        let root = SVGBackend::with_string(&mut svg, (width, 300)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 16))
+            .margin(10)
+            .build_cartesian_2d(-1.2..(2.4 * (n - 1.0) + 1.2), -1.2..1.2)
+            .map_err(|e| e.to_string())?;
+        for (k, (_, pts)) in series.iter().enumerate() {
+            let cx = 2.4 * k as f64;
+            let circle: Vec<(f64, f64)> = (0..=90)
+                .map(|j| {
+                    let a = j as f64 * std::f64::consts::TAU / 90.0;
+                    (cx + a.cos(), a.sin())
+                })
+                .collect();
+            chart
+                .draw_series(LineSeries::new(circle, BLACK.mix(0.3)))
+                .map_err(|e| e.to_string())?;
+            chart
+                .draw_series(LineSeries::new(pts.iter().copied(), Palette99::pick(k).stroke_width(1)))
+                .map_err(|e| e.to_string())?;
+        }
+        root.present().map_err(|e| e.to_string())?;
+    }
+    write_atomic(path, &svg)
+}

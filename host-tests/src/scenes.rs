@@ -1,1 +1,310 @@
-pub fn run_named(_n:&str,_o:&std::path::Path)->Result<(),String>{Err("todo".into())}
+//! The paper's numerical figures (Sec. III C, Figs. 5-11) as runnable scenes, each with CSV,
+//! SVG and a table of measured against analytic values.
+//!
+//! Where the scan does not give a value, the choice is stated here: Fig. 5 starts from
+//! `omega' = -1`; Figs. 5-6 use `dt' = 0.005`; Fig. 8's three frequencies are
+//! `2 pi nu = 0.02` (given, Fig. 9), `0.2` (period near the transition time of Fig. 7) and
+//! `2.0`; `mu = 0.4` where the paper leaves it unstated (Fig. 5, where it plays no role).
+
+use crate::oracle::{self, Coefficients};
+use crate::plot;
+use crate::run::{csv_header, csv_row, run, write_csv_atomic, Sample, Summary};
+use crate::sim::Scene;
+use rollchain::Control;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// One line of a scene's table.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Row {
+    /// Figure and case.
+    pub scene: String,
+    /// What is compared.
+    pub quantity: String,
+    /// Simulation.
+    pub measured: String,
+    /// Closed form or the paper's statement.
+    pub analytic: String,
+    /// `|measured - analytic|` where both are numbers.
+    pub error: Option<f64>,
+}
+
+fn num_row(scene: &str, quantity: &str, measured: f64, analytic: f64) -> Row {
+    Row {
+        scene: scene.into(),
+        quantity: quantity.into(),
+        measured: format!("{measured:.6}"),
+        analytic: format!("{analytic:.6}"),
+        error: Some((measured - analytic).abs()),
+    }
+}
+
+fn text_row(scene: &str, quantity: &str, measured: &str, analytic: &str) -> Row {
+    Row {
+        scene: scene.into(),
+        quantity: quantity.into(),
+        measured: measured.into(),
+        analytic: analytic.into(),
+        error: None,
+    }
+}
+
+/// Least-squares slope of `y` against `x`.
+pub fn slope(points: &[(f64, f64)]) -> f64 {
+    let n = points.len() as f64;
+    let (sx, sy) = points.iter().fold((0.0, 0.0), |a, p| (a.0 + p.0, a.1 + p.1));
+    let (mx, my) = (sx / n, sy / n);
+    let (mut sxy, mut sxx) = (0.0, 0.0);
+    for &(x, y) in points {
+        sxy += (x - mx) * (y - my);
+        sxx += (x - mx) * (x - mx);
+    }
+    sxy / sxx
+}
+
+/// A recorded run.
+pub struct Recorded {
+    /// The scene.
+    pub scene: Scene,
+    /// Samples every `every` steps.
+    pub samples: Vec<Sample>,
+    /// Summary.
+    pub summary: Summary,
+}
+
+/// Runs a scene, keeping about `points` samples.
+pub fn record(scene: Scene, points: u64) -> Result<Recorded, String> {
+    let every = (scene.steps / points.max(1)).max(1);
+    let mut samples = Vec::new();
+    let summary = run(&scene, every, false, |s| samples.push(s.clone())).map_err(|e| e.to_string())?;
+    Ok(Recorded {
+        scene,
+        samples,
+        summary,
+    })
+}
+
+impl Recorded {
+    /// `(t', omega'_i)` of cylinder `i` (0-based).
+    pub fn omega_series(&self, i: usize) -> Vec<(f64, f64)> {
+        self.samples.iter().map(|s| (s.t, s.omega[i])).collect()
+    }
+    fn write(&self, out: &Path, name: &str, title: &str) -> Result<(), String> {
+        let rows: Vec<Vec<f64>> = self.samples.iter().map(csv_row).collect();
+        write_csv_atomic(&out.join(format!("{name}.csv")), &csv_header(self.scene.cylinders, false), &rows)
+            .map_err(|e| e.to_string())?;
+        let series: Vec<plot::Series> = (0..self.scene.cylinders)
+            .map(|i| (format!("omega'_{}", i + 1), self.omega_series(i)))
+            .collect();
+        plot::lines(&out.join(format!("{name}.svg")), title, "t'", "omega'", &series)
+    }
+    fn write_polar(&self, out: &Path, name: &str, title: &str) -> Result<(), String> {
+        let angles: Vec<Vec<(f64, f64)>> = (0..self.scene.cylinders)
+            .map(|i| self.samples.iter().map(|s| (s.t, s.theta[i])).collect())
+            .collect();
+        plot::polar(&out.join(format!("{name}_polar.svg")), title, self.summary.t_end, 4.0, &angles)
+    }
+}
+
+fn coeffs(s: &Scene) -> Coefficients {
+    Coefficients {
+        mu: s.mu,
+        mu_plane: s.mu_plane,
+        mu_wall: s.mu_wall,
+    }
+}
+
+/// Fig. 5: one cylinder, `N_0 + N_1 = 4`, `mu' = 0.3`, from `omega' = -1`.
+pub fn fig5_scene() -> Scene {
+    let mut s = Scene::new(1, 0.4, 0.3, 4.0, 0.005, 2000);
+    s.omega0 = vec![-1.0];
+    s
+}
+
+/// Fig. 6: two cylinders, `N_0 + N_L = 4`, `mu = 0.4`, `mu' = 0.3`, from rest.
+pub fn fig6_scene() -> Scene {
+    Scene::new(2, 0.4, 0.3, 4.0, 0.005, 3000)
+}
+
+/// Fig. 7: four cylinders at total compression `c` (1.4 or 1.6), `dt' = 0.01`, from rest.
+pub fn fig7_scene(c: f64) -> Scene {
+    Scene::new(4, 0.4, 0.3, c, 0.01, 6000)
+}
+
+/// Fig. 8: four cylinders, `mean + 0.2 cos(w t')`, `dt' = 0.015`, five periods (at least
+/// 300 time units).
+pub fn fig8_scene(mean: f64, w: f64) -> Scene {
+    let t_end = (5.0 * std::f64::consts::TAU / w).max(300.0);
+    let mut s = Scene::new(4, 0.4, 0.3, mean, 0.015, (t_end / 0.015).round() as u64);
+    s.amplitude = 0.2;
+    s.angular_frequency = w;
+    s
+}
+
+/// Figs. 10 and 11: eight cylinders, `mu = mu' = 0.2`, `1.8 + 0.1 cos(w t')`, `dt' = 0.033`,
+/// `5e5` steps.
+pub fn fig10_scene(w: f64) -> Scene {
+    let mut s = Scene::new(8, 0.2, 0.2, 1.8, 0.033, 500_000);
+    s.amplitude = 0.1;
+    s.angular_frequency = w;
+    s
+}
+
+/// Predicted pattern from rest at constant compression `c`.
+fn pattern_at(s: &Scene, c: f64) -> Option<String> {
+    oracle::steady_pattern(s.cylinders, &coeffs(s), s.control, c)
+        .ok()
+        .flatten()
+        .map(|p| p.pattern)
+}
+
+/// Quasi-static expectation for a slow drive: the time average, over the run, of the steady
+/// pattern predicted at the instantaneous compression (`+1`/`-1` per cylinder), from `t_from`.
+pub fn quasi_static_mean(s: &Scene, t_from: f64) -> Vec<f64> {
+    let t_end = s.dt * s.steps as f64;
+    let n = 4000;
+    let mut acc = vec![0.0; s.cylinders];
+    let mut count = 0.0;
+    for k in 0..n {
+        let t = t_from + (t_end - t_from) * (k as f64 + 0.5) / n as f64;
+        let c = s.compression + s.amplitude * (s.angular_frequency * t).cos();
+        if let Some(p) = pattern_at(s, c) {
+            for (a, ch) in acc.iter_mut().zip(p.chars()) {
+                *a += if ch == '+' { 1.0 } else { -1.0 };
+            }
+            count += 1.0;
+        }
+    }
+    acc.iter().map(|a| a / count).collect()
+}
+
+fn fig5(out: &Path, rows: &mut Vec<Row>) -> Result<(), String> {
+    let r = record(fig5_scene(), 2000)?;
+    r.write(out, "fig5", "Fig. 5: L = 1, N0 + N1 = 4, mu' = 0.3, mu'' = 0")?;
+    let s = &r.scene;
+    let before: Vec<(f64, f64)> = r.omega_series(0).into_iter().take_while(|p| p.1 < 1.0).collect();
+    let &(t1, w1) = before.last().ok_or("fig5: no spin-up samples")?;
+    rows.push(num_row("fig5", "spin-up slope d omega'/dt'", (w1 + 1.0) / t1, oracle::one_cylinder_accel(s.mu_plane, 0.0, 4.0, -1.0)));
+    rows.push(num_row("fig5", "locked omega' (mean of last 10 %)", r.summary.omega_mean[0], 1.0));
+    Ok(())
+}
+
+fn fig6(out: &Path, rows: &mut Vec<Row>) -> Result<(), String> {
+    let r = record(fig6_scene(), 3000)?;
+    r.write(out, "fig6", "Fig. 6: L = 2, N0 + NL = 4, mu = 0.4, mu' = 0.3")?;
+    let window: Vec<(f64, f64)> = r.omega_series(0).into_iter().filter(|p| p.1 > 0.3 && p.1 < 0.8).collect();
+    rows.push(num_row("fig6", "collective slope d omega'_1/dt'", slope(&window), oracle::two_cylinder_accel(0.3)));
+    rows.push(text_row("fig6", "steady pattern", &r.summary.pattern, &pattern_at(&r.scene, 4.0).unwrap_or_default()));
+    Ok(())
+}
+
+fn fig7(out: &Path, rows: &mut Vec<Row>) -> Result<(), String> {
+    for (c, paper) in [(1.4, "++-+"), (1.6, "+-+-")] {
+        let r = record(fig7_scene(c), 3000)?;
+        let name = format!("fig7_{}", if c < 1.5 { "1.4" } else { "1.6" });
+        r.write(out, &name, &format!("Fig. 7: L = 4, N0 + NL = {c}, mu = 0.4, mu' = 0.3"))?;
+        let pred = oracle::steady_pattern(4, &coeffs(&r.scene), Control::Total, c)
+            .map_err(|e| e.to_string())?
+            .ok_or("fig7: no prediction")?;
+        let window: Vec<(f64, f64)> = r.omega_series(1).into_iter().filter(|p| p.1.abs() > 0.2 && p.1.abs() < 0.8).collect();
+        rows.push(text_row(&name, "steady pattern (paper / oracle)", &r.summary.pattern, &format!("{paper} / {}", pred.pattern)));
+        rows.push(num_row(&name, "array acceleration d omega'_2/dt', Eq. (17)", slope(&window), pred.transient.accel));
+    }
+    Ok(())
+}
+
+fn fig8(out: &Path, rows: &mut Vec<Row>) -> Result<(), String> {
+    for mean in [1.5, 1.58] {
+        let mut series = Vec::new();
+        for w in [0.02, 0.2, 2.0] {
+            let r = record(fig8_scene(mean, w), 4000)?;
+            let name = format!("fig8_{mean}_w{w}");
+            let t_from = std::f64::consts::TAU / w;
+            let tail: Vec<&Sample> = r.samples.iter().filter(|s| s.t >= t_from).collect();
+            let frac = tail.iter().filter(|s| s.omega[1] > 0.0).count() as f64 / tail.len() as f64;
+            let qs = (quasi_static_mean(&r.scene, t_from)[1] + 1.0) / 2.0;
+            let dominant = pattern_at(&r.scene, mean).unwrap_or_default();
+            rows.push(Row {
+                scene: name.clone(),
+                quantity: "time fraction omega'_2 > 0 (quasi-static / dominant at mean)".into(),
+                measured: format!("{frac:.3}"),
+                analytic: format!("{qs:.3} / {}", if dominant.chars().nth(1) == Some('+') { "1" } else { "0" }),
+                error: None,
+            });
+            let rows_csv: Vec<Vec<f64>> = r.samples.iter().map(csv_row).collect();
+            write_csv_atomic(&out.join(format!("{name}.csv")), &csv_header(4, false), &rows_csv).map_err(|e| e.to_string())?;
+            series.push((format!("2 pi nu = {w}"), r.omega_series(1)));
+            if mean == 1.58 && w == 0.02 {
+                r.write_polar(out, "fig9", "Fig. 9: L = 4, 1.58 + 0.2 cos(0.02 t'), polar angle-time")?;
+            }
+        }
+        plot::lines(
+            &out.join(format!("fig8_{mean}.svg")),
+            &format!("Fig. 8: omega'_2, L = 4, {mean} + 0.2 cos(2 pi nu t')"),
+            "t'",
+            "omega'_2",
+            &series,
+        )?;
+    }
+    Ok(())
+}
+
+fn fig10_11(out: &Path, rows: &mut Vec<Row>, w: f64, name: &str) -> Result<(), String> {
+    let r = record(fig10_scene(w), 5000)?;
+    r.write_polar(out, name, &format!("{name}: L = 8, mu = mu' = 0.2, 1.8 + 0.1 cos({w} t'), polar angle-time"))?;
+    r.write(out, name, &format!("{name}: L = 8, 1.8 + 0.1 cos({w} t')"))?;
+    let t_end = r.summary.t_end;
+    let measured: Vec<f64> = r.summary.theta.iter().map(|th| th / t_end).collect();
+    let qs = quasi_static_mean(&r.scene, 0.0);
+    for i in 0..8 {
+        rows.push(num_row(name, &format!("mean omega'_{} (quasi-static)", i + 1), measured[i], qs[i]));
+    }
+    Ok(())
+}
+
+/// Names accepted by [`run_named`].
+pub const NAMES: [&str; 8] = ["fig5", "fig6", "fig7", "fig8", "fig9", "fig10", "fig11", "all"];
+
+/// Runs one figure (or `all`) into `out`, prints the table and writes it as `table.md`.
+pub fn run_named(name: &str, out: &Path) -> Result<(), String> {
+    if !NAMES.contains(&name) {
+        return Err(format!("unknown scene `{name}`: expected one of {}", NAMES.join(", ")));
+    }
+    std::fs::create_dir_all(out).map_err(|e| format!("--out {}: {e}", out.display()))?;
+    let mut rows = Vec::new();
+    let all = name == "all";
+    if all || name == "fig5" {
+        fig5(out, &mut rows)?;
+    }
+    if all || name == "fig6" {
+        fig6(out, &mut rows)?;
+    }
+    if all || name == "fig7" {
+        fig7(out, &mut rows)?;
+    }
+    if all || name == "fig8" || name == "fig9" {
+        fig8(out, &mut rows)?;
+    }
+    if all || name == "fig10" {
+        fig10_11(out, &mut rows, 5e-3, "fig10")?;
+    }
+    if all || name == "fig11" {
+        fig10_11(out, &mut rows, 1e-3, "fig11")?;
+    }
+    let table = markdown(&rows);
+    print!("{table}");
+    let path = out.join(format!("table_{name}.md"));
+    std::fs::write(&path, &table).map_err(|e| format!("{}: {e}", path.display()))?;
+    println!("wrote CSV and SVG files and {} to {}", path.file_name().unwrap_or_default().to_string_lossy(), out.display());
+    Ok(())
+}
+
+/// The rows as a markdown table.
+pub fn markdown(rows: &[Row]) -> String {
+    let mut s = String::from("| scene | quantity | measured | analytic | error |\n|---|---|---|---|---|\n");
+    for r in rows {
+        let e = r.error.map(|e| format!("{e:.2e}")).unwrap_or_default();
+        let _ = writeln!(s, "| {} | {} | {} | {} | {} |", r.scene, r.quantity, r.measured, r.analytic, e);
+    }
+    s
+}
