@@ -3,6 +3,7 @@
 
 pub mod oracle;
 pub mod plot;
+pub mod reference;
 pub mod run;
 pub mod scenes;
 pub mod sim;

@@ -312,7 +312,7 @@ pub fn two_phase(
 }
 
 /// The steady pattern reached from rest, predicted from the transient structure: the longest
-/// phase I whose cylinders can all roll, then the counter-rotating array, whose first cylinder
+/// phase I whose cylinders can all roll and all spin up from rest, then the counter-rotating array, whose first cylinder
 /// ends at `sgn(accel)` and the others alternate.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PatternPrediction {
@@ -324,6 +324,29 @@ pub struct PatternPrediction {
     pub leading_plus: usize,
 }
 
+/// Accelerations `d omega'_i / d t'` just after the start from rest, when every cylinder
+/// slides on the plane (`omega' < 1`) and every contact slides with `sigma = +1` (all
+/// cylinders turn the same way). With `m_k = mu_k`: `N_i (1 - mu' mu_i) = N_{i-1} (1 - mu'
+/// mu_{i-1}) + mu'`, `T_k = -mu_k N_k`, `a_i = 2 (T_{i-1} + T_i + N_i - N_{i-1})`; for an interior
+/// cylinder `a_i = 4 (T_{i-1} - T*)`, Eq. (14).
+pub fn all_sliding_accel(cylinders: usize, c: &Coefficients, control: Control, value: f64) -> Vec<f64> {
+    let l = cylinders;
+    let mu_k = |k: usize| if k == 0 || k == l { c.mu_wall } else { c.mu };
+    let mut n = vec![(1.0, 0.0); l + 1];
+    for i in 1..=l {
+        let d = 1.0 - c.mu_plane * mu_k(i);
+        let f = (1.0 - c.mu_plane * mu_k(i - 1)) / d;
+        n[i] = (n[i - 1].0 * f, n[i - 1].1 * f + c.mu_plane / d);
+    }
+    let n0 = match control {
+        Control::Total => (value - n[l].1) / (1.0 + n[l].0),
+        Control::Left => value,
+    };
+    let nv: Vec<f64> = n.iter().map(|p| p.0 * n0 + p.1).collect();
+    let t: Vec<f64> = (0..=l).map(|k| -mu_k(k) * nv[k]).collect();
+    (1..=l).map(|i| 2.0 * (t[i - 1] + t[i] + nv[i] - nv[i - 1])).collect()
+}
+
 /// Predicts the steady pattern from rest (see [`PatternPrediction`]). `None` when the
 /// structure is not self-consistent (an array contact that would slip, an inadmissible force,
 /// or an array at exactly zero acceleration).
@@ -333,8 +356,12 @@ pub fn steady_pattern(
     control: Control,
     value: f64,
 ) -> Result<Option<PatternPrediction>, OracleError> {
+    // A cylinder that decelerates from the start never reaches the rolling state: phase I is
+    // at most the leading run of positive initial accelerations.
+    let start = all_sliding_accel(cylinders, c, control, value);
+    let max_l1 = start.iter().take_while(|&&a| a > 0.0).count();
     let mut best = None;
-    for l1 in 0..=cylinders {
+    for l1 in 0..=max_l1 {
         if l1 > 0 && c.mu >= 1.0 {
             break;
         }

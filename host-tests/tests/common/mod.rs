@@ -1,0 +1,117 @@
+#![allow(dead_code)]
+//! Shared helpers: a recorded run and the chatter bound that sets the tolerances.
+
+use rollchain_host::run::{run, Sample, Summary};
+use rollchain_host::sim::Scene;
+
+/// Bound on `|d omega'/d t'|` for any sign pattern at compression `c` (total or left):
+/// `|a_i| = 2 |T_{i-1} + T_i + S_i| <= 2 (mu_l N_{i-1} + mu_r N_i + mu' R_i)` with
+/// `N <= n_max`, `R <= 1 + 2 mu_max n_max`. `n_max` is the largest normal force seen.
+pub fn accel_bound(scene: &Scene, n_max: f64) -> f64 {
+    let m = scene.mu.max(scene.mu_wall);
+    2.0 * (2.0 * m * n_max + scene.mu_plane * (1.0 + 2.0 * m * n_max))
+}
+
+/// Chatter amplitude of the sign ansatz: one step of the largest acceleration, `dt a_max`.
+/// A stuck contact's relative velocity, or a rolling cylinder's `omega' - 1`, stays within it
+/// once reached (each step moves at most that far past the fixed point and is then pushed
+/// back).
+pub fn chatter(scene: &Scene, n_max: f64) -> f64 {
+    scene.dt * accel_bound(scene, n_max)
+}
+
+pub struct Recorded {
+    pub samples: Vec<Sample>,
+    pub summary: Summary,
+    pub n_max: f64,
+}
+
+/// Runs with forces recorded at every step; panics on a step error.
+pub fn record(scene: &Scene) -> Recorded {
+    try_record(scene).expect("scene must run")
+}
+
+/// Runs with forces recorded at every step.
+pub fn try_record(scene: &Scene) -> Result<Recorded, rollchain_host::run::RunError> {
+    let mut samples = Vec::new();
+    let summary = run(scene, 1, true, |s| samples.push(s.clone()))?;
+    let n_max = samples
+        .iter()
+        .filter_map(|s| s.forces.as_ref())
+        .flat_map(|f| f.normal.iter().copied())
+        .fold(0.0, f64::max);
+    Ok(Recorded {
+        samples,
+        summary,
+        n_max,
+    })
+}
+
+impl Recorded {
+    pub fn omega(&self, i: usize) -> Vec<(f64, f64)> {
+        self.samples.iter().map(|s| (s.t, s.omega[i])).collect()
+    }
+}
+
+/// Endpoint slope over the first and last points of `window`, with its chatter error bound
+/// `2 chatter / (t_b - t_a)`.
+pub fn endpoint_slope(window: &[(f64, f64)], chatter: f64) -> (f64, f64) {
+    let (ta, wa) = window[0];
+    let (tb, wb) = window[window.len() - 1];
+    ((wb - wa) / (tb - ta), 2.0 * chatter / (tb - ta))
+}
+
+/// Time averages over a steady window.
+pub struct Steady {
+    /// Mean `omega'_i` over the window.
+    pub omega_mean: Vec<f64>,
+    /// Mean `N_0..N_L`.
+    pub normal_mean: Vec<f64>,
+    /// Mean `T_0..T_L`.
+    pub tangential_mean: Vec<f64>,
+    /// `max_i |omega'_i(end) - omega'_i(start)| / T_w`: the residual mean acceleration.
+    pub residual: f64,
+    /// Window length `T_w`.
+    pub window: f64,
+    /// Time at the end.
+    pub t_end: f64,
+}
+
+/// Steps `scene`'s chain in windows of `window_steps` until a window whose mean acceleration
+/// is within the chatter bound, `max_i |omega'_i(end) - omega'_i(start)| <= 2 band` (each end
+/// is within `band` of the fixed point), or until `max_time`. `Err` carries a step error.
+pub fn run_to_steady(scene: &Scene, band: f64, window_steps: u64, max_time: f64) -> Result<Option<Steady>, rollchain::StepError> {
+    let mut chain = rollchain_host::sim::build(scene).expect("valid scene");
+    let l = scene.cylinders;
+    let mut f = rollchain_host::sim::DynForces::default();
+    loop {
+        let start = chain.omega().to_vec();
+        let (mut w, mut n, mut t) = (vec![0.0; l], vec![0.0; l + 1], vec![0.0; l + 1]);
+        for _ in 0..window_steps {
+            chain.step(Some(&mut f))?;
+            for i in 0..l {
+                w[i] += chain.omega()[i];
+            }
+            for k in 0..=l {
+                n[k] += f.normal[k];
+                t[k] += f.tangential[k];
+            }
+        }
+        let change = chain.omega().iter().zip(&start).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        let tw = window_steps as f64 * scene.dt;
+        if change <= 2.0 * band {
+            let k = window_steps as f64;
+            return Ok(Some(Steady {
+                omega_mean: w.iter().map(|x| x / k).collect(),
+                normal_mean: n.iter().map(|x| x / k).collect(),
+                tangential_mean: t.iter().map(|x| x / k).collect(),
+                residual: change / tw,
+                window: tw,
+                t_end: chain.time(),
+            }));
+        }
+        if chain.time() > max_time {
+            return Ok(None);
+        }
+    }
+}

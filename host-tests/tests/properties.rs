@@ -1,0 +1,205 @@
+//! Property tests (proptest) over random parameters, kernel against the oracle and against
+//! the independent dense solve.
+
+mod common;
+use common::*;
+use proptest::prelude::*;
+use rollchain::{Control, StepError};
+use rollchain_host::oracle::{self, Coefficients};
+use rollchain_host::reference;
+use rollchain_host::run::run;
+use rollchain_host::sim::{build, Scene};
+
+fn coeffs(s: &Scene) -> Coefficients {
+    Coefficients {
+        mu: s.mu,
+        mu_plane: s.mu_plane,
+        mu_wall: s.mu_wall,
+    }
+}
+
+/// Angular velocities with exact zeros of the relative velocities mixed in, so that the
+/// `sgn(0) = 0` branches are exercised.
+fn omega_strategy(l: usize) -> impl Strategy<Value = Vec<f64>> {
+    prop::collection::vec(prop_oneof![-2.0..2.0f64, Just(0.0), Just(1.0), Just(-1.0)], l)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+
+    /// The O(L) recurrence against the dense 5L+2 system: same forces and accelerations to
+    /// round-off. Both are backward-stable solves of the same system; the bound is
+    /// `64 L eps` times the largest force (the recurrence's factors are at most
+    /// `(1 + mu mu')/(1 - mu mu') <= 2.3` here, so growth stays below that scale).
+    #[test]
+    fn recurrence_matches_dense_solve(
+        l in 1usize..=24,
+        mu in 0.0..0.6f64,
+        mu_plane in 0.0..0.6f64,
+        mu_wall in prop_oneof![Just(0.0), 0.0..0.6f64],
+        total in any::<bool>(),
+        c in 0.0..6.0f64,
+        seed_omega in omega_strategy(24),
+    ) {
+        let mut omega: Vec<f64> = seed_omega[..l].to_vec();
+        // make some contacts exactly counter-rotating
+        for j in (1..l).step_by(3) { omega[j] = -omega[j - 1]; }
+        let control = if total { Control::Total } else { Control::Left };
+        let mut s = Scene::new(l, mu, mu_plane, c, 0.01, 1);
+        s.mu_wall = mu_wall;
+        s.control = control;
+        s.omega0 = omega.clone();
+        let chain = build(&s).unwrap();
+        let dense = reference::solve(mu, mu_plane, mu_wall, control, c, &omega).unwrap();
+        let scale = dense.normal.iter().chain(&dense.tangential).chain(&dense.reaction).fold(1.0f64, |m, x| m.max(x.abs()));
+        let tol = 64.0 * l as f64 * f64::EPSILON * scale;
+        match chain.forces() {
+            Ok(f) => {
+                for (a, b) in f.normal.iter().zip(&dense.normal) { prop_assert!((a - b).abs() <= tol, "N {a} vs {b}"); }
+                for (a, b) in f.tangential.iter().zip(&dense.tangential) { prop_assert!((a - b).abs() <= tol, "T {a} vs {b}"); }
+                for (a, b) in f.reaction.iter().zip(&dense.reaction) { prop_assert!((a - b).abs() <= tol, "R {a} vs {b}"); }
+                for (a, b) in f.plane.iter().zip(&dense.plane) { prop_assert!((a - b).abs() <= tol, "S {a} vs {b}"); }
+                for (a, b) in f.accel.iter().zip(&dense.accel) { prop_assert!((a - b).abs() <= 4.0 * tol, "accel {a} vs {b}"); }
+                // the solve is admissible: the dense one must be too (to round-off)
+                prop_assert!(dense.normal.iter().all(|&n| n >= -tol));
+                prop_assert!(dense.reaction.iter().all(|&r| r >= -tol));
+            }
+            Err(StepError::ChainOpens { contact, normal, .. }) => {
+                prop_assert!(normal < 0.0);
+                prop_assert!((normal - dense.normal[contact]).abs() <= tol);
+            }
+            Err(StepError::LiftsOff { cylinder, reaction, .. }) => {
+                prop_assert!(reaction < 0.0);
+                prop_assert!((reaction - dense.reaction[cylinder - 1]).abs() <= tol);
+                prop_assert!(dense.normal.iter().all(|&n| n >= -tol), "a negative N must be reported first");
+            }
+            Err(e) => prop_assert!(false, "unexpected {e}"),
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, max_global_rejects: 4096, ..ProptestConfig::default() })]
+
+    /// Frictionless walls, from rest, constant total compression: the steady state holds only
+    /// omega' = +-1 (each mean within the chatter band `dt a_max`), and the pattern is the one
+    /// the oracle predicts from the transient structure (phase I + counter-rotating array,
+    /// Eq. (17)). The phase-I length obeys the corrected closed-form bound `L1 <= X + 1`,
+    /// and `X < L1` when no cylinder decelerates from the start (docs/errata.md).
+    #[test]
+    fn steady_states_are_plus_minus_one_and_match_the_oracle(
+        l in 1usize..=8,
+        mu in 0.1..0.5f64,
+        mu_plane in 0.1..0.4f64,
+        excess in 0.1..0.8f64,
+    ) {
+        let c = l as f64 * mu_plane + excess;
+        let s = Scene::new(l, mu, mu_plane, c, 0.005, 0);
+        let pred = oracle::steady_pattern(l, &coeffs(&s), Control::Total, c).unwrap();
+        prop_assume!(pred.is_some());
+        let pred = pred.unwrap();
+        let tr = &pred.transient;
+        prop_assume!(tr.l1 == l || tr.accel.abs() >= 0.01);
+        let band = chatter(&s, c);
+        let steady = run_to_steady(&s, band, 20_000, 5_000.0);
+        // The sign ansatz may report a chatter-induced lift-off (a known limit of the scheme,
+        // handled by the implicit stepper); such cases say nothing about the steady state.
+        prop_assume!(steady.is_ok());
+        let steady = steady.unwrap();
+        prop_assert!(steady.is_some(), "no steady state within 5000 time units");
+        let steady = steady.unwrap();
+        for w in &steady.omega_mean {
+            prop_assert!((w.abs() - 1.0).abs() <= band, "mean omega' {w} not within {band} of +-1 ({:?})", steady.omega_mean);
+        }
+        prop_assert_eq!(rollchain_host::run::pattern_of(&steady.omega_mean), pred.pattern.clone());
+        if tr.l1 >= 1 && tr.l1 < l {
+            let x = oracle::phase1_bound(&coeffs(&s), tr.normal[0]).unwrap();
+            // Lower bound: when the phase is cut by the force criterion, not by a cylinder
+            // that decelerates from the start.
+            let spin_up = oracle::all_sliding_accel(l, &coeffs(&s), Control::Total, c);
+            if spin_up.iter().take_while(|&&a| a > 0.0).count() > tr.l1 {
+                prop_assert!(tr.l1 as f64 > x - 1e-9, "L1 = {} but X = {x}", tr.l1);
+            }
+            if tr.l1 >= 2 {
+                prop_assert!(tr.l1 as f64 <= x + 1.0 + 1e-9, "L1 = {} but X + 1 = {}", tr.l1, x + 1.0);
+            }
+            prop_assert_eq!(pred.leading_plus, tr.l1 + usize::from(tr.accel > 0.0));
+        }
+    }
+
+    /// A chain started counter-rotating, omega' = (a, -a, a, ...) with |a| < 1 between
+    /// frictionless walls, is one counter-rotating array (T_0 = T_L = 0): it accelerates by
+    /// Eq. (17), and its time-averaged tangential forces are those of Eq. (18). Tolerance:
+    /// the chatter band over the window for the slope; for the forces the same residual
+    /// amplified by at most alpha per contact of the recurrence (16).
+    #[test]
+    fn counter_rotating_array_accelerates_as_eq17(
+        l in 2usize..=6,
+        mu in 0.3..0.8f64,
+        mu_plane in 0.05..0.4f64,
+        a in prop_oneof![-0.5..-0.1f64, 0.1..0.5f64],
+        extra in 1.0..3.0f64,
+    ) {
+        let c = l as f64 * mu_plane + extra;
+        let mut s = Scene::new(l, mu, mu_plane, c, 0.002, 0);
+        let tr = oracle::two_phase(l, &coeffs(&s), Control::Total, c, 0).unwrap();
+        prop_assume!(tr.array_sticks && tr.admissible);
+        let accel = oracle::counter_rotating_accel(mu_plane, l, 0.0, 0.0).unwrap();
+        prop_assert!((accel - tr.accel).abs() <= 1e-12);
+        // run until the first cylinder has moved by 0.4 (or 100 time units)
+        let t_run = (0.4 / accel.abs()).min(100.0);
+        s.steps = (t_run / s.dt) as u64;
+        s.omega0 = (0..l).map(|i| if i % 2 == 0 { a } else { -a }).collect();
+        let r = try_record(&s);
+        // chatter-induced inadmissibility of the sign ansatz: not a statement about Eq. (17)
+        prop_assume!(r.is_ok());
+        let r = r.unwrap();
+        let band = chatter(&s, r.n_max);
+        let (measured, tol) = endpoint_slope(&r.omega(0), band);
+        prop_assert!((measured - accel).abs() <= tol, "slope {measured} vs Eq. (17) {accel}, tol {tol}");
+        // averaged forces against Eq. (18)
+        let n = r.samples.len() as f64;
+        let alpha = oracle::alpha(mu_plane).unwrap();
+        let tol_t = tol * alpha.powi(l as i32) * l as f64;
+        for k in 1..l {
+            let mean_t = r.samples.iter().map(|x| x.forces.as_ref().unwrap().tangential[k]).sum::<f64>() / n;
+            let exact = oracle::counter_rotating_tangential(mu_plane, l, 0.0, 0.0, k).unwrap();
+            prop_assert!((mean_t - exact).abs() <= tol_t, "T_{k}: mean {mean_t} vs Eq. (18) {exact}, tol {tol_t}");
+        }
+    }
+
+    /// Phase-I force growth: in the steady state, the time-averaged tangential forces of the
+    /// rolling cylinders (both contacts sliding) follow T_i = ((1+mu)/(1-mu))^(i-1) T_1,
+    /// T_1 = -mu (1+mu'') N_0 / (1-mu), with the averaged N_0. The averaged equations are exact
+    /// but for the residual mean acceleration `r` of the window (at most `2 band / T_w`), which
+    /// (13) turns into an error `mu r / (2 (1 - mu))` per cylinder, amplified by
+    /// q = (1+mu)/(1-mu) per cylinder along the phase.
+    #[test]
+    fn phase1_forces_grow_geometrically(
+        mu in 0.1..0.3f64,
+        mu_plane in 0.15..0.3f64,
+        excess in 0.05..0.3f64,
+    ) {
+        let l = 8;
+        let c = l as f64 * mu_plane + excess;
+        let s = Scene::new(l, mu, mu_plane, c, 0.005, 0);
+        let pred = oracle::steady_pattern(l, &coeffs(&s), Control::Total, c).unwrap();
+        prop_assume!(pred.as_ref().is_some_and(|p| p.leading_plus >= 3 && p.transient.accel.abs() > 0.01));
+        let pred = pred.unwrap();
+        let band = chatter(&s, c);
+        let steady = run_to_steady(&s, band, 20_000, 5_000.0);
+        prop_assume!(steady.is_ok());
+        let steady = steady.unwrap().expect("steady within 5000 time units");
+        let q = (1.0 + mu) / (1.0 - mu);
+        let per = mu * steady.residual / (2.0 * (1.0 - mu)) + 1e-12;
+        let n0 = steady.normal_mean[0];
+        let mut tol = 0.0;
+        // contacts 1..leading_plus-1 join two rolling cylinders
+        for i in 1..pred.leading_plus {
+            tol = q * tol + per;
+            let exact = oracle::phase1_tangential(mu, 0.0, n0, i).unwrap();
+            let mean_t = steady.tangential_mean[i];
+            prop_assert!((mean_t - exact).abs() <= tol, "T_{i}: {mean_t} vs {exact} (tol {tol})");
+        }
+    }
+}
