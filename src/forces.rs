@@ -3,7 +3,8 @@
 //! Notation of the paper (Sec. III B), forces in units of m g, cylinders `i = 1..=L`,
 //! contact `k = 0..=L` between particle `k` and `k + 1` (0 and L+1 are the walls):
 //!
-//! * (8) horizontal balance `S_i = N_i - N_{i-1}`,
+//! * (8) horizontal balance `S_i = N_i - N_{i-1}` (holds to round-off; `S_i` is evaluated
+//!   from the plane law),
 //! * (9) vertical balance `R_i = 1 - T_i + T_{i-1}`,
 //! * (10) rotation `d omega'_i / d t' = 2 (T_{i-1} + T_i + S_i)`,
 //! * contacts `T_k = -mu_k sigma_k N_k`, `sigma_k = sgn(omega'_k + omega'_{k+1})` (walls do not
@@ -138,7 +139,7 @@ pub(crate) fn solve<F: Float, W: Walls<F>, K: ForceSink<F, L>, const L: usize>(
     let mut sigma_left = sigma0;
     let mut a = F::ONE;
     let mut b = F::ZERO;
-    let pass1: [(F, F, i8); L] = core::array::from_fn(|j| {
+    let pass1: [(F, F, i8, F); L] = core::array::from_fn(|j| {
         let w = omega[j];
         let next = if j + 1 < L { omega[j + 1] } else { F::ZERO };
         let sigma_right = (w + next).sgn();
@@ -162,14 +163,15 @@ pub(crate) fn solve<F: Float, W: Walls<F>, K: ForceSink<F, L>, const L: usize>(
             inner.inv[slot(s * sigma_right)]
         };
         let f = num_left * inv_right;
-        let g = p.plane[slot(s)] * inv_right;
+        let mu_s = p.plane[slot(s)];
+        let g = mu_s * inv_right;
         a = a * f;
         b = b * f + g;
         sigma_left = sigma_right;
-        (a, b, sigma_right)
+        (a, b, sigma_right, mu_s)
     });
     // Closure of the chain.
-    let (a_l, b_l, _) = pass1[L - 1];
+    let (a_l, b_l, _, _) = pass1[L - 1];
     let n0 = match control {
         Control::Total => (c - b_l) / (F::ONE + a_l),
         Control::Left => c,
@@ -183,10 +185,9 @@ pub(crate) fn solve<F: Float, W: Walls<F>, K: ForceSink<F, L>, const L: usize>(
     // Pass 2: forces, accelerations, update; independent across cylinders but for the
     // carried left-contact values.
     let mut ok = n0 >= F::ZERO;
-    let mut n_prev = n0;
     let mut t_prev = t0;
     let next: [F; L] = core::array::from_fn(|j| {
-        let (aj, bj, sigma_right) = pass1[j];
+        let (aj, bj, sigma_right, mu_s) = pass1[j];
         let n = aj * n0 + bj;
         let t = if j + 1 == L {
             if W::FRICTIONLESS {
@@ -198,12 +199,13 @@ pub(crate) fn solve<F: Float, W: Walls<F>, K: ForceSink<F, L>, const L: usize>(
             inner.tan[slot(sigma_right)] * n
         };
         let r = F::ONE - t + t_prev;
-        let s = n - n_prev;
+        // Plane law S_i = mu' s_i R_i (equal to N_i - N_{i-1} by the recurrence, without its
+        // cancellation at large compression).
+        let s = mu_s * r;
         let accel = F::TWO * (t_prev + t + s);
         let w = omega[j] + dt * accel;
         ok &= (n >= F::ZERO) & (r >= F::ZERO) & (w.abs() <= F::MAX);
         sink.cylinder(j, n, t, r, s, accel);
-        n_prev = n;
         t_prev = t;
         w
     });

@@ -7,7 +7,6 @@ use proptest::prelude::*;
 use rollchain::{Control, StepError};
 use rollchain_host::oracle::{self, Coefficients};
 use rollchain_host::reference;
-use rollchain_host::run::run;
 use rollchain_host::sim::{build, Scene};
 
 fn coeffs(s: &Scene) -> Coefficients {

@@ -1,0 +1,226 @@
+//! The kernel's contract: typed errors that leave the state untouched, exact time and angles,
+//! zero-cost variants that compute the same bits, f32 against f64.
+
+use rollchain::{
+    Chain, Compression, Constant, Control, Forces, Frictionless, Oscillating, ParamError, ParamProblem, Params,
+    PiecewiseLinear, SiScales, StepError, WallFriction,
+};
+
+#[test]
+fn parameters_are_validated_with_name_and_value() {
+    let e = Params::new(-0.1, 0.3).unwrap_err();
+    assert_eq!((e.name, e.value, e.problem), ("mu", -0.1, ParamProblem::Negative));
+    let e = Params::new(0.4, f64::NAN).unwrap_err();
+    assert_eq!((e.name, e.problem), ("mu_plane", ParamProblem::NotFinite));
+    let e = Params::new(2.0, 0.5).unwrap_err();
+    assert_eq!((e.name, e.value, e.problem), ("mu * mu_plane", 1.0, ParamProblem::Singular));
+    let e = Params::with_wall_friction(0.4, 0.5, 2.5).unwrap_err();
+    assert_eq!((e.name, e.value, e.problem), ("mu_wall * mu_plane", 1.25, ParamProblem::Singular));
+    let e = Params::with_wall_friction(0.4, 0.5, f64::INFINITY).unwrap_err();
+    assert_eq!((e.name, e.problem), ("mu_wall", ParamProblem::NotFinite));
+    assert!(e.to_string().contains("mu_wall"));
+    // just below the singular limit is accepted
+    assert!(Params::new(1.99, 0.5).is_ok());
+    let p = Params::new(0.4, 0.3).unwrap();
+    for dt in [0.0, -1.0, f64::NAN] {
+        let e = Chain::<f64, 2>::new(p, Control::Total, Constant::new(1.0).unwrap(), dt).unwrap_err();
+        assert_eq!(e.name, "dt");
+    }
+    let e = Constant::new(f64::NAN).unwrap_err();
+    assert_eq!(e.name, "compression");
+    let e = Oscillating::new(1.0, 0.2, -1.0).unwrap_err();
+    assert_eq!((e.name, e.problem), ("angular_frequency", ParamProblem::Negative));
+    let e = PiecewiseLinear::new([0.0, 1.0, 1.0], [1.0, 2.0, 3.0]).unwrap_err();
+    assert_eq!((e.name, e.index, e.problem), ("times", Some(2), ParamProblem::NotIncreasing));
+    let mut chain = Chain::<f64, 3>::new(p, Control::Total, Constant::new(2.0).unwrap(), 0.01).unwrap();
+    let e: ParamError = chain.set_omega([0.0, f64::INFINITY, 0.0]).unwrap_err();
+    assert_eq!((e.name, e.index), ("omega", Some(2)));
+    assert_eq!(chain.omega(), &[0.0; 3], "a rejected omega leaves the chain unchanged");
+    let e = SiScales::new(0.0125, 0.0561, 0.0, 75e-6).unwrap_err();
+    assert_eq!(e.name, "gravity");
+}
+
+/// Left control with N_0 < mu' on one cylinder: once omega' passes 1 the plane friction
+/// reverses, S_1 = -mu' R_1 with R_1 = 1 (frictionless walls), so N_1 = N_0 - mu' < 0 (the
+/// paper's remark after Fig. 5). The error names contact 1 with exactly that value, and the
+/// failed step changes nothing.
+#[test]
+fn failed_step_names_the_contact_and_leaves_the_state_untouched() {
+    let p = Params::new(0.4, 0.3).unwrap();
+    let mut chain = Chain::<f64, 1>::new(p, Control::Left, Constant::new(0.2).unwrap(), 0.01)
+        .unwrap()
+        .with_omega([0.95])
+        .unwrap()
+        .with_angles();
+    let err = loop {
+        let before = chain.clone();
+        match chain.step() {
+            Ok(()) => continue,
+            Err(e) => {
+                assert_eq!(chain.omega(), before.omega());
+                assert_eq!(chain.angles(), before.angles());
+                assert_eq!(chain.steps(), before.steps());
+                break e;
+            }
+        }
+    };
+    match err {
+        StepError::ChainOpens { contact, normal, time } => {
+            assert_eq!(contact, 1);
+            assert!((normal - (0.2 - 0.3)).abs() <= 4.0 * f64::EPSILON);
+            assert_eq!(time, chain.time());
+            assert!(chain.omega()[0] > 1.0);
+        }
+        e => panic!("unexpected {e}"),
+    }
+    assert!(err.to_string().contains("N_1"));
+    // repeated failing steps stay failed and keep the state
+    let snapshot = chain.omega()[0].to_bits();
+    assert!(chain.step().is_err());
+    assert_eq!(chain.omega()[0].to_bits(), snapshot);
+}
+
+/// A compression below L mu' cannot hold a chain at rest closed: N_i = N_0 + i mu' from rest
+/// with total control gives N_0 = (C - L mu') / 2.
+#[test]
+fn inadmissible_compression_is_reported_at_the_first_step() {
+    let p = Params::new(0.4, 0.3).unwrap();
+    let mut chain = Chain::<f64, 4>::new(p, Control::Total, Constant::new(0.5).unwrap(), 0.01).unwrap();
+    match chain.step() {
+        Err(StepError::ChainOpens { contact: 0, normal, .. }) => {
+            assert!((normal - (0.5 - 1.2) / 2.0).abs() < 1e-15)
+        }
+        r => panic!("unexpected {r:?}"),
+    }
+    // An absurd compression either steps or fails with a typed error: never a non-finite state.
+    let mut chain = Chain::<f64, 4>::new(p, Control::Total, Constant::new(1e300).unwrap(), 0.01).unwrap();
+    chain.step().unwrap();
+    // from rest no contact slides (sgn(0) = 0): each cylinder spins up at exactly 2 mu'
+    assert_eq!(chain.omega(), &[0.01 * 2.0 * 0.3; 4]);
+    let mut failed = false;
+    for _ in 0..100 {
+        if chain.step().is_err() {
+            failed = true;
+            break;
+        }
+        assert!(chain.omega().iter().all(|w| w.is_finite()));
+    }
+    assert!(failed, "overflowing forces end in a typed error");
+    struct Nan;
+    impl Compression<f64> for Nan {
+        fn at(&self, _: f64) -> f64 {
+            f64::NAN
+        }
+    }
+    let mut chain = Chain::<f64, 4, Nan>::new(p, Control::Total, Nan, 0.01).unwrap();
+    assert!(matches!(chain.step(), Err(StepError::NotFinite { quantity: "compression", .. })));
+}
+
+/// Frictionless walls by type and WallFriction(0) by value compute the same bits.
+#[test]
+fn frictionless_type_equals_zero_wall_friction_bitwise() {
+    let a = Params::new(0.4, 0.3).unwrap();
+    let b = Params::with_wall_friction(0.4, 0.3, 0.0).unwrap();
+    let drive = Oscillating::new(1.58, 0.2, 0.2).unwrap();
+    let mut x = Chain::<f64, 4, _, Frictionless>::new(a, Control::Total, drive, 0.015).unwrap().with_angles();
+    let mut y = Chain::<f64, 4, _, WallFriction<f64>>::new(b, Control::Total, drive, 0.015).unwrap().with_angles();
+    for _ in 0..20_000 {
+        x.step().unwrap();
+        y.step().unwrap();
+    }
+    for i in 0..4 {
+        assert_eq!(x.omega()[i].to_bits(), y.omega()[i].to_bits());
+        assert_eq!(x.angles()[i].to_bits(), y.angles()[i].to_bits());
+    }
+}
+
+/// Observing forces or keeping angles does not change the trajectory.
+#[test]
+fn observation_does_not_change_the_trajectory() {
+    let p = Params::new(0.4, 0.3).unwrap();
+    let c = Constant::new(1.4).unwrap();
+    let mut x = Chain::<f64, 4>::new(p, Control::Total, c, 0.01).unwrap();
+    let mut y = Chain::<f64, 4>::new(p, Control::Total, c, 0.01).unwrap().with_angles();
+    let mut f = Forces::default();
+    for _ in 0..5000 {
+        x.step().unwrap();
+        y.step_observed(&mut f).unwrap();
+        // the forces close the chain: N_0 + N_L = C to round-off
+        assert!((f.n_left + f.normal[3] - 1.4).abs() <= 8.0 * f64::EPSILON);
+    }
+    assert_eq!(x.omega(), y.omega());
+}
+
+/// Constant acceleration (one cylinder spinning up): the trapezoid angle is exact,
+/// theta' = omega0 t + mu' t^2, and the time is n dt with a single rounding.
+#[test]
+fn angles_and_time_are_exact_under_constant_acceleration() {
+    let p = Params::new(0.4, 0.3).unwrap();
+    let mut chain = Chain::<f64, 1>::new(p, Control::Total, Constant::new(4.0).unwrap(), 0.001)
+        .unwrap()
+        .with_omega([-1.0])
+        .unwrap()
+        .with_angles();
+    for n in 1..=3000u64 {
+        chain.step().unwrap();
+        let t = chain.time();
+        assert_eq!(t, n as f64 * 0.001);
+        let exact = -t + 0.3 * t * t;
+        assert!((chain.angles()[0] - exact).abs() <= 4.0 * n as f64 * f64::EPSILON, "n {n}");
+    }
+}
+
+#[test]
+fn piecewise_linear_schedule_interpolates_and_holds() {
+    let s = PiecewiseLinear::<f64, 3>::new([0.0, 10.0, 20.0], [1.4, 1.6, 1.5]).unwrap();
+    assert_eq!(s.at(-5.0), 1.4);
+    assert_eq!(s.at(0.0), 1.4);
+    assert!((s.at(5.0) - 1.5).abs() < 1e-15);
+    assert_eq!(s.at(10.0), 1.6);
+    assert!((s.at(15.0) - 1.55).abs() < 1e-15);
+    assert_eq!(s.at(25.0), 1.5);
+    let one = PiecewiseLinear::new([3.0], [2.0]).unwrap();
+    assert_eq!(one.at(0.0), 2.0);
+    assert_eq!(one.at(9.0), 2.0);
+    // used as a drive: the chain's compression follows it
+    let p = Params::new(0.4, 0.3).unwrap();
+    let mut chain = Chain::<f64, 4, _>::new(p, Control::Total, s, 0.01).unwrap();
+    let mut f = Forces::default();
+    for _ in 0..1500 {
+        let t = chain.time();
+        chain.step_observed(&mut f).unwrap();
+        assert_eq!(f.compression, s.at(t));
+    }
+}
+
+/// f32 reproduces the f64 physics of Fig. 7 (patterns; slopes within the chatter band).
+#[test]
+fn f32_reproduces_fig7() {
+    for (c, pattern) in [(1.4f32, "++-+"), (1.6, "+-+-")] {
+        let p = Params::<f32>::new(0.4, 0.3).unwrap();
+        let mut chain = Chain::<f32, 4>::new(p, Control::Total, Constant::new(c).unwrap(), 0.01).unwrap();
+        let mut mean = [0.0f64; 4];
+        for n in 0..6000 {
+            chain.step().unwrap();
+            if n >= 5400 {
+                for (m, &w) in mean.iter_mut().zip(chain.omega()) {
+                    *m += w as f64 / 600.0;
+                }
+            }
+        }
+        assert_eq!(rollchain_host::run::pattern_of(&mean), pattern);
+    }
+}
+
+#[test]
+fn si_scales_of_the_experiment() {
+    let e = SiScales::EXPERIMENT;
+    // rolling omega' = 1 is v_p / R = 6e-3 rad/s = 0.344 deg/s, the paper's omega_p
+    assert!((e.rad_per_second(1.0) - 6e-3).abs() < 1e-15);
+    assert!((e.rad_per_second(1.0).to_degrees() - 0.3438).abs() < 1e-4);
+    // t' = 1000 is 1000 v_p / g = 7.6 ms (the paper's T_trans bound)
+    assert!((e.seconds(1000.0) - 1000.0 * 75e-6 / 9.81).abs() < 1e-18);
+    assert!((e.reduced_time(e.seconds(123.0)) - 123.0).abs() < 1e-12);
+    assert!((e.newtons(1.0) - 0.0561 * 9.81).abs() < 1e-15);
+    assert!((e.radians(1.0) - 75e-6 * 75e-6 / (9.81 * 0.0125)).abs() < 1e-20);
+}
