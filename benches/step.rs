@@ -1,1 +1,126 @@
-fn main(){}
+//! ns per step of the sign-ansatz kernel, beside the latency floor of a serial recurrence.
+//!
+//! Run: `cargo bench -p rollchain --bench step` (criterion; medians are the middle of the
+//! printed `time: [low median high]`).
+//!
+//! Scene: `mu = 0.05`, `mu' = 0.02`, frictionless walls, total compression `L mu' + 0.5`
+//! (admissible for every L here, so no step takes the error path), `dt' = 0.01`, from rest
+//! and then steady; oscillating adds `0.2 cos(0.1 t')`.
+
+use core::hint::black_box;
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use rollchain::{Chain, Compression, Constant, Control, Float, Forces, Oscillating, Params, WallFriction};
+use std::time::Duration;
+
+const SIZES: [usize; 5] = [1, 4, 16, 64, 256];
+
+fn compression<F: Float>(l: usize) -> F {
+    F::from_f64(l as f64 * 0.02 + 0.5)
+}
+
+/// The floor: a dependent chain of two multiply-adds per cylinder (`x = x a_i + b_i;
+/// x = x c_i + d_i`), written like the kernel (no fused multiply-add).
+fn floor<F: Float, const L: usize>(x0: F, a: &[F; L], b: &[F; L], c: &[F; L], d: &[F; L]) -> F {
+    let mut x = x0;
+    for i in 0..L {
+        x = x * a[i] + b[i];
+        x = x * c[i] + d[i];
+    }
+    x
+}
+
+fn bench_size<F: Float, const L: usize>(cr: &mut Criterion, ty: &str) {
+    let p = Params::<F>::new(F::from_f64(0.05), F::from_f64(0.02)).unwrap();
+    let dt = F::from_f64(0.01);
+    let c = compression::<F>(L);
+    {
+        let mut g = cr.benchmark_group(format!("step/{ty}/constant"));
+        g.throughput(Throughput::Elements(L as u64));
+        let mut chain = Chain::<F, L>::new(p, Control::Total, Constant::new(c).unwrap(), dt).unwrap();
+        chain.run(2000).unwrap();
+        g.bench_function(BenchmarkId::from_parameter(L), |bn| {
+            bn.iter(|| {
+                black_box(&mut chain).step().unwrap();
+            })
+        });
+        g.finish();
+    }
+    {
+        let mut g = cr.benchmark_group(format!("step/{ty}/oscillating"));
+        g.throughput(Throughput::Elements(L as u64));
+        let drive = Oscillating::new(c, F::from_f64(0.2), F::from_f64(0.1)).unwrap();
+        let mut chain = Chain::<F, L, _>::new(p, Control::Total, drive, dt).unwrap();
+        chain.run(2000).unwrap();
+        g.bench_function(BenchmarkId::from_parameter(L), |bn| {
+            bn.iter(|| {
+                black_box(&mut chain).step().unwrap();
+            })
+        });
+        g.finish();
+    }
+    {
+        let mut g = cr.benchmark_group(format!("floor/{ty}"));
+        g.throughput(Throughput::Elements(L as u64));
+        let v = |k: f64| core::array::from_fn::<F, L, _>(|i| F::from_f64(k + 1e-3 * (i % 7) as f64));
+        let (a, b, cc, d) = (v(0.5), v(0.25), v(0.75), v(0.125));
+        g.bench_function(BenchmarkId::from_parameter(L), |bn| {
+            bn.iter(|| floor(black_box(F::ONE), black_box(&a), black_box(&b), black_box(&cc), black_box(&d)))
+        });
+        g.finish();
+    }
+}
+
+/// What the optional parts cost at L = 64: angles kept, forces observed, wall friction by
+/// value, compression evaluated through a cosine.
+fn bench_variants(cr: &mut Criterion) {
+    const L: usize = 64;
+    let p = Params::<f64>::new(0.05, 0.02).unwrap();
+    let pw = Params::<f64, WallFriction<f64>>::with_wall_friction(0.05, 0.02, 0.0).unwrap();
+    let c = Constant::new(compression::<f64>(L)).unwrap();
+    let mut g = cr.benchmark_group("variants/f64/64");
+    g.throughput(Throughput::Elements(L as u64));
+    let mut plain = Chain::<f64, L>::new(p, Control::Total, c, 0.01).unwrap();
+    plain.run(2000).unwrap();
+    g.bench_function("plain", |bn| bn.iter(|| black_box(&mut plain).step().unwrap()));
+    let mut angles = Chain::<f64, L>::new(p, Control::Total, c, 0.01).unwrap().with_angles();
+    angles.run(2000).unwrap();
+    g.bench_function("angles", |bn| bn.iter(|| black_box(&mut angles).step().unwrap()));
+    let mut observed = Chain::<f64, L>::new(p, Control::Total, c, 0.01).unwrap();
+    observed.run(2000).unwrap();
+    let mut f = Forces::default();
+    g.bench_function("forces", |bn| bn.iter(|| black_box(&mut observed).step_observed(black_box(&mut f)).unwrap()));
+    let mut wall = Chain::<f64, L, _, WallFriction<f64>>::new(pw, Control::Total, c, 0.01).unwrap();
+    wall.run(2000).unwrap();
+    g.bench_function("wall_friction", |bn| bn.iter(|| black_box(&mut wall).step().unwrap()));
+    let osc = Oscillating::new(compression::<f64>(L), 0.0, 0.1).unwrap();
+    let mut cosine = Chain::<f64, L, _>::new(p, Control::Total, osc, 0.01).unwrap();
+    cosine.run(2000).unwrap();
+    g.bench_function("cosine_drive", |bn| bn.iter(|| black_box(&mut cosine).step().unwrap()));
+    g.finish();
+    let _ = black_box(Constant::new(1.0).unwrap().at(0.0));
+}
+
+fn benches(c: &mut Criterion) {
+    bench_size::<f64, 1>(c, "f64");
+    bench_size::<f64, 4>(c, "f64");
+    bench_size::<f64, 16>(c, "f64");
+    bench_size::<f64, 64>(c, "f64");
+    bench_size::<f64, 256>(c, "f64");
+    bench_size::<f32, 1>(c, "f32");
+    bench_size::<f32, 4>(c, "f32");
+    bench_size::<f32, 16>(c, "f32");
+    bench_size::<f32, 64>(c, "f32");
+    bench_size::<f32, 256>(c, "f32");
+    bench_variants(c);
+    let _ = SIZES;
+}
+
+criterion_group! {
+    name = step;
+    config = Criterion::default()
+        .warm_up_time(Duration::from_millis(300))
+        .measurement_time(Duration::from_millis(1200))
+        .sample_size(40);
+    targets = benches
+}
+criterion_main!(step);
