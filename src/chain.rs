@@ -180,7 +180,8 @@ impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>, A: Rotation<F, L>
         let t = self.time();
         let c = self.schedule.at(t);
         let mut f = Forces::default();
-        let (_, ok) = solve(&self.params, self.control, c, &self.omega, self.dt, &mut f);
+        let mut next = self.omega;
+        let ok = solve(&self.params, self.control, c, &self.omega, self.dt, &mut f, &mut next);
         if ok {
             Ok(f)
         } else {
@@ -214,12 +215,12 @@ impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>, A: Rotation<F, L>
     fn step_into<K: ForceSink<F, L>>(&mut self, sink: &mut K) -> Result<(), StepError> {
         let t = self.time();
         let c = self.schedule.at(t);
-        let (next, ok) = solve(&self.params, self.control, c, &self.omega, self.dt, sink);
-        if !ok {
-            return Err(diagnose(&self.params, self.control, c, &self.omega, self.dt, t));
+        let old = self.omega;
+        if !solve(&self.params, self.control, c, &old, self.dt, sink, &mut self.omega) {
+            self.omega = old;
+            return Err(diagnose(&self.params, self.control, c, &old, self.dt, t));
         }
-        self.angles.advance(&self.omega, &next, self.half_dt);
-        self.omega = next;
+        self.angles.advance(&old, &self.omega, self.half_dt);
         self.steps += 1;
         Ok(())
     }

@@ -12,14 +12,16 @@
 //!
 //! Eliminating `S_i` and `R_i` gives the first-order recurrence
 //! `N_i (1 - mu' s_i m_i) = N_{i-1} (1 - mu' s_i m_{i-1}) + mu' s_i` with `m_k = mu_k sigma_k`,
-//! so `N_i = a_i N_0 + b_i` with `a_i = a_{i-1} f_i`, `b_i = b_{i-1} f_i + g_i`. The closure is
+//! `N_i = f_i N_{i-1} + g_i`, so `N_L = a_L N_0 + b_L` with `a_i = a_{i-1} f_i`,
+//! `b_i = b_{i-1} f_i + g_i`. The closure is
 //! `N_0 = (C - b_L) / (1 + a_L)` for [`Control::Total`] and `N_0 = C` for [`Control::Left`].
-//! The factors `f_i, g_i` take only a few values, tabulated in [`crate::Params`], so the
-//! per-cylinder loop has no division: one division per solve closes the chain.
+//! The factors `f_i, g_i` take only 27 values per cylinder type, tabulated in
+//! [`crate::Params`] and looked up by the three signs, so the per-cylinder loop has no
+//! division: one division per solve closes the chain.
 
 use crate::error::StepError;
 use crate::float::Float;
-use crate::params::{Control, Params, Walls};
+use crate::params::{sign_slot, Control, Params, Recurrence, Walls};
 
 /// Receives the forces of a solve, contact by contact, left to right. `()` discards them at
 /// no cost; [`Forces`] stores them.
@@ -115,14 +117,44 @@ impl<F: Float, const L: usize> ForceSink<F, L> for Forces<F, L> {
     }
 }
 
+/// Calls `body(j, table)` for every cylinder `j = 0..L` (0-based) with the recurrence table of
+/// its type; the first and last cylinders are peeled off so the interior loop has no branch.
 #[inline(always)]
-fn slot(sign: i8) -> usize {
-    (sign + 1) as usize & 3
+fn for_each_cylinder<F: Float, W: Walls<F>, const L: usize>(
+    p: &Params<F, W>,
+    mut body: impl FnMut(usize, &Recurrence<F>),
+) {
+    if L == 1 {
+        body(0, &p.single);
+    } else {
+        body(0, &p.first);
+        for j in 1..L - 1 {
+            body(j, &p.inner);
+        }
+        body(L - 1, &p.last);
+    }
 }
 
-/// One force solve at angular velocities `omega` and compression `c`, followed by the explicit
-/// update `omega + dt * accel`, which it returns with a flag: `true` when every `N_k >= 0`,
-/// every `R_i >= 0` and every new angular velocity is finite (NaN fails every test).
+/// The factors of cylinder `j`: `(f, g, sigma_right slot, s slot)`, so that `N_j = f N_{j-1} + g`.
+#[inline(always)]
+fn factors<F: Float, const L: usize>(omega: &[F; L], j: usize, table: &Recurrence<F>, sigma_left: usize) -> (F, F, usize, usize) {
+    let w = omega[j];
+    let next = if j + 1 < L { omega[j + 1] } else { F::ZERO };
+    let sigma_right = sign_slot(w + next);
+    let s = sign_slot(F::ONE - w);
+    let f = table.f[(9 * s + 3 * sigma_left + sigma_right) & 31];
+    let g = table.g[(3 * s + sigma_right) & 15];
+    (f, g, sigma_right, s)
+}
+
+/// One force solve at angular velocities `omega` and compression `c`, writing the explicit
+/// update `omega + dt * accel` into `out`. Returns `true` when every `N_k >= 0`, every
+/// `R_i >= 0` and every new angular velocity is finite.
+///
+/// Two serial passes, no scratch array: pass 1 carries `a_i, b_i` to the right end to close
+/// the chain (`N_0`), pass 2 runs the recurrence `N_i = f_i N_{i-1} + g_i` again from the
+/// known `N_0` and evaluates the forces on the way. Each pass is one dependent multiply-add per
+/// cylinder; the sign and table work is independent and overlaps with it.
 #[inline(always)]
 pub(crate) fn solve<F: Float, W: Walls<F>, K: ForceSink<F, L>, const L: usize>(
     p: &Params<F, W>,
@@ -131,85 +163,54 @@ pub(crate) fn solve<F: Float, W: Walls<F>, K: ForceSink<F, L>, const L: usize>(
     omega: &[F; L],
     dt: F,
     sink: &mut K,
-) -> ([F; L], bool) {
-    let inner = &p.inner;
-    let wall = &p.wall;
-    // Pass 1: signs and the forward recurrence N_i = a_i N_0 + b_i.
-    let sigma0 = omega[0].sgn();
-    let mut sigma_left = sigma0;
-    let mut a = F::ONE;
-    let mut b = F::ZERO;
-    let pass1: [(F, F, i8, F); L] = core::array::from_fn(|j| {
-        let w = omega[j];
-        let next = if j + 1 < L { omega[j + 1] } else { F::ZERO };
-        let sigma_right = (w + next).sgn();
-        let s = (F::ONE - w).sgn();
-        let num_left = if j == 0 {
-            if W::FRICTIONLESS {
-                F::ONE
-            } else {
-                wall.num[slot(s * sigma_left)]
-            }
-        } else {
-            inner.num[slot(s * sigma_left)]
-        };
-        let inv_right = if j + 1 == L {
-            if W::FRICTIONLESS {
-                F::ONE
-            } else {
-                wall.inv[slot(s * sigma_right)]
-            }
-        } else {
-            inner.inv[slot(s * sigma_right)]
-        };
-        let f = num_left * inv_right;
-        let mu_s = p.plane[slot(s)];
-        let g = mu_s * inv_right;
+    out: &mut [F; L],
+) -> bool {
+    let sigma0 = sign_slot(omega[0]);
+    // Pass 1: N_L = a_L N_0 + b_L.
+    let (mut a, mut b, mut sigma_left) = (F::ONE, F::ZERO, sigma0);
+    for_each_cylinder::<F, W, L>(p, |j, table| {
+        let (f, g, sigma_right, _) = factors(omega, j, table, sigma_left);
         a = a * f;
         b = b * f + g;
         sigma_left = sigma_right;
-        (a, b, sigma_right, mu_s)
     });
-    // Closure of the chain.
-    let (a_l, b_l, _, _) = pass1[L - 1];
+    // Closure of the chain: the one division of the solve.
     let n0 = match control {
-        Control::Total => (c - b_l) / (F::ONE + a_l),
+        Control::Total => (c - b) / (F::ONE + a),
         Control::Left => c,
     };
     let t0 = if W::FRICTIONLESS {
         F::ZERO
     } else {
-        wall.tan[slot(sigma0)] * n0
+        p.wall_tan[sigma0 & 3] * n0
     };
     sink.left_wall(n0, t0, c);
-    // Pass 2: forces, accelerations, update; independent across cylinders but for the
-    // carried left-contact values.
-    let mut ok = n0 >= F::ZERO;
-    let mut t_prev = t0;
-    let next: [F; L] = core::array::from_fn(|j| {
-        let (aj, bj, sigma_right, mu_s) = pass1[j];
-        let n = aj * n0 + bj;
-        let t = if j + 1 == L {
-            if W::FRICTIONLESS {
-                F::ZERO
-            } else {
-                wall.tan[slot(sigma_right)] * n
-            }
-        } else {
-            inner.tan[slot(sigma_right)] * n
-        };
+    // Pass 2: forces, accelerations and the update.
+    let mut min_n = n0;
+    let mut min_r = F::ONE;
+    let mut nan = F::ZERO; // stays 0 unless a new omega is infinite or NaN
+    let (mut n_prev, mut t_prev, mut sigma_left) = (n0, t0, sigma0);
+    for_each_cylinder::<F, W, L>(p, |j, table| {
+        let (f, g, sigma_right, s) = factors(omega, j, table, sigma_left);
+        let n = f * n_prev + g;
+        let t = table.tan[sigma_right & 3] * n;
         let r = F::ONE - t + t_prev;
         // Plane law S_i = mu' s_i R_i (equal to N_i - N_{i-1} by the recurrence, without its
         // cancellation at large compression).
-        let s = mu_s * r;
+        let s = p.plane[s & 3] * r;
         let accel = F::TWO * (t_prev + t + s);
         let w = omega[j] + dt * accel;
-        ok &= (n >= F::ZERO) & (r >= F::ZERO) & (w.abs() <= F::MAX);
+        min_n = if n < min_n { n } else { min_n };
+        min_r = if r < min_r { r } else { min_r };
+        nan += w - w;
         sink.cylinder(j, n, t, r, s, accel);
+        out[j] = w;
+        n_prev = n;
         t_prev = t;
-        w
+        sigma_left = sigma_right;
     });
-    (next, ok)
+    // NaN anywhere reaches `w` (and fails `nan == 0`); NaN in n or r also fails the minima.
+    (min_n >= F::ZERO) & (min_r >= F::ZERO) & (nan == F::ZERO)
 }
 
 /// Names the first violation of a solve that failed (cold path: recomputes with a [`Forces`]).
@@ -232,7 +233,8 @@ pub(crate) fn diagnose<F: Float, W: Walls<F>, const L: usize>(
         };
     }
     let mut f = Forces::default();
-    let (next, _) = solve(p, control, c, omega, dt, &mut f);
+    let mut next = *omega;
+    solve(p, control, c, omega, dt, &mut f, &mut next);
     for k in 0..=L {
         let n = f.normal_at(k).unwrap_or(F::ZERO);
         if !n.is_finite() {

@@ -87,27 +87,46 @@ pub enum Control {
     Left,
 }
 
-/// Coefficients of a contact type, tabulated for the three contact-sign products
-/// `p = s_i sigma_k` in {-1, 0, 1} (index `p + 1`, a fourth slot pads the table so that
-/// `& 3` indexing needs no bounds check).
+/// Index of a sign in {-1, 0, 1} as 0, 1, 2: `(x > 0) + (x >= 0)` (one comparison).
+#[inline(always)]
+pub(crate) fn sign_slot<F: Float>(x: F) -> usize {
+    (x > F::ZERO) as usize + (x >= F::ZERO) as usize
+}
+
+/// The force recurrence's factors for every combination of contact signs, so that the
+/// per-cylinder loop does one table lookup and no division.
+///
+/// For cylinder `i` with plane sign `s = sgn(1 - omega'_i)` and contact signs `sigma_l`
+/// (contact `i - 1`) and `sigma_r` (contact `i`), index `9 (s+1) + 3 (sigma_l+1) + (sigma_r+1)`:
+/// `f = (1 - mu' mu_l s sigma_l) / (1 - mu' mu_r s sigma_r)`, and index `3 (s+1) + (sigma_r+1)`:
+/// `g = mu' s / (1 - mu' mu_r s sigma_r)`, so that `N_i = f N_{i-1} + g`. Tables are padded to a
+/// power of two so that masked indexing needs no bounds check.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct ContactTable<F> {
-    /// `1 - mu' mu_k p`.
-    pub num: [F; 4],
-    /// `1 / (1 - mu' mu_k p)`.
-    pub inv: [F; 4],
-    /// `-mu_k sigma`, the factor with `T_k = -mu_k sigma_k N_k`, indexed by `sigma + 1`.
+pub(crate) struct Recurrence<F> {
+    pub f: [F; 32],
+    pub g: [F; 16],
+    /// `-mu_r sigma_r`: `T_i = tan N_i`, index `sigma_r + 1`.
     pub tan: [F; 4],
 }
 
-impl<F: Float> ContactTable<F> {
-    fn new(mu_k: F, mu_plane: F) -> Self {
-        let q = mu_k * mu_plane;
-        let num = [F::ONE + q, F::ONE, F::ONE - q, F::ONE];
+impl<F: Float> Recurrence<F> {
+    fn new(mu_left: F, mu_right: F, mu_plane: F) -> Self {
+        let mut f = [F::ZERO; 32];
+        let mut g = [F::ZERO; 16];
+        let sign = [-F::ONE, F::ZERO, F::ONE];
+        for (si, &s) in sign.iter().enumerate() {
+            for (ri, &sr) in sign.iter().enumerate() {
+                let den = F::ONE - mu_plane * mu_right * s * sr;
+                g[3 * si + ri] = mu_plane * s / den;
+                for (li, &sl) in sign.iter().enumerate() {
+                    f[9 * si + 3 * li + ri] = (F::ONE - mu_plane * mu_left * s * sl) / den;
+                }
+            }
+        }
         Self {
-            num,
-            inv: [F::ONE / num[0], F::ONE, F::ONE / num[2], F::ONE],
-            tan: [mu_k, F::ZERO, -mu_k, F::ZERO],
+            f,
+            g,
+            tan: [mu_right, F::ZERO, -mu_right, F::ZERO],
         }
     }
 }
@@ -122,8 +141,16 @@ pub struct Params<F: Float, W: Walls<F> = Frictionless> {
     mu: F,
     mu_plane: F,
     walls: W,
-    pub(crate) inner: ContactTable<F>,
-    pub(crate) wall: ContactTable<F>,
+    /// Interior cylinders (both neighbours cylinders).
+    pub(crate) inner: Recurrence<F>,
+    /// Cylinder 1 of a chain with `L >= 2` (left neighbour the wall).
+    pub(crate) first: Recurrence<F>,
+    /// Cylinder `L` of a chain with `L >= 2` (right neighbour the wall).
+    pub(crate) last: Recurrence<F>,
+    /// The single cylinder of `L = 1`.
+    pub(crate) single: Recurrence<F>,
+    /// `-mu'' sigma_0`, `T_0 = tan N_0`, index `sigma_0 + 1`.
+    pub(crate) wall_tan: [F; 4],
     /// `mu' s` indexed by `s + 1`.
     pub(crate) plane: [F; 4],
 }
@@ -166,8 +193,11 @@ impl<F: Float, W: Walls<F>> Params<F, W> {
             mu,
             mu_plane,
             walls,
-            inner: ContactTable::new(mu, mu_plane),
-            wall: ContactTable::new(mu_wall, mu_plane),
+            inner: Recurrence::new(mu, mu, mu_plane),
+            first: Recurrence::new(mu_wall, mu, mu_plane),
+            last: Recurrence::new(mu, mu_wall, mu_plane),
+            single: Recurrence::new(mu_wall, mu_wall, mu_plane),
+            wall_tan: [mu_wall, F::ZERO, -mu_wall, F::ZERO],
             plane: [-mu_plane, F::ZERO, mu_plane, F::ZERO],
         })
     }
