@@ -9,7 +9,9 @@
 
 use core::hint::black_box;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use rollchain::{Chain, Compression, Constant, Control, Float, Forces, Oscillating, Params, WallFriction};
+use rollchain::{
+    Chain, Compression, Constant, Control, Float, Forces, Oscillating, Params, WallFriction,
+};
 use std::time::Duration;
 
 const SIZES: [usize; 5] = [1, 4, 16, 64, 256];
@@ -36,7 +38,8 @@ fn bench_size<F: Float, const L: usize>(cr: &mut Criterion, ty: &str) {
     {
         let mut g = cr.benchmark_group(format!("step/{ty}/constant"));
         g.throughput(Throughput::Elements(L as u64));
-        let mut chain = Chain::<F, L>::new(p, Control::Total, Constant::new(c).unwrap(), dt).unwrap();
+        let mut chain =
+            Chain::<F, L>::new(p, Control::Total, Constant::new(c).unwrap(), dt).unwrap();
         chain.run(2000).unwrap();
         g.bench_function(BenchmarkId::from_parameter(L), |bn| {
             bn.iter(|| {
@@ -61,10 +64,19 @@ fn bench_size<F: Float, const L: usize>(cr: &mut Criterion, ty: &str) {
     {
         let mut g = cr.benchmark_group(format!("floor/{ty}"));
         g.throughput(Throughput::Elements(L as u64));
-        let v = |k: f64| core::array::from_fn::<F, L, _>(|i| F::from_f64(k + 1e-3 * (i % 7) as f64));
+        let v =
+            |k: f64| core::array::from_fn::<F, L, _>(|i| F::from_f64(k + 1e-3 * (i % 7) as f64));
         let (a, b, cc, d) = (v(0.5), v(0.25), v(0.75), v(0.125));
         g.bench_function(BenchmarkId::from_parameter(L), |bn| {
-            bn.iter(|| floor(black_box(F::ONE), black_box(&a), black_box(&b), black_box(&cc), black_box(&d)))
+            bn.iter(|| {
+                floor(
+                    black_box(F::ONE),
+                    black_box(&a),
+                    black_box(&b),
+                    black_box(&cc),
+                    black_box(&d),
+                )
+            })
         });
         g.finish();
     }
@@ -81,21 +93,37 @@ fn bench_variants(cr: &mut Criterion) {
     g.throughput(Throughput::Elements(L as u64));
     let mut plain = Chain::<f64, L>::new(p, Control::Total, c, 0.01).unwrap();
     plain.run(2000).unwrap();
-    g.bench_function("plain", |bn| bn.iter(|| black_box(&mut plain).step().unwrap()));
-    let mut angles = Chain::<f64, L>::new(p, Control::Total, c, 0.01).unwrap().with_angles();
+    g.bench_function("plain", |bn| {
+        bn.iter(|| black_box(&mut plain).step().unwrap())
+    });
+    let mut angles = Chain::<f64, L>::new(p, Control::Total, c, 0.01)
+        .unwrap()
+        .with_angles();
     angles.run(2000).unwrap();
-    g.bench_function("angles", |bn| bn.iter(|| black_box(&mut angles).step().unwrap()));
+    g.bench_function("angles", |bn| {
+        bn.iter(|| black_box(&mut angles).step().unwrap())
+    });
     let mut observed = Chain::<f64, L>::new(p, Control::Total, c, 0.01).unwrap();
     observed.run(2000).unwrap();
     let mut f = Forces::default();
-    g.bench_function("forces", |bn| bn.iter(|| black_box(&mut observed).step_observed(black_box(&mut f)).unwrap()));
+    g.bench_function("forces", |bn| {
+        bn.iter(|| {
+            black_box(&mut observed)
+                .step_observed(black_box(&mut f))
+                .unwrap()
+        })
+    });
     let mut wall = Chain::<f64, L, _, WallFriction<f64>>::new(pw, Control::Total, c, 0.01).unwrap();
     wall.run(2000).unwrap();
-    g.bench_function("wall_friction", |bn| bn.iter(|| black_box(&mut wall).step().unwrap()));
+    g.bench_function("wall_friction", |bn| {
+        bn.iter(|| black_box(&mut wall).step().unwrap())
+    });
     let osc = Oscillating::new(compression::<f64>(L), 0.0, 0.1).unwrap();
     let mut cosine = Chain::<f64, L, _>::new(p, Control::Total, osc, 0.01).unwrap();
     cosine.run(2000).unwrap();
-    g.bench_function("cosine_drive", |bn| bn.iter(|| black_box(&mut cosine).step().unwrap()));
+    g.bench_function("cosine_drive", |bn| {
+        bn.iter(|| black_box(&mut cosine).step().unwrap())
+    });
     g.finish();
     let _ = black_box(Constant::new(1.0).unwrap().at(0.0));
 }

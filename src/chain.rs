@@ -53,7 +53,13 @@ impl<F: Float, const L: usize> Rotation<F, L> for Angles<F, L> {
     }
 }
 
-/// A confined chain of `L >= 1` cylinders (`L = 0` does not compile).
+/// A confined chain of `L >= 1` cylinders. `L = 0` does not compile:
+///
+/// ```compile_fail
+/// use rollchain::{Chain, Constant, Control, Params};
+/// let p = Params::new(0.4, 0.3).unwrap();
+/// let _ = Chain::<f64, 0>::new(p, Control::Total, Constant::new(1.0).unwrap(), 0.01);
+/// ```
 ///
 /// * `F`: `f32` or `f64`;
 /// * `S`: compression schedule ([`Constant`] by default);
@@ -91,7 +97,12 @@ impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>> Chain<F, L, S, W,
     const NONEMPTY: () = assert!(L > 0, "a chain needs at least one cylinder (L >= 1)");
 
     /// A chain at rest (`omega' = 0`) at `t' = 0`. `dt`: reduced time step `dt' > 0`, finite.
-    pub fn new(params: Params<F, W>, control: Control, schedule: S, dt: F) -> Result<Self, ParamError> {
+    pub fn new(
+        params: Params<F, W>,
+        control: Control,
+        schedule: S,
+        dt: F,
+    ) -> Result<Self, ParamError> {
         #[allow(clippy::let_unit_value)]
         let () = Self::NONEMPTY;
         let dt = positive("dt", dt)?;
@@ -129,7 +140,9 @@ impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>> Chain<F, L, S, W,
     }
 }
 
-impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>, A: Rotation<F, L>> Chain<F, L, S, W, A> {
+impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>, A: Rotation<F, L>>
+    Chain<F, L, S, W, A>
+{
     /// Sets the reduced angular velocities (index `i - 1`); each must be finite. On error the
     /// chain is unchanged.
     pub fn set_omega(&mut self, omega: [F; L]) -> Result<(), ParamError> {
@@ -181,11 +194,26 @@ impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>, A: Rotation<F, L>
         let c = self.schedule.at(t);
         let mut f = Forces::default();
         let mut next = self.omega;
-        let ok = solve(&self.params, self.control, c, &self.omega, self.dt, &mut f, &mut next);
+        let ok = solve(
+            &self.params,
+            self.control,
+            c,
+            &self.omega,
+            self.dt,
+            &mut f,
+            &mut next,
+        );
         if ok {
             Ok(f)
         } else {
-            Err(diagnose(&self.params, self.control, c, &self.omega, self.dt, t))
+            Err(diagnose(
+                &self.params,
+                self.control,
+                c,
+                &self.omega,
+                self.dt,
+                t,
+            ))
         }
     }
 
@@ -216,7 +244,15 @@ impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>, A: Rotation<F, L>
         let t = self.time();
         let c = self.schedule.at(t);
         let old = self.omega;
-        if !solve(&self.params, self.control, c, &old, self.dt, sink, &mut self.omega) {
+        if !solve(
+            &self.params,
+            self.control,
+            c,
+            &old,
+            self.dt,
+            sink,
+            &mut self.omega,
+        ) {
             self.omega = old;
             return Err(diagnose(&self.params, self.control, c, &old, self.dt, t));
         }

@@ -96,9 +96,12 @@ impl<F: Float, const K: usize> PiecewiseLinear<F, K> {
             finite("times", times[j]).map_err(|e| e.at(j))?;
             finite("values", values[j]).map_err(|e| e.at(j))?;
             if j > 0 && times[j] <= times[j - 1] {
-                return Err(
-                    ParamError::new("times", times[j].to_f64(), ParamProblem::NotIncreasing).at(j),
-                );
+                return Err(ParamError::new(
+                    "times",
+                    times[j].to_f64(),
+                    ParamProblem::NotIncreasing,
+                )
+                .at(j));
             }
         }
         let mut slopes = [F::ZERO; K];

@@ -126,5 +126,21 @@ macro_rules! impl_float {
     };
 }
 
-impl_float!(f64, libm::cos, libm::log, libm::log1p, libm::expm1, libm::exp, libm::fabs);
-impl_float!(f32, libm::cosf, libm::logf, libm::log1pf, libm::expm1f, libm::expf, libm::fabsf);
+impl_float!(
+    f64,
+    libm::cos,
+    libm::log,
+    libm::log1p,
+    libm::expm1,
+    libm::exp,
+    libm::fabs
+);
+impl_float!(
+    f32,
+    libm::cosf,
+    libm::logf,
+    libm::log1pf,
+    libm::expm1f,
+    libm::expf,
+    libm::fabsf
+);

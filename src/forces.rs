@@ -137,7 +137,12 @@ fn for_each_cylinder<F: Float, W: Walls<F>, const L: usize>(
 
 /// The factors of cylinder `j`: `(f, g, sigma_right slot, s slot)`, so that `N_j = f N_{j-1} + g`.
 #[inline(always)]
-fn factors<F: Float, const L: usize>(omega: &[F; L], j: usize, table: &Recurrence<F>, sigma_left: usize) -> (F, F, usize, usize) {
+fn factors<F: Float, const L: usize>(
+    omega: &[F; L],
+    j: usize,
+    table: &Recurrence<F>,
+    sigma_left: usize,
+) -> (F, F, usize, usize) {
     let w = omega[j];
     let next = if j + 1 < L { omega[j + 1] } else { F::ZERO };
     let sigma_right = sign_slot(w + next);
@@ -202,7 +207,7 @@ pub(crate) fn solve<F: Float, W: Walls<F>, K: ForceSink<F, L>, const L: usize>(
         let w = omega[j] + dt * accel;
         min_n = if n < min_n { n } else { min_n };
         min_r = if r < min_r { r } else { min_r };
-        nan += w - w;
+        nan += w * F::ZERO;
         sink.cylinder(j, n, t, r, s, accel);
         out[j] = w;
         n_prev = n;

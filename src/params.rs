@@ -8,9 +8,17 @@ use crate::float::Float;
 /// Checks that `value` is finite and non-negative.
 pub(crate) fn non_negative<F: Float>(name: &'static str, value: F) -> Result<F, ParamError> {
     if !value.is_finite() {
-        Err(ParamError::new(name, value.to_f64(), ParamProblem::NotFinite))
+        Err(ParamError::new(
+            name,
+            value.to_f64(),
+            ParamProblem::NotFinite,
+        ))
     } else if value < F::ZERO {
-        Err(ParamError::new(name, value.to_f64(), ParamProblem::Negative))
+        Err(ParamError::new(
+            name,
+            value.to_f64(),
+            ParamProblem::Negative,
+        ))
     } else {
         Ok(value)
     }
@@ -21,7 +29,11 @@ pub(crate) fn finite<F: Float>(name: &'static str, value: F) -> Result<F, ParamE
     if value.is_finite() {
         Ok(value)
     } else {
-        Err(ParamError::new(name, value.to_f64(), ParamProblem::NotFinite))
+        Err(ParamError::new(
+            name,
+            value.to_f64(),
+            ParamProblem::NotFinite,
+        ))
     }
 }
 

@@ -21,14 +21,25 @@ fn put<T: serde::Serialize, E>(m: &mut Map<String, Value>, key: &str, r: Result<
 /// The oracle's predictions that apply to these coefficients, control and (constant)
 /// compression `value`, for `cylinders` when given. Quantities without a finite value for
 /// these parameters are left out.
-pub fn oracle_report(c: &Coefficients, control: Control, value: f64, cylinders: Option<usize>) -> Value {
+pub fn oracle_report(
+    c: &Coefficients,
+    control: Control,
+    value: f64,
+    cylinders: Option<usize>,
+) -> Value {
     let mut m = Map::new();
     m.insert("t_star".into(), json!(oracle::t_star(c.mu, c.mu_plane)));
     put(&mut m, "n_star", oracle::n_star(c.mu, c.mu_plane));
-    m.insert("t_star_star".into(), json!(oracle::t_star_star(c.mu, c.mu_plane)));
+    m.insert(
+        "t_star_star".into(),
+        json!(oracle::t_star_star(c.mu, c.mu_plane)),
+    );
     put(&mut m, "alpha", oracle::alpha(c.mu_plane));
     if c.mu_wall == 0.0 {
-        m.insert("two_cylinder_accel".into(), json!(oracle::two_cylinder_accel(c.mu_plane)));
+        m.insert(
+            "two_cylinder_accel".into(),
+            json!(oracle::two_cylinder_accel(c.mu_plane)),
+        );
     }
     if value.is_finite() {
         if control == Control::Left {
@@ -41,11 +52,15 @@ pub fn oracle_report(c: &Coefficients, control: Control, value: f64, cylinders: 
             if l == 1 && control == Control::Total {
                 m.insert(
                     "one_cylinder_accel_negative".into(),
-                    json!(oracle::one_cylinder_accel(c.mu_plane, c.mu_wall, value, -1.0)),
+                    json!(oracle::one_cylinder_accel(
+                        c.mu_plane, c.mu_wall, value, -1.0
+                    )),
                 );
                 m.insert(
                     "one_cylinder_accel_positive".into(),
-                    json!(oracle::one_cylinder_accel(c.mu_plane, c.mu_wall, value, 1.0)),
+                    json!(oracle::one_cylinder_accel(
+                        c.mu_plane, c.mu_wall, value, 1.0
+                    )),
                 );
             }
             if let Ok(Some(p)) = oracle::steady_pattern(l, c, control, value) {
@@ -53,7 +68,11 @@ pub fn oracle_report(c: &Coefficients, control: Control, value: f64, cylinders: 
                 m.insert("transient_phase1_length".into(), json!(p.transient.l1));
                 m.insert("counter_rotating_accel".into(), json!(p.transient.accel));
                 m.insert("transient_n_left".into(), json!(p.transient.normal[0]));
-                put(&mut m, "phase1_bound", oracle::phase1_bound(c, p.transient.normal[0]));
+                put(
+                    &mut m,
+                    "phase1_bound",
+                    oracle::phase1_bound(c, p.transient.normal[0]),
+                );
             }
         }
     }
@@ -63,6 +82,10 @@ pub fn oracle_report(c: &Coefficients, control: Control, value: f64, cylinders: 
 /// The oracle's predictions for a simulated scene (constant-compression predictions only when
 /// the drive amplitude is zero).
 pub fn predictions(scene: &sim::Scene, c: &Coefficients, _n_left_mean: Option<f64>) -> Value {
-    let value = if scene.amplitude == 0.0 { scene.compression } else { f64::NAN };
+    let value = if scene.amplitude == 0.0 {
+        scene.compression
+    } else {
+        f64::NAN
+    };
     oracle_report(c, scene.control, value, Some(scene.cylinders))
 }

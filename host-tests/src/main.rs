@@ -3,15 +3,19 @@
 use clap::{Args, Parser, Subcommand};
 use rollchain::Control;
 use rollchain_host::oracle::Coefficients;
+use rollchain_host::predictions;
 use rollchain_host::run::{csv_header, csv_row, run, write_csv_atomic};
 use rollchain_host::scenes;
 use rollchain_host::sim::{Scene, MAX_CYLINDERS};
-use rollchain_host::predictions;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Parser, Debug)]
-#[command(name = "rollchain", version, about = "A confined row of cylinders on a moving plane with Coulomb friction (Schliecker et al. 2000), in reduced units")]
+#[command(
+    name = "rollchain",
+    version,
+    about = "A confined row of cylinders on a moving plane with Coulomb friction (Schliecker et al. 2000), in reduced units"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -130,7 +134,10 @@ struct OracleArgs {
 fn simulate(a: SimulateArgs) -> Result<(), String> {
     let (control, value) = a.confinement.get();
     if a.cylinders == 0 || a.cylinders > MAX_CYLINDERS {
-        return Err(format!("--cylinders {} is out of range 1..={MAX_CYLINDERS}", a.cylinders));
+        return Err(format!(
+            "--cylinders {} is out of range 1..={MAX_CYLINDERS}",
+            a.cylinders
+        ));
     }
     if a.every == 0 {
         return Err("--every 0 must be at least 1".into());
@@ -171,7 +178,10 @@ fn simulate(a: SimulateArgs) -> Result<(), String> {
         v["oracle"] = oracle;
         println!("{}", serde_json::to_string(&v).map_err(|e| e.to_string())?);
     } else {
-        println!("t' = {}  pattern {}  phase I length {}", summary.t_end, summary.pattern, summary.phase1_length);
+        println!(
+            "t' = {}  pattern {}  phase I length {}",
+            summary.t_end, summary.pattern, summary.phase1_length
+        );
         println!("omega' (final) = {:?}", summary.omega);
         println!("omega' (mean, last 10 %) = {:?}", summary.omega_mean);
         println!("oracle: {}", oracle);
@@ -185,7 +195,8 @@ fn oracle(a: OracleArgs) -> Result<(), String> {
         mu_plane: a.mu_plane,
         mu_wall: a.mu_wall,
     };
-    rollchain::Params::with_wall_friction(a.mu, a.mu_plane, a.mu_wall).map_err(|e| e.to_string())?;
+    rollchain::Params::with_wall_friction(a.mu, a.mu_plane, a.mu_wall)
+        .map_err(|e| e.to_string())?;
     let (control, value) = match (a.total, a.left) {
         (Some(c), _) => (Control::Total, c),
         (None, Some(n)) => (Control::Left, n),
@@ -193,7 +204,9 @@ fn oracle(a: OracleArgs) -> Result<(), String> {
     };
     if let Some(l) = a.cylinders {
         if l == 0 || l > MAX_CYLINDERS {
-            return Err(format!("--cylinders {l} is out of range 1..={MAX_CYLINDERS}"));
+            return Err(format!(
+                "--cylinders {l} is out of range 1..={MAX_CYLINDERS}"
+            ));
         }
     }
     if !value.is_nan() && !value.is_finite() {
@@ -201,7 +214,10 @@ fn oracle(a: OracleArgs) -> Result<(), String> {
     }
     let v = rollchain_host::oracle_report(&coeffs, control, value, a.cylinders);
     let _ = a.json;
-    println!("{}", serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?);
+    println!(
+        "{}",
+        serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?
+    );
     Ok(())
 }
 
@@ -210,9 +226,18 @@ fn main() -> ExitCode {
         Ok(c) => c,
         Err(e) => {
             use clap::error::ErrorKind;
-            if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand) {
+            if matches!(
+                e.kind(),
+                ErrorKind::DisplayHelp
+                    | ErrorKind::DisplayVersion
+                    | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+            ) {
                 let _ = e.print();
-                return if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand { ExitCode::from(2) } else { ExitCode::SUCCESS };
+                return if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+                    ExitCode::from(2)
+                } else {
+                    ExitCode::SUCCESS
+                };
             }
             // one line: the message and its detail lines, without usage and tips
             let text = e.render().to_string();

@@ -107,7 +107,7 @@ pub fn phase1_tangential(mu: f64, mu_wall: f64, n0: f64, i: usize) -> Result<f64
 /// `X` is where `N_i` of the phase-I recurrence reaches `N*` (`N_X = N*`).
 pub fn phase1_bound(c: &Coefficients, n0: f64) -> Result<f64, OracleError> {
     let ns = n_star(c.mu, c.mu_plane)?;
-    if !(n0 > 0.0) || c.mu >= 1.0 || c.mu <= 0.0 {
+    if n0.is_nan() || n0 <= 0.0 || c.mu >= 1.0 || c.mu <= 0.0 {
         return Err(OracleError {
             quantity: "phase-I bound",
             reason: "needs N_0 > 0 and 0 < mu < 1",
@@ -143,7 +143,12 @@ fn mu_over_one_minus(mu_plane: f64, l3: usize, ln_a: f64) -> f64 {
 /// from its boundary forces `T_{i0}` (`t_left`) and `T_{i0+L3}` (`t_right`):
 /// `omega_dot / (4 mu') = [(-1)^(L3+1) T+_{i0+L3} + alpha^L3 T+_{i0}] / (alpha^L3 - 1)`,
 /// `T+ = T + mu'/2`. Cylinder `i0 + 1 + l` accelerates at `(-1)^l` times this.
-pub fn counter_rotating_accel(mu_plane: f64, l3: usize, t_left: f64, t_right: f64) -> Result<f64, OracleError> {
+pub fn counter_rotating_accel(
+    mu_plane: f64,
+    l3: usize,
+    t_left: f64,
+    t_right: f64,
+) -> Result<f64, OracleError> {
     if l3 == 0 {
         return Err(OracleError {
             quantity: "counter-rotating acceleration",
@@ -152,7 +157,7 @@ pub fn counter_rotating_accel(mu_plane: f64, l3: usize, t_left: f64, t_right: f6
     }
     let ln_a = ln_alpha(mu_plane)?;
     let e = (-(l3 as f64) * ln_a).exp(); // alpha^-L3 <= 1
-    let sign = if l3 % 2 == 0 { -1.0 } else { 1.0 }; // (-1)^(L3+1)
+    let sign = if l3.is_multiple_of(2) { -1.0 } else { 1.0 }; // (-1)^(L3+1)
     let tl = t_left + mu_plane / 2.0;
     let tr = t_right + mu_plane / 2.0;
     finite(
@@ -182,8 +187,8 @@ pub fn counter_rotating_tangential(
 ) -> Result<f64, OracleError> {
     let p = weight(mu_plane, l3, l)?;
     let h = mu_plane / 2.0;
-    let sl = if l % 2 == 0 { 1.0 } else { -1.0 };
-    let s3 = if l3 % 2 == 0 { 1.0 } else { -1.0 };
+    let sl = if l.is_multiple_of(2) { 1.0 } else { -1.0 };
+    let s3 = if l3.is_multiple_of(2) { 1.0 } else { -1.0 };
     Ok(-h + sl * ((1.0 - p) * (t_left + h) + p * s3 * (t_right + h)))
 }
 
@@ -261,7 +266,7 @@ pub fn two_phase(
         // Left boundary force of the array: sliding with sigma = +1 after phase I; at the wall
         // (L1 = 0) the array's first cylinder ends positive when mu'' is small (sign assumed +).
         let tl = if i0 == 0 { (-c.mu_wall, 0.0) } else { t[i0] };
-        let sigma_r = if l3 % 2 == 1 { 1.0 } else { -1.0 };
+        let sigma_r = if !l3.is_multiple_of(2) { 1.0 } else { -1.0 };
         // N_L (1 - mu' mu'' sigma_L) = N_i0 + mu' T_i0 + mu' L3   (Eq. (15) at the right end)
         let d = 1.0 - c.mu_plane * c.mu_wall * sigma_r;
         let nl = (
@@ -282,17 +287,23 @@ pub fn two_phase(
             let tk = counter_rotating_tangential(c.mu_plane, l3, t_left, t_right, j)?;
             t[i0 + j] = (0.0, tk);
             // Eq. (15): N_i = N_i0 + mu' (i - i0) - mu' (T_i - T_i0)
-            n[i0 + j] = (0.0, n_i0 + c.mu_plane * j as f64 - c.mu_plane * (tk - t_left));
+            n[i0 + j] = (
+                0.0,
+                n_i0 + c.mu_plane * j as f64 - c.mu_plane * (tk - t_left),
+            );
         }
         t[i0] = (0.0, t_left);
         n[i0] = (0.0, n_i0);
     }
     let normal: Vec<f64> = n.iter().map(|p| p.0 * n0 + p.1).collect();
     let tangential: Vec<f64> = t.iter().map(|p| p.0 * n0 + p.1).collect();
-    let reaction: Vec<f64> = (1..=l).map(|i| 1.0 - tangential[i] + tangential[i - 1]).collect();
+    let reaction: Vec<f64> = (1..=l)
+        .map(|i| 1.0 - tangential[i] + tangential[i - 1])
+        .collect();
     let plane: Vec<f64> = (1..=l).map(|i| normal[i] - normal[i - 1]).collect();
     let tol = 1e-12;
-    let phase1_holds = (1..=l1.min(l)).all(|i| plane[i - 1].abs() <= c.mu_plane * reaction[i - 1] + tol);
+    let phase1_holds =
+        (1..=l1.min(l)).all(|i| plane[i - 1].abs() <= c.mu_plane * reaction[i - 1] + tol);
     let array_sticks = (l1 + 1..l).all(|k| tangential[k].abs() <= c.mu * normal[k] + tol);
     let admissible = normal.iter().all(|&x| x >= -tol) && reaction.iter().all(|&x| x >= -tol);
     for x in normal.iter().chain(&tangential).chain(&reaction) {
@@ -329,7 +340,12 @@ pub struct PatternPrediction {
 /// cylinders turn the same way). With `m_k = mu_k`: `N_i (1 - mu' mu_i) = N_{i-1} (1 - mu'
 /// mu_{i-1}) + mu'`, `T_k = -mu_k N_k`, `a_i = 2 (T_{i-1} + T_i + N_i - N_{i-1})`; for an interior
 /// cylinder `a_i = 4 (T_{i-1} - T*)`, Eq. (14).
-pub fn all_sliding_accel(cylinders: usize, c: &Coefficients, control: Control, value: f64) -> Vec<f64> {
+pub fn all_sliding_accel(
+    cylinders: usize,
+    c: &Coefficients,
+    control: Control,
+    value: f64,
+) -> Vec<f64> {
     let l = cylinders;
     let mu_k = |k: usize| if k == 0 || k == l { c.mu_wall } else { c.mu };
     let mut n = vec![(1.0, 0.0); l + 1];
@@ -344,7 +360,9 @@ pub fn all_sliding_accel(cylinders: usize, c: &Coefficients, control: Control, v
     };
     let nv: Vec<f64> = n.iter().map(|p| p.0 * n0 + p.1).collect();
     let t: Vec<f64> = (0..=l).map(|k| -mu_k(k) * nv[k]).collect();
-    (1..=l).map(|i| 2.0 * (t[i - 1] + t[i] + nv[i] - nv[i - 1])).collect()
+    (1..=l)
+        .map(|i| 2.0 * (t[i - 1] + t[i] + nv[i] - nv[i - 1]))
+        .collect()
 }
 
 /// Predicts the steady pattern from rest (see [`PatternPrediction`]). `None` when the

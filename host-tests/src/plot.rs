@@ -13,7 +13,12 @@ fn write_atomic(path: &Path, text: &str) -> Result<(), String> {
 }
 
 fn bounds(series: &[Series]) -> (f64, f64, f64, f64) {
-    let mut b = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    let mut b = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
     for (_, pts) in series {
         for &(x, y) in pts {
             b.0 = b.0.min(x);
@@ -22,17 +27,23 @@ fn bounds(series: &[Series]) -> (f64, f64, f64, f64) {
             b.3 = b.3.max(y);
         }
     }
-    if !(b.0 < b.1) {
+    if b.0.partial_cmp(&b.1) != Some(core::cmp::Ordering::Less) {
         b.1 = b.0 + 1.0;
     }
-    if !(b.2 < b.3) {
+    if b.2.partial_cmp(&b.3) != Some(core::cmp::Ordering::Less) {
         b.3 = b.2 + 1.0;
     }
     b
 }
 
 /// A line plot of `series` (e.g. `omega'` against `t'`).
-pub fn lines(path: &Path, title: &str, x_label: &str, y_label: &str, series: &[Series]) -> Result<(), String> {
+pub fn lines(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+) -> Result<(), String> {
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (900, 560)).into_drawing_area();
@@ -75,7 +86,13 @@ pub fn lines(path: &Path, title: &str, x_label: &str, y_label: &str, series: &[S
 /// distance from its centre is `t' / t_max`, the polar angle is the rotation angle scaled so
 /// that a cylinder rolling at `omega' = 1` for the whole run makes `turns` turns.
 /// `angles[i]` holds `(t', theta'_i)`.
-pub fn polar(path: &Path, title: &str, t_max: f64, turns: f64, angles: &[Vec<(f64, f64)>]) -> Result<(), String> {
+pub fn polar(
+    path: &Path,
+    title: &str,
+    t_max: f64,
+    turns: f64,
+    angles: &[Vec<(f64, f64)>],
+) -> Result<(), String> {
     let scale = 2.0 * std::f64::consts::PI * turns / t_max;
     let series: Vec<Series> = angles
         .iter()
@@ -116,7 +133,10 @@ pub fn polar(path: &Path, title: &str, t_max: f64, turns: f64, angles: &[Vec<(f6
                 .draw_series(LineSeries::new(circle, BLACK.mix(0.3)))
                 .map_err(|e| e.to_string())?;
             chart
-                .draw_series(LineSeries::new(pts.iter().copied(), Palette99::pick(k).stroke_width(1)))
+                .draw_series(LineSeries::new(
+                    pts.iter().copied(),
+                    Palette99::pick(k).stroke_width(1),
+                ))
                 .map_err(|e| e.to_string())?;
         }
         root.present().map_err(|e| e.to_string())?;

@@ -43,8 +43,9 @@ pub fn gauss(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
         for r in col + 1..n {
             let f = a[r][col] / a[col][col];
             if f != 0.0 {
-                for c in col..n {
-                    a[r][c] -= f * a[col][c];
+                let pivot_row = a[col].clone();
+                for (x, p) in a[r][col..].iter_mut().zip(&pivot_row[col..]) {
+                    *x -= f * p;
                 }
                 b[r] -= f * b[col];
             }
@@ -59,9 +60,22 @@ pub fn gauss(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
 }
 
 /// The dense solve at angular velocities `omega` and compression `c`.
-pub fn solve(mu: f64, mu_plane: f64, mu_wall: f64, control: Control, c: f64, omega: &[f64]) -> Option<DenseSolution> {
+pub fn solve(
+    mu: f64,
+    mu_plane: f64,
+    mu_wall: f64,
+    control: Control,
+    c: f64,
+    omega: &[f64],
+) -> Option<DenseSolution> {
     let l = omega.len();
-    let w = |i: usize| if i == 0 || i == l + 1 { 0.0 } else { omega[i - 1] };
+    let w = |i: usize| {
+        if i == 0 || i == l + 1 {
+            0.0
+        } else {
+            omega[i - 1]
+        }
+    };
     // unknown indices
     let n_ = |k: usize| k;
     let t_ = |k: usize| l + 1 + k;
@@ -121,7 +135,21 @@ pub fn solve(mu: f64, mu_plane: f64, mu_wall: f64, control: Control, c: f64, ome
 }
 
 /// One explicit step of the same scheme from the dense solve; `None` when singular.
-pub fn step(mu: f64, mu_plane: f64, mu_wall: f64, control: Control, c: f64, omega: &[f64], dt: f64) -> Option<Vec<f64>> {
+pub fn step(
+    mu: f64,
+    mu_plane: f64,
+    mu_wall: f64,
+    control: Control,
+    c: f64,
+    omega: &[f64],
+    dt: f64,
+) -> Option<Vec<f64>> {
     let s = solve(mu, mu_plane, mu_wall, control, c, omega)?;
-    Some(omega.iter().zip(&s.accel).map(|(w, a)| w + dt * a).collect())
+    Some(
+        omega
+            .iter()
+            .zip(&s.accel)
+            .map(|(w, a)| w + dt * a)
+            .collect(),
+    )
 }

@@ -151,7 +151,11 @@ pub fn run(
         theta: chain.theta().to_vec(),
         pattern,
         phase1_length,
-        n_left_mean: if scene.steps == 0 { f64::NAN } else { n_left_sum / count },
+        n_left_mean: if scene.steps == 0 {
+            f64::NAN
+        } else {
+            n_left_sum / count
+        },
         forces: final_forces,
     })
 }
@@ -195,9 +199,12 @@ pub fn write_csv_atomic(path: &Path, header: &[String], rows: &[Vec<f64>]) -> Re
         let mut w = csv::Writer::from_writer(std::io::BufWriter::new(file));
         w.write_record(header).map_err(std::io::Error::from)?;
         for r in rows {
-            w.write_record(r.iter().map(|x| format!("{x:e}"))).map_err(std::io::Error::from)?;
+            w.write_record(r.iter().map(|x| format!("{x:e}")))
+                .map_err(std::io::Error::from)?;
         }
-        let mut inner = w.into_inner().map_err(|e| std::io::Error::other(e.to_string()))?;
+        let mut inner = w
+            .into_inner()
+            .map_err(|e| std::io::Error::other(e.to_string()))?;
         inner.flush()?;
         Ok(())
     })();

@@ -52,7 +52,9 @@ fn text_row(scene: &str, quantity: &str, measured: &str, analytic: &str) -> Row 
 /// Least-squares slope of `y` against `x`.
 pub fn slope(points: &[(f64, f64)]) -> f64 {
     let n = points.len() as f64;
-    let (sx, sy) = points.iter().fold((0.0, 0.0), |a, p| (a.0 + p.0, a.1 + p.1));
+    let (sx, sy) = points
+        .iter()
+        .fold((0.0, 0.0), |a, p| (a.0 + p.0, a.1 + p.1));
     let (mx, my) = (sx / n, sy / n);
     let (mut sxy, mut sxx) = (0.0, 0.0);
     for &(x, y) in points {
@@ -76,7 +78,8 @@ pub struct Recorded {
 pub fn record(scene: Scene, points: u64) -> Result<Recorded, String> {
     let every = (scene.steps / points.max(1)).max(1);
     let mut samples = Vec::new();
-    let summary = run(&scene, every, false, |s| samples.push(s.clone())).map_err(|e| e.to_string())?;
+    let summary =
+        run(&scene, every, false, |s| samples.push(s.clone())).map_err(|e| e.to_string())?;
     Ok(Recorded {
         scene,
         samples,
@@ -91,18 +94,34 @@ impl Recorded {
     }
     fn write(&self, out: &Path, name: &str, title: &str) -> Result<(), String> {
         let rows: Vec<Vec<f64>> = self.samples.iter().map(csv_row).collect();
-        write_csv_atomic(&out.join(format!("{name}.csv")), &csv_header(self.scene.cylinders, false), &rows)
-            .map_err(|e| e.to_string())?;
+        write_csv_atomic(
+            &out.join(format!("{name}.csv")),
+            &csv_header(self.scene.cylinders, false),
+            &rows,
+        )
+        .map_err(|e| e.to_string())?;
         let series: Vec<plot::Series> = (0..self.scene.cylinders)
             .map(|i| (format!("omega'_{}", i + 1), self.omega_series(i)))
             .collect();
-        plot::lines(&out.join(format!("{name}.svg")), title, "t'", "omega'", &series)
+        plot::lines(
+            &out.join(format!("{name}.svg")),
+            title,
+            "t'",
+            "omega'",
+            &series,
+        )
     }
     fn write_polar(&self, out: &Path, name: &str, title: &str) -> Result<(), String> {
         let angles: Vec<Vec<(f64, f64)>> = (0..self.scene.cylinders)
             .map(|i| self.samples.iter().map(|s| (s.t, s.theta[i])).collect())
             .collect();
-        plot::polar(&out.join(format!("{name}_polar.svg")), title, self.summary.t_end, 4.0, &angles)
+        plot::polar(
+            &out.join(format!("{name}_polar.svg")),
+            title,
+            self.summary.t_end,
+            4.0,
+            &angles,
+        )
     }
 }
 
@@ -180,21 +199,57 @@ pub fn quasi_static_mean(s: &Scene, t_from: f64) -> Vec<f64> {
 
 fn fig5(out: &Path, rows: &mut Vec<Row>) -> Result<(), String> {
     let r = record(fig5_scene(), 2000)?;
-    r.write(out, "fig5", "Fig. 5: L = 1, N0 + N1 = 4, mu' = 0.3, mu'' = 0")?;
+    r.write(
+        out,
+        "fig5",
+        "Fig. 5: L = 1, N0 + N1 = 4, mu' = 0.3, mu'' = 0",
+    )?;
     let s = &r.scene;
-    let before: Vec<(f64, f64)> = r.omega_series(0).into_iter().take_while(|p| p.1 < 1.0).collect();
+    let before: Vec<(f64, f64)> = r
+        .omega_series(0)
+        .into_iter()
+        .take_while(|p| p.1 < 1.0)
+        .collect();
     let &(t1, w1) = before.last().ok_or("fig5: no spin-up samples")?;
-    rows.push(num_row("fig5", "spin-up slope d omega'/dt'", (w1 + 1.0) / t1, oracle::one_cylinder_accel(s.mu_plane, 0.0, 4.0, -1.0)));
-    rows.push(num_row("fig5", "locked omega' (mean of last 10 %)", r.summary.omega_mean[0], 1.0));
+    rows.push(num_row(
+        "fig5",
+        "spin-up slope d omega'/dt'",
+        (w1 + 1.0) / t1,
+        oracle::one_cylinder_accel(s.mu_plane, 0.0, 4.0, -1.0),
+    ));
+    rows.push(num_row(
+        "fig5",
+        "locked omega' (mean of last 10 %)",
+        r.summary.omega_mean[0],
+        1.0,
+    ));
     Ok(())
 }
 
 fn fig6(out: &Path, rows: &mut Vec<Row>) -> Result<(), String> {
     let r = record(fig6_scene(), 3000)?;
-    r.write(out, "fig6", "Fig. 6: L = 2, N0 + NL = 4, mu = 0.4, mu' = 0.3")?;
-    let window: Vec<(f64, f64)> = r.omega_series(0).into_iter().filter(|p| p.1 > 0.3 && p.1 < 0.8).collect();
-    rows.push(num_row("fig6", "collective slope d omega'_1/dt'", slope(&window), oracle::two_cylinder_accel(0.3)));
-    rows.push(text_row("fig6", "steady pattern", &r.summary.pattern, &pattern_at(&r.scene, 4.0).unwrap_or_default()));
+    r.write(
+        out,
+        "fig6",
+        "Fig. 6: L = 2, N0 + NL = 4, mu = 0.4, mu' = 0.3",
+    )?;
+    let window: Vec<(f64, f64)> = r
+        .omega_series(0)
+        .into_iter()
+        .filter(|p| p.1 > 0.3 && p.1 < 0.8)
+        .collect();
+    rows.push(num_row(
+        "fig6",
+        "collective slope d omega'_1/dt'",
+        slope(&window),
+        oracle::two_cylinder_accel(0.3),
+    ));
+    rows.push(text_row(
+        "fig6",
+        "steady pattern",
+        &r.summary.pattern,
+        &pattern_at(&r.scene, 4.0).unwrap_or_default(),
+    ));
     Ok(())
 }
 
@@ -202,13 +257,31 @@ fn fig7(out: &Path, rows: &mut Vec<Row>) -> Result<(), String> {
     for (c, paper) in [(1.4, "++-+"), (1.6, "+-+-")] {
         let r = record(fig7_scene(c), 3000)?;
         let name = format!("fig7_{}", if c < 1.5 { "1.4" } else { "1.6" });
-        r.write(out, &name, &format!("Fig. 7: L = 4, N0 + NL = {c}, mu = 0.4, mu' = 0.3"))?;
+        r.write(
+            out,
+            &name,
+            &format!("Fig. 7: L = 4, N0 + NL = {c}, mu = 0.4, mu' = 0.3"),
+        )?;
         let pred = oracle::steady_pattern(4, &coeffs(&r.scene), Control::Total, c)
             .map_err(|e| e.to_string())?
             .ok_or("fig7: no prediction")?;
-        let window: Vec<(f64, f64)> = r.omega_series(1).into_iter().filter(|p| p.1.abs() > 0.2 && p.1.abs() < 0.8).collect();
-        rows.push(text_row(&name, "steady pattern (paper / oracle)", &r.summary.pattern, &format!("{paper} / {}", pred.pattern)));
-        rows.push(num_row(&name, "array acceleration d omega'_2/dt', Eq. (17)", slope(&window), pred.transient.accel));
+        let window: Vec<(f64, f64)> = r
+            .omega_series(1)
+            .into_iter()
+            .filter(|p| p.1.abs() > 0.2 && p.1.abs() < 0.8)
+            .collect();
+        rows.push(text_row(
+            &name,
+            "steady pattern (paper / oracle)",
+            &r.summary.pattern,
+            &format!("{paper} / {}", pred.pattern),
+        ));
+        rows.push(num_row(
+            &name,
+            "array acceleration d omega'_2/dt', Eq. (17)",
+            slope(&window),
+            pred.transient.accel,
+        ));
     }
     Ok(())
 }
@@ -228,14 +301,30 @@ fn fig8(out: &Path, rows: &mut Vec<Row>) -> Result<(), String> {
                 scene: name.clone(),
                 quantity: "time fraction omega'_2 > 0 (quasi-static / dominant at mean)".into(),
                 measured: format!("{frac:.3}"),
-                analytic: format!("{qs:.3} / {}", if dominant.chars().nth(1) == Some('+') { "1" } else { "0" }),
+                analytic: format!(
+                    "{qs:.3} / {}",
+                    if dominant.chars().nth(1) == Some('+') {
+                        "1"
+                    } else {
+                        "0"
+                    }
+                ),
                 error: None,
             });
             let rows_csv: Vec<Vec<f64>> = r.samples.iter().map(csv_row).collect();
-            write_csv_atomic(&out.join(format!("{name}.csv")), &csv_header(4, false), &rows_csv).map_err(|e| e.to_string())?;
+            write_csv_atomic(
+                &out.join(format!("{name}.csv")),
+                &csv_header(4, false),
+                &rows_csv,
+            )
+            .map_err(|e| e.to_string())?;
             series.push((format!("2 pi nu = {w}"), r.omega_series(1)));
             if mean == 1.58 && w == 0.02 {
-                r.write_polar(out, "fig9", "Fig. 9: L = 4, 1.58 + 0.2 cos(0.02 t'), polar angle-time")?;
+                r.write_polar(
+                    out,
+                    "fig9",
+                    "Fig. 9: L = 4, 1.58 + 0.2 cos(0.02 t'), polar angle-time",
+                )?;
             }
         }
         plot::lines(
@@ -251,24 +340,38 @@ fn fig8(out: &Path, rows: &mut Vec<Row>) -> Result<(), String> {
 
 fn fig10_11(out: &Path, rows: &mut Vec<Row>, w: f64, name: &str) -> Result<(), String> {
     let r = record(fig10_scene(w), 5000)?;
-    r.write_polar(out, name, &format!("{name}: L = 8, mu = mu' = 0.2, 1.8 + 0.1 cos({w} t'), polar angle-time"))?;
+    r.write_polar(
+        out,
+        name,
+        &format!("{name}: L = 8, mu = mu' = 0.2, 1.8 + 0.1 cos({w} t'), polar angle-time"),
+    )?;
     r.write(out, name, &format!("{name}: L = 8, 1.8 + 0.1 cos({w} t')"))?;
     let t_end = r.summary.t_end;
     let measured: Vec<f64> = r.summary.theta.iter().map(|th| th / t_end).collect();
     let qs = quasi_static_mean(&r.scene, 0.0);
     for i in 0..8 {
-        rows.push(num_row(name, &format!("mean omega'_{} (quasi-static)", i + 1), measured[i], qs[i]));
+        rows.push(num_row(
+            name,
+            &format!("mean omega'_{} (quasi-static)", i + 1),
+            measured[i],
+            qs[i],
+        ));
     }
     Ok(())
 }
 
 /// Names accepted by [`run_named`].
-pub const NAMES: [&str; 8] = ["fig5", "fig6", "fig7", "fig8", "fig9", "fig10", "fig11", "all"];
+pub const NAMES: [&str; 8] = [
+    "fig5", "fig6", "fig7", "fig8", "fig9", "fig10", "fig11", "all",
+];
 
 /// Runs one figure (or `all`) into `out`, prints the table and writes it as `table.md`.
 pub fn run_named(name: &str, out: &Path) -> Result<(), String> {
     if !NAMES.contains(&name) {
-        return Err(format!("unknown scene `{name}`: expected one of {}", NAMES.join(", ")));
+        return Err(format!(
+            "unknown scene `{name}`: expected one of {}",
+            NAMES.join(", ")
+        ));
     }
     std::fs::create_dir_all(out).map_err(|e| format!("--out {}: {e}", out.display()))?;
     let mut rows = Vec::new();
@@ -295,16 +398,25 @@ pub fn run_named(name: &str, out: &Path) -> Result<(), String> {
     print!("{table}");
     let path = out.join(format!("table_{name}.md"));
     std::fs::write(&path, &table).map_err(|e| format!("{}: {e}", path.display()))?;
-    println!("wrote CSV and SVG files and {} to {}", path.file_name().unwrap_or_default().to_string_lossy(), out.display());
+    println!(
+        "wrote CSV and SVG files and {} to {}",
+        path.file_name().unwrap_or_default().to_string_lossy(),
+        out.display()
+    );
     Ok(())
 }
 
 /// The rows as a markdown table.
 pub fn markdown(rows: &[Row]) -> String {
-    let mut s = String::from("| scene | quantity | measured | analytic | error |\n|---|---|---|---|---|\n");
+    let mut s =
+        String::from("| scene | quantity | measured | analytic | error |\n|---|---|---|---|---|\n");
     for r in rows {
         let e = r.error.map(|e| format!("{e:.2e}")).unwrap_or_default();
-        let _ = writeln!(s, "| {} | {} | {} | {} | {} |", r.scene, r.quantity, r.measured, r.analytic, e);
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} |",
+            r.scene, r.quantity, r.measured, r.analytic, e
+        );
     }
     s
 }

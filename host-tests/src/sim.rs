@@ -1,7 +1,10 @@
 //! Run-time sized access to the const-generic kernel: one monomorphisation per chain length
 //! `L = 1..=256` (f64, wall friction by value, angles kept), behind a trait object.
 
-use rollchain::{Angles, Chain, Compression, Constant, Control, Forces, Oscillating, Params, StepError, WallFriction};
+use rollchain::{
+    Angles, Chain, Compression, Constant, Control, Forces, Oscillating, Params, StepError,
+    WallFriction,
+};
 
 /// Largest chain length the host programs accept.
 pub const MAX_CYLINDERS: usize = 256;
@@ -54,7 +57,14 @@ pub struct Scene {
 
 impl Scene {
     /// A scene with frictionless walls, total control, constant compression, from rest.
-    pub fn new(cylinders: usize, mu: f64, mu_plane: f64, compression: f64, dt: f64, steps: u64) -> Self {
+    pub fn new(
+        cylinders: usize,
+        mu: f64,
+        mu_plane: f64,
+        compression: f64,
+        dt: f64,
+        steps: u64,
+    ) -> Self {
         Self {
             cylinders,
             mu,
@@ -183,9 +193,14 @@ pub enum BuildError {
 impl core::fmt::Display for BuildError {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         match self {
-            BuildError::Cylinders(l) => write!(f, "--cylinders {l} is out of range 1..={MAX_CYLINDERS}"),
+            BuildError::Cylinders(l) => {
+                write!(f, "--cylinders {l} is out of range 1..={MAX_CYLINDERS}")
+            }
             BuildError::Omega0Length { given, expected } => {
-                write!(f, "--omega0 has {given} values, expected {expected} (one per cylinder)")
+                write!(
+                    f,
+                    "--omega0 has {given} values, expected {expected} (one per cylinder)"
+                )
             }
             BuildError::Param(e) => write!(f, "{e}"),
         }
@@ -202,8 +217,13 @@ impl From<rollchain::ParamError> for BuildError {
 
 fn build_fixed<const L: usize>(scene: &Scene) -> Result<Box<dyn DynChain>, BuildError> {
     let params = Params::with_wall_friction(scene.mu, scene.mu_plane, scene.mu_wall)?;
-    let mut chain = Chain::<f64, L, Drive, WallFriction<f64>>::new(params, scene.control, scene.drive()?, scene.dt)?
-        .with_angles();
+    let mut chain = Chain::<f64, L, Drive, WallFriction<f64>>::new(
+        params,
+        scene.control,
+        scene.drive()?,
+        scene.dt,
+    )?
+    .with_angles();
     if !scene.omega0.is_empty() {
         let mut w = [0.0; L];
         if scene.omega0.len() != L {

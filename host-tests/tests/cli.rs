@@ -4,7 +4,10 @@
 use std::process::Command;
 
 fn rollchain(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_rollchain")).args(args).output().expect("runs")
+    Command::new(env!("CARGO_BIN_EXE_rollchain"))
+        .args(args)
+        .output()
+        .expect("runs")
 }
 
 fn tmpdir(name: &str) -> std::path::PathBuf {
@@ -15,7 +18,20 @@ fn tmpdir(name: &str) -> std::path::PathBuf {
 }
 
 const FIG7: [&str; 14] = [
-    "simulate", "--cylinders", "4", "--mu", "0.4", "--mu-plane", "0.3", "--total", "1.4", "--dt", "0.01", "--steps", "6000", "--json",
+    "simulate",
+    "--cylinders",
+    "4",
+    "--mu",
+    "0.4",
+    "--mu-plane",
+    "0.3",
+    "--total",
+    "1.4",
+    "--dt",
+    "0.01",
+    "--steps",
+    "6000",
+    "--json",
 ];
 
 /// `--json` reports the kernel's final omega' bit for bit (shortest round-trip decimal), the
@@ -23,19 +39,29 @@ const FIG7: [&str; 14] = [
 #[test]
 fn simulate_json_matches_the_kernel_bitwise() {
     let out = rollchain(&FIG7);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["pattern"], "++-+");
     assert_eq!(v["phase1_length"], 2);
     assert_eq!(v["oracle"]["steady_pattern"], "++-+");
     assert_eq!(v["t_end"], 60.0);
-    let mut chain = rollchain_host::sim::build(&rollchain_host::sim::Scene::new(4, 0.4, 0.3, 1.4, 0.01, 6000)).unwrap();
+    let mut chain = rollchain_host::sim::build(&rollchain_host::sim::Scene::new(
+        4, 0.4, 0.3, 1.4, 0.01, 6000,
+    ))
+    .unwrap();
     for _ in 0..6000 {
         chain.step(None).unwrap();
     }
     for (i, w) in chain.omega().iter().enumerate() {
         assert_eq!(v["omega"][i].as_f64().unwrap().to_bits(), w.to_bits());
-        assert_eq!(v["theta"][i].as_f64().unwrap().to_bits(), chain.theta()[i].to_bits());
+        assert_eq!(
+            v["theta"][i].as_f64().unwrap().to_bits(),
+            chain.theta()[i].to_bits()
+        );
     }
     assert_eq!(v["omega_mean"].as_array().unwrap().len(), 4);
 }
@@ -45,22 +71,54 @@ fn simulate_writes_csv_with_forces_and_drive() {
     let d = tmpdir("csv");
     let csv = d.join("run.csv");
     let out = rollchain(&[
-        "simulate", "--cylinders", "3", "--mu", "0.4", "--mu-plane", "0.3", "--mu-wall", "0.1", "--total", "2", "--amplitude", "0.1",
-        "--angular-frequency", "0.5", "--dt", "0.01", "--steps", "100", "--every", "10", "--forces", "--omega0", "0.1,-0.2,0.3",
-        "--csv", csv.to_str().unwrap(),
+        "simulate",
+        "--cylinders",
+        "3",
+        "--mu",
+        "0.4",
+        "--mu-plane",
+        "0.3",
+        "--mu-wall",
+        "0.1",
+        "--total",
+        "2",
+        "--amplitude",
+        "0.1",
+        "--angular-frequency",
+        "0.5",
+        "--dt",
+        "0.01",
+        "--steps",
+        "100",
+        "--every",
+        "10",
+        "--forces",
+        "--omega0",
+        "0.1,-0.2,0.3",
+        "--csv",
+        csv.to_str().unwrap(),
     ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let text = std::fs::read_to_string(&csv).unwrap();
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     assert_eq!(header[0], "t");
     assert!(header.contains(&"N0") && header.contains(&"S3") && header.contains(&"compression"));
-    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect();
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
     assert_eq!(rows.len(), 11);
     assert_eq!(&rows[0][1..4], &[0.1, -0.2, 0.3]);
     // every row closes the chain: N_0 + N_L = C(t') = 2 + 0.1 cos(0.5 t') to round-off
     let ci = header.iter().position(|h| *h == "compression").unwrap();
-    let (n0, nl) = (header.iter().position(|h| *h == "N0").unwrap(), header.iter().position(|h| *h == "N3").unwrap());
+    let (n0, nl) = (
+        header.iter().position(|h| *h == "N0").unwrap(),
+        header.iter().position(|h| *h == "N3").unwrap(),
+    );
     for r in &rows {
         assert!((r[ci] - (2.0 + 0.1 * (0.5 * r[0]).cos())).abs() < 1e-14);
         assert!((r[n0] + r[nl] - r[ci]).abs() < 1e-14);
@@ -72,21 +130,113 @@ fn bad_input_is_one_line_with_nonzero_exit_and_no_file() {
     let d = tmpdir("bad");
     let csv = d.join("never.csv");
     let c = csv.to_str().unwrap();
-    let base = ["simulate", "--mu", "0.4", "--mu-plane", "0.3", "--dt", "0.01", "--steps", "100", "--csv", c];
+    let base = [
+        "simulate",
+        "--mu",
+        "0.4",
+        "--mu-plane",
+        "0.3",
+        "--dt",
+        "0.01",
+        "--steps",
+        "100",
+        "--csv",
+        c,
+    ];
     let cases: Vec<(Vec<&str>, &str)> = vec![
-        ([&base[..], &["--cylinders", "4", "--total", "1.4", "--bogus"]].concat(), "--bogus"),
-        ([&base[..], &["--cylinders", "0", "--total", "1.4"]].concat(), "--cylinders 0"),
-        ([&base[..], &["--cylinders", "257", "--total", "1.4"]].concat(), "--cylinders 257"),
-        ([&base[..], &["--cylinders", "four", "--total", "1.4"]].concat(), "four"),
-        ([&base[..], &["--cylinders", "4", "--total", "abc"]].concat(), "abc"),
-        ([&base[..], &["--cylinders", "4", "--total", "0.5"]].concat(), "N_0"),
-        ([&base[..], &["--cylinders", "4", "--total", "1.4", "--left", "1"]].concat(), "--left"),
+        (
+            [
+                &base[..],
+                &["--cylinders", "4", "--total", "1.4", "--bogus"],
+            ]
+            .concat(),
+            "--bogus",
+        ),
+        (
+            [&base[..], &["--cylinders", "0", "--total", "1.4"]].concat(),
+            "--cylinders 0",
+        ),
+        (
+            [&base[..], &["--cylinders", "257", "--total", "1.4"]].concat(),
+            "--cylinders 257",
+        ),
+        (
+            [&base[..], &["--cylinders", "four", "--total", "1.4"]].concat(),
+            "four",
+        ),
+        (
+            [&base[..], &["--cylinders", "4", "--total", "abc"]].concat(),
+            "abc",
+        ),
+        (
+            [&base[..], &["--cylinders", "4", "--total", "0.5"]].concat(),
+            "N_0",
+        ),
+        (
+            [
+                &base[..],
+                &["--cylinders", "4", "--total", "1.4", "--left", "1"],
+            ]
+            .concat(),
+            "--left",
+        ),
         ([&base[..], &["--cylinders", "4"]].concat(), "--total"),
-        ([&base[..], &["--cylinders", "4", "--total", "1.4", "--omega0", "1,2"]].concat(), "--omega0"),
-        ([&base[..], &["--cylinders", "4", "--total", "1.4", "--mu-wall", "-1"]].concat(), "mu_wall"),
-        (vec!["simulate", "--cylinders", "2", "--mu", "3", "--mu-plane", "0.5", "--total", "4", "--dt", "0.01", "--steps", "1"], "mu * mu_plane"),
-        (vec!["simulate", "--cylinders", "2", "--mu", "0.3", "--mu-plane", "0.5", "--total", "4", "--dt", "0", "--steps", "1"], "dt"),
-        (vec!["scene", "fig99", "--out", d.to_str().unwrap()], "fig99"),
+        (
+            [
+                &base[..],
+                &["--cylinders", "4", "--total", "1.4", "--omega0", "1,2"],
+            ]
+            .concat(),
+            "--omega0",
+        ),
+        (
+            [
+                &base[..],
+                &["--cylinders", "4", "--total", "1.4", "--mu-wall", "-1"],
+            ]
+            .concat(),
+            "mu_wall",
+        ),
+        (
+            vec![
+                "simulate",
+                "--cylinders",
+                "2",
+                "--mu",
+                "3",
+                "--mu-plane",
+                "0.5",
+                "--total",
+                "4",
+                "--dt",
+                "0.01",
+                "--steps",
+                "1",
+            ],
+            "mu * mu_plane",
+        ),
+        (
+            vec![
+                "simulate",
+                "--cylinders",
+                "2",
+                "--mu",
+                "0.3",
+                "--mu-plane",
+                "0.5",
+                "--total",
+                "4",
+                "--dt",
+                "0",
+                "--steps",
+                "1",
+            ],
+            "dt",
+        ),
+        (
+            vec!["scene", "fig99", "--out", d.to_str().unwrap()],
+            "fig99",
+        ),
         (vec!["oracle", "--mu", "nan", "--mu-plane", "0.3"], "mu"),
         (vec!["frobnicate"], "frobnicate"),
     ];
@@ -104,13 +254,34 @@ fn bad_input_is_one_line_with_nonzero_exit_and_no_file() {
 
 #[test]
 fn oracle_json() {
-    let out = rollchain(&["oracle", "--mu", "0.4", "--mu-plane", "0.3", "--total", "1.6", "--cylinders", "4", "--json"]);
+    let out = rollchain(&[
+        "oracle",
+        "--mu",
+        "0.4",
+        "--mu-plane",
+        "0.3",
+        "--total",
+        "1.6",
+        "--cylinders",
+        "4",
+        "--json",
+    ]);
     assert!(out.status.success());
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["steady_pattern"], "+-+-");
     let ts = v["t_star"].as_f64().unwrap();
     assert_eq!(ts, rollchain_host::oracle::t_star(0.4, 0.3));
-    let out = rollchain(&["oracle", "--mu", "0.4", "--mu-plane", "0.3", "--left", "0.1", "--cylinders", "6"]);
+    let out = rollchain(&[
+        "oracle",
+        "--mu",
+        "0.4",
+        "--mu-plane",
+        "0.3",
+        "--left",
+        "0.1",
+        "--cylinders",
+        "6",
+    ]);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert!(v["phase1_bound"].is_number() && v["phase1_length"].is_number());
 }
@@ -119,11 +290,23 @@ fn oracle_json() {
 fn scene_writes_csv_svg_and_table() {
     let d = tmpdir("scene");
     let out = rollchain(&["scene", "fig7", "--out", d.to_str().unwrap()]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let table = String::from_utf8_lossy(&out.stdout);
     assert!(table.contains("++-+ / ++-+") && table.contains("+-+- / +-+-"));
-    for f in ["fig7_1.4.csv", "fig7_1.4.svg", "fig7_1.6.csv", "fig7_1.6.svg", "table_fig7.md"] {
+    for f in [
+        "fig7_1.4.csv",
+        "fig7_1.4.svg",
+        "fig7_1.6.csv",
+        "fig7_1.6.svg",
+        "table_fig7.md",
+    ] {
         assert!(d.join(f).exists(), "{f}");
     }
-    assert!(std::fs::read_to_string(d.join("fig7_1.4.svg")).unwrap().starts_with("<svg"));
+    assert!(std::fs::read_to_string(d.join("fig7_1.4.svg"))
+        .unwrap()
+        .starts_with("<svg"));
 }

@@ -2,20 +2,29 @@
 //! zero-cost variants that compute the same bits, f32 against f64.
 
 use rollchain::{
-    Chain, Compression, Constant, Control, Forces, Frictionless, Oscillating, ParamError, ParamProblem, Params,
-    PiecewiseLinear, SiScales, StepError, WallFriction,
+    Chain, Compression, Constant, Control, Forces, Frictionless, Oscillating, ParamError,
+    ParamProblem, Params, PiecewiseLinear, SiScales, StepError, WallFriction,
 };
 
 #[test]
 fn parameters_are_validated_with_name_and_value() {
     let e = Params::new(-0.1, 0.3).unwrap_err();
-    assert_eq!((e.name, e.value, e.problem), ("mu", -0.1, ParamProblem::Negative));
+    assert_eq!(
+        (e.name, e.value, e.problem),
+        ("mu", -0.1, ParamProblem::Negative)
+    );
     let e = Params::new(0.4, f64::NAN).unwrap_err();
     assert_eq!((e.name, e.problem), ("mu_plane", ParamProblem::NotFinite));
     let e = Params::new(2.0, 0.5).unwrap_err();
-    assert_eq!((e.name, e.value, e.problem), ("mu * mu_plane", 1.0, ParamProblem::Singular));
+    assert_eq!(
+        (e.name, e.value, e.problem),
+        ("mu * mu_plane", 1.0, ParamProblem::Singular)
+    );
     let e = Params::with_wall_friction(0.4, 0.5, 2.5).unwrap_err();
-    assert_eq!((e.name, e.value, e.problem), ("mu_wall * mu_plane", 1.25, ParamProblem::Singular));
+    assert_eq!(
+        (e.name, e.value, e.problem),
+        ("mu_wall * mu_plane", 1.25, ParamProblem::Singular)
+    );
     let e = Params::with_wall_friction(0.4, 0.5, f64::INFINITY).unwrap_err();
     assert_eq!((e.name, e.problem), ("mu_wall", ParamProblem::NotFinite));
     assert!(e.to_string().contains("mu_wall"));
@@ -23,19 +32,31 @@ fn parameters_are_validated_with_name_and_value() {
     assert!(Params::new(1.99, 0.5).is_ok());
     let p = Params::new(0.4, 0.3).unwrap();
     for dt in [0.0, -1.0, f64::NAN] {
-        let e = Chain::<f64, 2>::new(p, Control::Total, Constant::new(1.0).unwrap(), dt).unwrap_err();
+        let e =
+            Chain::<f64, 2>::new(p, Control::Total, Constant::new(1.0).unwrap(), dt).unwrap_err();
         assert_eq!(e.name, "dt");
     }
     let e = Constant::new(f64::NAN).unwrap_err();
     assert_eq!(e.name, "compression");
     let e = Oscillating::new(1.0, 0.2, -1.0).unwrap_err();
-    assert_eq!((e.name, e.problem), ("angular_frequency", ParamProblem::Negative));
+    assert_eq!(
+        (e.name, e.problem),
+        ("angular_frequency", ParamProblem::Negative)
+    );
     let e = PiecewiseLinear::new([0.0, 1.0, 1.0], [1.0, 2.0, 3.0]).unwrap_err();
-    assert_eq!((e.name, e.index, e.problem), ("times", Some(2), ParamProblem::NotIncreasing));
-    let mut chain = Chain::<f64, 3>::new(p, Control::Total, Constant::new(2.0).unwrap(), 0.01).unwrap();
+    assert_eq!(
+        (e.name, e.index, e.problem),
+        ("times", Some(2), ParamProblem::NotIncreasing)
+    );
+    let mut chain =
+        Chain::<f64, 3>::new(p, Control::Total, Constant::new(2.0).unwrap(), 0.01).unwrap();
     let e: ParamError = chain.set_omega([0.0, f64::INFINITY, 0.0]).unwrap_err();
     assert_eq!((e.name, e.index), ("omega", Some(2)));
-    assert_eq!(chain.omega(), &[0.0; 3], "a rejected omega leaves the chain unchanged");
+    assert_eq!(
+        chain.omega(),
+        &[0.0; 3],
+        "a rejected omega leaves the chain unchanged"
+    );
     let e = SiScales::new(0.0125, 0.0561, 0.0, 75e-6).unwrap_err();
     assert_eq!(e.name, "gravity");
 }
@@ -65,7 +86,11 @@ fn failed_step_names_the_contact_and_leaves_the_state_untouched() {
         }
     };
     match err {
-        StepError::ChainOpens { contact, normal, time } => {
+        StepError::ChainOpens {
+            contact,
+            normal,
+            time,
+        } => {
             assert_eq!(contact, 1);
             assert!((normal - (0.2 - 0.3)).abs() <= 4.0 * f64::EPSILON);
             assert_eq!(time, chain.time());
@@ -85,15 +110,19 @@ fn failed_step_names_the_contact_and_leaves_the_state_untouched() {
 #[test]
 fn inadmissible_compression_is_reported_at_the_first_step() {
     let p = Params::new(0.4, 0.3).unwrap();
-    let mut chain = Chain::<f64, 4>::new(p, Control::Total, Constant::new(0.5).unwrap(), 0.01).unwrap();
+    let mut chain =
+        Chain::<f64, 4>::new(p, Control::Total, Constant::new(0.5).unwrap(), 0.01).unwrap();
     match chain.step() {
-        Err(StepError::ChainOpens { contact: 0, normal, .. }) => {
+        Err(StepError::ChainOpens {
+            contact: 0, normal, ..
+        }) => {
             assert!((normal - (0.5 - 1.2) / 2.0).abs() < 1e-15)
         }
         r => panic!("unexpected {r:?}"),
     }
     // An absurd compression either steps or fails with a typed error: never a non-finite state.
-    let mut chain = Chain::<f64, 4>::new(p, Control::Total, Constant::new(1e300).unwrap(), 0.01).unwrap();
+    let mut chain =
+        Chain::<f64, 4>::new(p, Control::Total, Constant::new(1e300).unwrap(), 0.01).unwrap();
     chain.step().unwrap();
     // from rest no contact slides (sgn(0) = 0): each cylinder spins up at exactly 2 mu'
     assert_eq!(chain.omega(), &[0.01 * 2.0 * 0.3; 4]);
@@ -113,7 +142,13 @@ fn inadmissible_compression_is_reported_at_the_first_step() {
         }
     }
     let mut chain = Chain::<f64, 4, Nan>::new(p, Control::Total, Nan, 0.01).unwrap();
-    assert!(matches!(chain.step(), Err(StepError::NotFinite { quantity: "compression", .. })));
+    assert!(matches!(
+        chain.step(),
+        Err(StepError::NotFinite {
+            quantity: "compression",
+            ..
+        })
+    ));
 }
 
 /// Frictionless walls by type and WallFriction(0) by value compute the same bits.
@@ -122,8 +157,12 @@ fn frictionless_type_equals_zero_wall_friction_bitwise() {
     let a = Params::new(0.4, 0.3).unwrap();
     let b = Params::with_wall_friction(0.4, 0.3, 0.0).unwrap();
     let drive = Oscillating::new(1.58, 0.2, 0.2).unwrap();
-    let mut x = Chain::<f64, 4, _, Frictionless>::new(a, Control::Total, drive, 0.015).unwrap().with_angles();
-    let mut y = Chain::<f64, 4, _, WallFriction<f64>>::new(b, Control::Total, drive, 0.015).unwrap().with_angles();
+    let mut x = Chain::<f64, 4, _, Frictionless>::new(a, Control::Total, drive, 0.015)
+        .unwrap()
+        .with_angles();
+    let mut y = Chain::<f64, 4, _, WallFriction<f64>>::new(b, Control::Total, drive, 0.015)
+        .unwrap()
+        .with_angles();
     for _ in 0..20_000 {
         x.step().unwrap();
         y.step().unwrap();
@@ -140,7 +179,9 @@ fn observation_does_not_change_the_trajectory() {
     let p = Params::new(0.4, 0.3).unwrap();
     let c = Constant::new(1.4).unwrap();
     let mut x = Chain::<f64, 4>::new(p, Control::Total, c, 0.01).unwrap();
-    let mut y = Chain::<f64, 4>::new(p, Control::Total, c, 0.01).unwrap().with_angles();
+    let mut y = Chain::<f64, 4>::new(p, Control::Total, c, 0.01)
+        .unwrap()
+        .with_angles();
     let mut f = Forces::default();
     for _ in 0..5000 {
         x.step().unwrap();
@@ -166,7 +207,10 @@ fn angles_and_time_are_exact_under_constant_acceleration() {
         let t = chain.time();
         assert_eq!(t, n as f64 * 0.001);
         let exact = -t + 0.3 * t * t;
-        assert!((chain.angles()[0] - exact).abs() <= 4.0 * n as f64 * f64::EPSILON, "n {n}");
+        assert!(
+            (chain.angles()[0] - exact).abs() <= 4.0 * n as f64 * f64::EPSILON,
+            "n {n}"
+        );
     }
 }
 
@@ -198,7 +242,8 @@ fn piecewise_linear_schedule_interpolates_and_holds() {
 fn f32_reproduces_fig7() {
     for (c, pattern) in [(1.4f32, "++-+"), (1.6, "+-+-")] {
         let p = Params::<f32>::new(0.4, 0.3).unwrap();
-        let mut chain = Chain::<f32, 4>::new(p, Control::Total, Constant::new(c).unwrap(), 0.01).unwrap();
+        let mut chain =
+            Chain::<f32, 4>::new(p, Control::Total, Constant::new(c).unwrap(), 0.01).unwrap();
         let mut mean = [0.0f64; 4];
         for n in 0..6000 {
             chain.step().unwrap();

@@ -100,15 +100,27 @@ fn erratum_phase1_bound_on_fig7() {
     let band = chatter(&s, r.n_max);
     assert!((smp.omega[0] - 1.0).abs() <= band);
     assert!(smp.omega[1..].iter().all(|w| w.abs() < 0.9));
-    assert!((smp.omega[1] + smp.omega[2]).abs() <= band && (smp.omega[2] + smp.omega[3]).abs() <= band);
+    assert!(
+        (smp.omega[1] + smp.omega[2]).abs() <= band && (smp.omega[2] + smp.omega[3]).abs() <= band
+    );
     let measured_l1 = 1;
     // the measured mean N_0 of the transient, against the oracle's transient structure
-    let tail: Vec<f64> = r.samples[5_000..].iter().map(|x| x.forces.as_ref().unwrap().normal[0]).collect();
+    let tail: Vec<f64> = r.samples[5_000..]
+        .iter()
+        .map(|x| x.forces.as_ref().unwrap().normal[0])
+        .collect();
     let n0 = tail.iter().sum::<f64>() / tail.len() as f64;
     let tr = oracle::two_phase(4, &c, Control::Total, 1.4, 1).unwrap();
-    assert!((n0 - tr.normal[0]).abs() < 0.01, "N_0 {n0} vs {}", tr.normal[0]);
+    assert!(
+        (n0 - tr.normal[0]).abs() < 0.01,
+        "N_0 {n0} vs {}",
+        tr.normal[0]
+    );
     let x = oracle::phase1_bound(&c, n0).unwrap();
-    assert!(!(measured_l1 as f64 <= x), "printed bound would hold: X = {x}");
+    assert!(
+        measured_l1 as f64 > x,
+        "printed bound L1 <= X would hold: X = {x}"
+    );
     assert!(x < measured_l1 as f64 && measured_l1 as f64 <= x + 1.0);
     assert_eq!(oracle::phase1_length(&c, n0, 4).unwrap(), measured_l1);
 }

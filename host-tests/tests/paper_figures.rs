@@ -33,10 +33,16 @@ fn fig5_spin_up_slope_and_lock() {
             let w = smp.omega[0];
             if !locked && w < 1.0 {
                 let exact = -1.0 + rate * smp.t;
-                assert!((w - exact).abs() <= 8.0 * (n as f64 + 1.0) * f64::EPSILON, "dt {dt}: {w} vs {exact}");
+                assert!(
+                    (w - exact).abs() <= 8.0 * (n as f64 + 1.0) * f64::EPSILON,
+                    "dt {dt}: {w} vs {exact}"
+                );
             } else {
                 locked = true;
-                assert!((w - 1.0).abs() <= dt * rate * (1.0 + 1e-9), "dt {dt}: omega' = {w} left the band");
+                assert!(
+                    (w - 1.0).abs() <= dt * rate * (1.0 + 1e-9),
+                    "dt {dt}: omega' = {w} left the band"
+                );
             }
         }
         assert!(locked);
@@ -53,11 +59,18 @@ fn fig6_collective_slope() {
         s.dt = dt;
         s.steps = (15.0 / dt) as u64;
         let r = record(&s);
-        let window: Vec<(f64, f64)> = r.omega(0).into_iter().filter(|p| p.1 > 0.3 && p.1 < 0.8).collect();
+        let window: Vec<(f64, f64)> = r
+            .omega(0)
+            .into_iter()
+            .filter(|p| p.1 > 0.3 && p.1 < 0.8)
+            .collect();
         let (measured, tol) = endpoint_slope(&window, chatter(&s, r.n_max));
         let exact = oracle::two_cylinder_accel(s.mu_plane);
         assert!((exact - 0.18).abs() < 1e-15);
-        assert!((measured - exact).abs() <= tol, "dt {dt}: slope {measured} vs {exact} (tol {tol})");
+        assert!(
+            (measured - exact).abs() <= tol,
+            "dt {dt}: slope {measured} vs {exact} (tol {tol})"
+        );
         assert_eq!(r.summary.pattern, "+-");
     }
 }
@@ -72,17 +85,31 @@ fn fig7_patterns_and_array_acceleration() {
             s.dt = dt;
             s.steps = (60.0 / dt) as u64;
             let r = record(&s);
-            let pred = oracle::steady_pattern(4, &coeffs(&s), Control::Total, c).unwrap().unwrap();
+            let pred = oracle::steady_pattern(4, &coeffs(&s), Control::Total, c)
+                .unwrap()
+                .unwrap();
             assert_eq!(r.summary.pattern, paper, "C = {c}, dt {dt}");
             assert_eq!(pred.pattern, paper);
             assert_eq!(pred.transient.l1, 1);
-            let window: Vec<(f64, f64)> = r.omega(1).into_iter().filter(|p| p.0 > 5.0 && p.1.abs() > 0.2 && p.1.abs() < 0.8).collect();
+            let window: Vec<(f64, f64)> = r
+                .omega(1)
+                .into_iter()
+                .filter(|p| p.0 > 5.0 && p.1.abs() > 0.2 && p.1.abs() < 0.8)
+                .collect();
             let (measured, tol) = endpoint_slope(&window, chatter(&s, r.n_max));
-            assert!((measured - pred.transient.accel).abs() <= tol, "C = {c}, dt {dt}: {measured} vs {} (tol {tol})", pred.transient.accel);
+            assert!(
+                (measured - pred.transient.accel).abs() <= tol,
+                "C = {c}, dt {dt}: {measured} vs {} (tol {tol})",
+                pred.transient.accel
+            );
             // steady state: every cylinder within the chatter band of +-1
             let band = chatter(&s, r.n_max);
             for (i, w) in r.summary.omega_mean.iter().enumerate() {
-                assert!((w.abs() - 1.0).abs() <= band, "C = {c}: cylinder {} mean {w}", i + 1);
+                assert!(
+                    (w.abs() - 1.0).abs() <= band,
+                    "C = {c}: cylinder {} mean {w}",
+                    i + 1
+                );
             }
         }
     }
@@ -104,7 +131,10 @@ fn fig8_low_and_high_frequency() {
         let frac = tail.iter().filter(|x| x.omega[1] > 0.0).count() as f64 / tail.len() as f64;
         let qs = (rollchain_host::scenes::quasi_static_mean(&s, t_from)[1] + 1.0) / 2.0;
         // Each switch lags by at most one transition time (< 40 here) per half period (157).
-        assert!((frac - qs).abs() <= 2.0 * 40.0 / 314.0, "mean {mean}: {frac} vs quasi-static {qs}");
+        assert!(
+            (frac - qs).abs() <= 2.0 * 40.0 / 314.0,
+            "mean {mean}: {frac} vs quasi-static {qs}"
+        );
         // high frequency
         let s = fig8_scene(mean, 2.0);
         let mut samples = Vec::new();
@@ -112,8 +142,13 @@ fn fig8_low_and_high_frequency() {
         let tail: Vec<_> = samples.iter().filter(|x| x.t >= 100.0).collect();
         let frac = tail.iter().filter(|x| x.omega[1] > 0.0).count() as f64 / tail.len() as f64;
         let expected = if dominant_positive { 1.0 } else { 0.0 };
-        assert!((frac - expected).abs() <= 0.05, "mean {mean}: fraction {frac}");
-        let at_mean = oracle::steady_pattern(4, &coeffs(&s), Control::Total, mean).unwrap().unwrap();
+        assert!(
+            (frac - expected).abs() <= 0.05,
+            "mean {mean}: fraction {frac}"
+        );
+        let at_mean = oracle::steady_pattern(4, &coeffs(&s), Control::Total, mean)
+            .unwrap()
+            .unwrap();
         assert_eq!(at_mean.pattern.as_bytes()[1] == b'+', dominant_positive);
     }
 }

@@ -20,7 +20,10 @@ fn coeffs(s: &Scene) -> Coefficients {
 /// Angular velocities with exact zeros of the relative velocities mixed in, so that the
 /// `sgn(0) = 0` branches are exercised.
 fn omega_strategy(l: usize) -> impl Strategy<Value = Vec<f64>> {
-    prop::collection::vec(prop_oneof![-2.0..2.0f64, Just(0.0), Just(1.0), Just(-1.0)], l)
+    prop::collection::vec(
+        prop_oneof![-2.0..2.0f64, Just(0.0), Just(1.0), Just(-1.0)],
+        l,
+    )
 }
 
 proptest! {
@@ -199,6 +202,44 @@ proptest! {
             let exact = oracle::phase1_tangential(mu, 0.0, n0, i).unwrap();
             let mean_t = steady.tangential_mean[i];
             prop_assert!((mean_t - exact).abs() <= tol, "T_{i}: {mean_t} vs {exact} (tol {tol})");
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, max_global_rejects: 4096, ..ProptestConfig::default() })]
+
+    /// Wall friction (mu'' > 0) adds a third steady value: omega' = 0, a cylinder jammed
+    /// against a wall (and neighbours jammed against it). One cylinder between rough walls
+    /// accelerates at 2 mu'/(1 - mu' mu'') - 2 mu'' C while 0 < omega' < 1 and at
+    /// 2 mu'/(1 + mu' mu'') + 2 mu'' C > 0 below 0, so it ends at 0 when the former is negative,
+    /// at 1 otherwise. Longer chains: every steady mean is within the chatter band of -1, 0 or 1.
+    #[test]
+    fn wall_friction_adds_the_jammed_state(
+        l in 1usize..=6,
+        mu in 0.1..0.5f64,
+        mu_plane in 0.1..0.4f64,
+        mu_wall in 0.05..0.6f64,
+        excess in 0.1..1.5f64,
+    ) {
+        let c = l as f64 * mu_plane + excess;
+        let mut s = Scene::new(l, mu, mu_plane, c, 0.005, 0);
+        s.mu_wall = mu_wall;
+        let band = chatter(&s, c);
+        let steady = run_to_steady(&s, band, 20_000, 5_000.0);
+        prop_assume!(steady.is_ok());
+        let steady = steady.unwrap();
+        prop_assert!(steady.is_some(), "no steady state within 5000 time units");
+        let steady = steady.unwrap();
+        for w in &steady.omega_mean {
+            let d = [(w - 1.0).abs(), w.abs(), (w + 1.0).abs()].into_iter().fold(f64::INFINITY, f64::min);
+            prop_assert!(d <= band, "mean omega' {w} not within {band} of -1, 0, 1 ({:?})", steady.omega_mean);
+        }
+        if l == 1 {
+            let up = oracle::one_cylinder_accel(mu_plane, mu_wall, c, 1.0);
+            prop_assume!(up.abs() > 1e-3);
+            let expected = if up < 0.0 { 0.0 } else { 1.0 };
+            prop_assert!((steady.omega_mean[0] - expected).abs() <= band);
         }
     }
 }

@@ -80,7 +80,12 @@ pub struct Steady {
 /// Steps `scene`'s chain in windows of `window_steps` until a window whose mean acceleration
 /// is within the chatter bound, `max_i |omega'_i(end) - omega'_i(start)| <= 2 band` (each end
 /// is within `band` of the fixed point), or until `max_time`. `Err` carries a step error.
-pub fn run_to_steady(scene: &Scene, band: f64, window_steps: u64, max_time: f64) -> Result<Option<Steady>, rollchain::StepError> {
+pub fn run_to_steady(
+    scene: &Scene,
+    band: f64,
+    window_steps: u64,
+    max_time: f64,
+) -> Result<Option<Steady>, rollchain::StepError> {
     let mut chain = rollchain_host::sim::build(scene).expect("valid scene");
     let l = scene.cylinders;
     let mut f = rollchain_host::sim::DynForces::default();
@@ -89,15 +94,20 @@ pub fn run_to_steady(scene: &Scene, band: f64, window_steps: u64, max_time: f64)
         let (mut w, mut n, mut t) = (vec![0.0; l], vec![0.0; l + 1], vec![0.0; l + 1]);
         for _ in 0..window_steps {
             chain.step(Some(&mut f))?;
-            for i in 0..l {
-                w[i] += chain.omega()[i];
+            for (acc, x) in w.iter_mut().zip(chain.omega()) {
+                *acc += x;
             }
             for k in 0..=l {
                 n[k] += f.normal[k];
                 t[k] += f.tangential[k];
             }
         }
-        let change = chain.omega().iter().zip(&start).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        let change = chain
+            .omega()
+            .iter()
+            .zip(&start)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
         let tw = window_steps as f64 * scene.dt;
         if change <= 2.0 * band {
             let k = window_steps as f64;
