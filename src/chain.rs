@@ -8,7 +8,7 @@
 use crate::drives::{Compression, Constant};
 use crate::error::{ParamError, StepError};
 use crate::float::Float;
-use crate::forces::{diagnose, solve, ForceSink, Forces};
+use crate::forces::{diagnose, solve, ForceSink, Forces, Update};
 use crate::params::{finite, positive, Control, Frictionless, Params, Walls};
 
 /// What the chain keeps of the rotation angles, chosen by type.
@@ -88,6 +88,7 @@ pub struct Chain<
     schedule: S,
     dt: F,
     half_dt: F,
+    update: Update<F>,
     omega: [F; L],
     angles: A,
     steps: u64,
@@ -112,6 +113,7 @@ impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>> Chain<F, L, S, W,
             schedule,
             dt,
             half_dt: dt * F::HALF,
+            update: Update::new(&params, dt),
             omega: [F::ZERO; L],
             angles: NoAngles,
             steps: 0,
@@ -126,6 +128,7 @@ impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>> Chain<F, L, S, W,
             schedule: self.schedule,
             dt: self.dt,
             half_dt: self.half_dt,
+            update: self.update,
             omega: self.omega,
             angles: Angles::start(),
             steps: self.steps,
@@ -199,7 +202,7 @@ impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>, A: Rotation<F, L>
             self.control,
             c,
             &self.omega,
-            self.dt,
+            &self.update,
             &mut f,
             &mut next,
         );
@@ -211,7 +214,7 @@ impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>, A: Rotation<F, L>
                 self.control,
                 c,
                 &self.omega,
-                self.dt,
+                &self.update,
                 t,
             ))
         }
@@ -249,12 +252,12 @@ impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>, A: Rotation<F, L>
             self.control,
             c,
             &old,
-            self.dt,
+            &self.update,
             sink,
             &mut self.omega,
         ) {
             self.omega = old;
-            return Err(diagnose(&self.params, self.control, c, &old, self.dt, t));
+            return Err(diagnose(&self.params, self.control, c, &old, &self.update, t));
         }
         self.angles.advance(&old, &self.omega, self.half_dt);
         self.steps += 1;

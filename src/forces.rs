@@ -117,102 +117,207 @@ impl<F: Float, const L: usize> ForceSink<F, L> for Forces<F, L> {
     }
 }
 
-/// Calls `body(j, table)` for every cylinder `j = 0..L` (0-based) with the recurrence table of
-/// its type; the first and last cylinders are peeled off so the interior loop has no branch.
-#[inline(always)]
-fn for_each_cylinder<F: Float, W: Walls<F>, const L: usize>(
-    p: &Params<F, W>,
-    mut body: impl FnMut(usize, &Recurrence<F>),
-) {
-    if L == 1 {
-        body(0, &p.single);
-    } else {
-        body(0, &p.first);
-        for j in 1..L - 1 {
-            body(j, &p.inner);
+/// The explicit update `omega'_{n+1} = omega'_n + dt (c0 + c1 T_{i-1} + c2 T_i)` (see
+/// `Params::accel`) with the coefficients pre-multiplied by `dt`, so that the far contact's
+/// force enters through one multiply-add.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Update<F> {
+    /// `dt [c0, c1, c2]` by `s + 1`.
+    pub scaled: [[F; 4]; 3],
+}
+
+impl<F: Float> Update<F> {
+    pub(crate) fn new<W: Walls<F>>(p: &Params<F, W>, dt: F) -> Self {
+        let mut scaled = p.accel;
+        for row in scaled.iter_mut() {
+            for x in row.iter_mut() {
+                *x = dt * *x;
+            }
         }
-        body(L - 1, &p.last);
+        Self { scaled }
     }
 }
 
-/// The factors of cylinder `j`: `(f, g, sigma_right slot, s slot)`, so that `N_j = f N_{j-1} + g`.
+/// Which end a recurrence starts from.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Side {
+    /// From `N_0` rightwards: cylinders `0..L/2`.
+    Left,
+    /// From `N_L` leftwards: cylinders `L/2..L`.
+    Right,
+}
+
+/// Calls `body(side, j, table)` once for every cylinder `j = 0..L` (0-based): the left half
+/// from the left end, the right half from the right end, interleaved so that the two
+/// dependency chains overlap. The end cylinders are peeled off (their tables differ) so the
+/// interior loop has no branch.
 #[inline(always)]
-fn factors<F: Float, const L: usize>(
-    omega: &[F; L],
-    j: usize,
-    table: &Recurrence<F>,
-    sigma_left: usize,
-) -> (F, F, usize, usize) {
-    let w = omega[j];
-    let next = if j + 1 < L { omega[j + 1] } else { F::ZERO };
-    let sigma_right = sign_slot(w + next);
-    let s = sign_slot(F::ONE - w);
-    let f = table.f[(9 * s + 3 * sigma_left + sigma_right) & 31];
-    let g = table.g[(3 * s + sigma_right) & 15];
-    (f, g, sigma_right, s)
+fn two_ended<F: Float, W: Walls<F>, const L: usize>(
+    p: &Params<F, W>,
+    mut body: impl FnMut(Side, usize, &Recurrence<F>),
+) {
+    let m = L / 2;
+    if L == 1 {
+        body(Side::Right, 0, &p.single);
+        return;
+    }
+    body(Side::Left, 0, &p.first);
+    body(Side::Right, L - 1, &p.last);
+    for k in 1..m {
+        body(Side::Left, k, &p.inner);
+        body(Side::Right, L - 1 - k, &p.inner);
+    }
+    if L - m > m && m >= 1 {
+        body(Side::Right, m, &p.inner);
+    }
+}
+
+/// Contact signs carried along the two recurrences: each side computes one new contact sign
+/// per cylinder (the far contact) and the plane sign.
+struct Carried {
+    /// Sign slot of the left contact of the next left-side cylinder.
+    left: usize,
+    /// Sign slot of the right contact of the next right-side cylinder.
+    right: usize,
+}
+
+impl Carried {
+    #[inline(always)]
+    fn start<F: Float, const L: usize>(omega: &[F; L]) -> Self {
+        Self {
+            left: sign_slot(omega[0]),
+            right: sign_slot(omega[L - 1]),
+        }
+    }
+
+    /// Table index `9 (s+1) + 3 (sigma_l+1) + (sigma_r+1)` of cylinder `j` and its sign slots
+    /// `(s, sigma_l, sigma_r)`.
+    #[inline(always)]
+    fn next<F: Float, const L: usize>(&mut self, side: Side, omega: &[F; L], j: usize) -> (usize, usize, usize, usize) {
+        let w = omega[j];
+        let s = sign_slot(F::ONE - w);
+        let (sl, sr) = match side {
+            Side::Left => {
+                let next = if j + 1 < L { omega[j + 1] } else { F::ZERO };
+                let sr = sign_slot(w + next);
+                let sl = self.left;
+                self.left = sr;
+                (sl, sr)
+            }
+            Side::Right => {
+                let prev = if j > 0 { omega[j - 1] } else { F::ZERO };
+                let sl = sign_slot(prev + w);
+                let sr = self.right;
+                self.right = sl;
+                (sl, sr)
+            }
+        };
+        ((9 * s + 3 * sl + sr) & 31, s, sl, sr)
+    }
 }
 
 /// One force solve at angular velocities `omega` and compression `c`, writing the explicit
-/// update `omega + dt * accel` into `out`. Returns `true` when every `N_k >= 0`, every
+/// update `omega + dt * accel` (coefficients in `update`) into `out`. Returns `true` when every `N_k >= 0`, every
 /// `R_i >= 0` and every new angular velocity is finite.
 ///
-/// Two serial passes, no scratch array: pass 1 carries `a_i, b_i` to the right end to close
-/// the chain (`N_0`), pass 2 runs the recurrence `N_i = f_i N_{i-1} + g_i` again from the
-/// known `N_0` and evaluates the forces on the way. Each pass is one dependent multiply-add per
-/// cylinder; the sign and table work is independent and overlaps with it.
+/// No scratch array. Pass 1 carries the recurrence from both ends to the middle contact
+/// `m = L / 2`: `N_m = a N_0 + b` from the left, `N_m = c N_L + d` from the right, which with
+/// the control closes the chain (one division). Pass 2 runs both recurrences again from the
+/// now known `N_0`, `N_m = a N_0 + b` and `N_L` and evaluates the forces on the way. Each pass
+/// is two independent chains of about `L / 2` dependent multiply-adds; the sign and table work
+/// overlaps with them.
 #[inline(always)]
 pub(crate) fn solve<F: Float, W: Walls<F>, K: ForceSink<F, L>, const L: usize>(
     p: &Params<F, W>,
     control: Control,
     c: F,
     omega: &[F; L],
-    dt: F,
+    update: &Update<F>,
     sink: &mut K,
     out: &mut [F; L],
 ) -> bool {
-    let sigma0 = sign_slot(omega[0]);
-    // Pass 1: N_L = a_L N_0 + b_L.
-    let (mut a, mut b, mut sigma_left) = (F::ONE, F::ZERO, sigma0);
-    for_each_cylinder::<F, W, L>(p, |j, table| {
-        let (f, g, sigma_right, _) = factors(omega, j, table, sigma_left);
-        a = a * f;
-        b = b * f + g;
-        sigma_left = sigma_right;
+    // Pass 1.
+    let (mut a, mut b, mut cr, mut d) = (F::ONE, F::ZERO, F::ONE, F::ZERO);
+    let mut carried = Carried::start(omega);
+    two_ended::<F, W, L>(p, |side, j, table| {
+        let (k, _, _, _) = carried.next(side, omega, j);
+        match side {
+            Side::Left => {
+                a = a * table.f[k];
+                b = b * table.f[k] + table.g[k];
+            }
+            Side::Right => {
+                cr = cr * table.f_back[k];
+                d = d * table.f_back[k] + table.g_back[k];
+            }
+        }
     });
-    // Closure of the chain: the one division of the solve.
-    let n0 = match control {
-        Control::Total => (c - b) / (F::ONE + a),
-        Control::Left => c,
+    // Closure: a N_0 + b = cr N_L + d with N_0 + N_L = C (total) or N_0 = C (left).
+    // (Two divisions side by side rather than N_L = C - N_0, so that neither end waits.)
+    let (n0, nl) = match control {
+        Control::Total => {
+            let den = a + cr;
+            ((cr * c + (d - b)) / den, (a * c + (b - d)) / den)
+        }
+        Control::Left => (c, (a * c + (b - d)) / cr),
     };
-    let t0 = if W::FRICTIONLESS {
-        F::ZERO
+    let sigma0 = sign_slot(omega[0]);
+    let sigma_l = sign_slot(omega[L - 1]);
+    let (t0, tl) = if W::FRICTIONLESS {
+        (F::ZERO, F::ZERO)
     } else {
-        p.wall_tan[sigma0 & 3] * n0
+        let (first, last) = if L == 1 { (&p.single, &p.single) } else { (&p.first, &p.last) };
+        (first.tan_left[sigma0 & 3] * n0, last.tan[sigma_l & 3] * nl)
     };
     sink.left_wall(n0, t0, c);
     // Pass 2: forces, accelerations and the update.
-    let mut min_n = n0;
+    let m = L / 2;
+    let n_mid = a * n0 + b;
+    let mut min_n = if n0 < nl { n0 } else { nl };
     let mut min_r = F::ONE;
     let mut nan = F::ZERO; // stays 0 unless a new omega is infinite or NaN
-    let (mut n_prev, mut t_prev, mut sigma_left) = (n0, t0, sigma0);
-    for_each_cylinder::<F, W, L>(p, |j, table| {
-        let (f, g, sigma_right, s) = factors(omega, j, table, sigma_left);
-        let n = f * n_prev + g;
-        let t = table.tan[sigma_right & 3] * n;
-        let r = F::ONE - t + t_prev;
+    let (mut n_left, mut t_left) = (n0, t0); // left chain: contact left of the next cylinder
+    let (mut n_right, mut t_right) = (nl, tl); // right chain: contact right of the next cylinder
+    let mut carried = Carried::start(omega);
+    two_ended::<F, W, L>(p, |side, j, table| {
+        let (k, s, sl, sr) = carried.next(side, omega, j);
+        // (N, T) of the cylinder's left and right contacts
+        let (nl_, tl_, nr_, tr_) = match side {
+            Side::Left => {
+                // the middle contact N_m comes straight from pass 1, off the chains
+                let n = if j + 1 == m { n_mid } else { table.f[k] * n_left + table.g[k] };
+                let t = table.tan[sr & 3] * n;
+                let left = (n_left, t_left);
+                n_left = n;
+                t_left = t;
+                (left.0, left.1, n, t)
+            }
+            Side::Right => {
+                let n = if j == m { n_mid } else { table.f_back[k] * n_right + table.g_back[k] };
+                let t = table.tan_left[sl & 3] * n;
+                let right = (n_right, t_right);
+                n_right = n;
+                t_right = t;
+                (n, t, right.0, right.1)
+            }
+        };
+        let r = F::ONE - tr_ + tl_;
         // Plane law S_i = mu' s_i R_i (equal to N_i - N_{i-1} by the recurrence, without its
         // cancellation at large compression).
-        let s = p.plane[s & 3] * r;
-        let accel = F::TWO * (t_prev + t + s);
-        let w = omega[j] + dt * accel;
+        let plane = p.plane[s & 3] * r;
+        // d omega'/dt' = 2 (T_{i-1} + T_i + S_i) = c0 + c1 T_{i-1} + c2 T_i (only for the sink)
+        let accel = p.accel[0][s & 3] + p.accel[1][s & 3] * tl_ + p.accel[2][s & 3] * tr_;
+        let u = &update.scaled;
+        let w = (omega[j] + u[0][s & 3]) + u[1][s & 3] * tl_ + u[2][s & 3] * tr_;
+        let n = match side {
+            Side::Left => nr_,
+            Side::Right => nl_,
+        };
         min_n = if n < min_n { n } else { min_n };
         min_r = if r < min_r { r } else { min_r };
         nan += w * F::ZERO;
-        sink.cylinder(j, n, t, r, s, accel);
+        sink.cylinder(j, nr_, tr_, r, plane, accel);
         out[j] = w;
-        n_prev = n;
-        t_prev = t;
-        sigma_left = sigma_right;
     });
     // NaN anywhere reaches `w` (and fails `nan == 0`); NaN in n or r also fails the minima.
     (min_n >= F::ZERO) & (min_r >= F::ZERO) & (nan == F::ZERO)
@@ -226,7 +331,7 @@ pub(crate) fn diagnose<F: Float, W: Walls<F>, const L: usize>(
     control: Control,
     c: F,
     omega: &[F; L],
-    dt: F,
+    update: &Update<F>,
     time: F,
 ) -> StepError {
     let time = time.to_f64();
@@ -239,7 +344,7 @@ pub(crate) fn diagnose<F: Float, W: Walls<F>, const L: usize>(
     }
     let mut f = Forces::default();
     let mut next = *omega;
-    solve(p, control, c, omega, dt, &mut f, &mut next);
+    solve(p, control, c, omega, update, &mut f, &mut next);
     for k in 0..=L {
         let n = f.normal_at(k).unwrap_or(F::ZERO);
         if !n.is_finite() {

@@ -110,34 +110,48 @@ pub(crate) fn sign_slot<F: Float>(x: F) -> usize {
 ///
 /// For cylinder `i` with plane sign `s = sgn(1 - omega'_i)` and contact signs `sigma_l`
 /// (contact `i - 1`) and `sigma_r` (contact `i`), index `9 (s+1) + 3 (sigma_l+1) + (sigma_r+1)`:
-/// `f = (1 - mu' mu_l s sigma_l) / (1 - mu' mu_r s sigma_r)`, and index `3 (s+1) + (sigma_r+1)`:
-/// `g = mu' s / (1 - mu' mu_r s sigma_r)`, so that `N_i = f N_{i-1} + g`. Tables are padded to a
-/// power of two so that masked indexing needs no bounds check.
+/// `f = (1 - mu' mu_l s sigma_l) / (1 - mu' mu_r s sigma_r)` and
+/// `g = mu' s / (1 - mu' mu_r s sigma_r)`, so that `N_i = f N_{i-1} + g`, and backwards
+/// `N_{i-1} = N_i / f - g / f`. Both denominators stay positive (`mu_k mu' < 1`, checked in
+/// [`Params::with_walls`]). Tables are padded to 32 so that masked indexing needs no bounds check.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Recurrence<F> {
     pub f: [F; 32],
-    pub g: [F; 16],
+    pub g: [F; 32],
+    /// `1 / f`.
+    pub f_back: [F; 32],
+    /// `-g / f`.
+    pub g_back: [F; 32],
+    /// `-mu_l sigma_l`: `T_{i-1} = tan_left N_{i-1}`, index `sigma_l + 1`.
+    pub tan_left: [F; 4],
     /// `-mu_r sigma_r`: `T_i = tan N_i`, index `sigma_r + 1`.
     pub tan: [F; 4],
 }
 
 impl<F: Float> Recurrence<F> {
     fn new(mu_left: F, mu_right: F, mu_plane: F) -> Self {
-        let mut f = [F::ZERO; 32];
-        let mut g = [F::ZERO; 16];
+        let z = [F::ZERO; 32];
+        let (mut f, mut g, mut f_back, mut g_back) = (z, z, z, z);
         let sign = [-F::ONE, F::ZERO, F::ONE];
         for (si, &s) in sign.iter().enumerate() {
             for (ri, &sr) in sign.iter().enumerate() {
                 let den = F::ONE - mu_plane * mu_right * s * sr;
-                g[3 * si + ri] = mu_plane * s / den;
                 for (li, &sl) in sign.iter().enumerate() {
-                    f[9 * si + 3 * li + ri] = (F::ONE - mu_plane * mu_left * s * sl) / den;
+                    let num = F::ONE - mu_plane * mu_left * s * sl;
+                    let k = 9 * si + 3 * li + ri;
+                    f[k] = num / den;
+                    g[k] = mu_plane * s / den;
+                    f_back[k] = den / num;
+                    g_back[k] = -(mu_plane * s) / num;
                 }
             }
         }
         Self {
             f,
             g,
+            f_back,
+            g_back,
+            tan_left: [mu_left, F::ZERO, -mu_left, F::ZERO],
             tan: [mu_right, F::ZERO, -mu_right, F::ZERO],
         }
     }
@@ -161,10 +175,11 @@ pub struct Params<F: Float, W: Walls<F> = Frictionless> {
     pub(crate) last: Recurrence<F>,
     /// The single cylinder of `L = 1`.
     pub(crate) single: Recurrence<F>,
-    /// `-mu'' sigma_0`, `T_0 = tan N_0`, index `sigma_0 + 1`.
-    pub(crate) wall_tan: [F; 4],
     /// `mu' s` indexed by `s + 1`.
     pub(crate) plane: [F; 4],
+    /// Acceleration `2 (T_{i-1} + T_i + mu' s R_i) = c0 + c1 T_{i-1} + c2 T_i` with
+    /// `R_i = 1 - T_i + T_{i-1}`: `[c0, c1, c2] = 2 [mu' s, 1 + mu' s, 1 - mu' s]`, by `s + 1`.
+    pub(crate) accel: [[F; 4]; 3],
 }
 
 impl<F: Float> Params<F, Frictionless> {
@@ -209,8 +224,12 @@ impl<F: Float, W: Walls<F>> Params<F, W> {
             first: Recurrence::new(mu_wall, mu, mu_plane),
             last: Recurrence::new(mu, mu_wall, mu_plane),
             single: Recurrence::new(mu_wall, mu_wall, mu_plane),
-            wall_tan: [mu_wall, F::ZERO, -mu_wall, F::ZERO],
             plane: [-mu_plane, F::ZERO, mu_plane, F::ZERO],
+            accel: [
+                [-F::TWO * mu_plane, F::ZERO, F::TWO * mu_plane, F::ZERO],
+                [F::TWO * (F::ONE - mu_plane), F::TWO, F::TWO * (F::ONE + mu_plane), F::ZERO],
+                [F::TWO * (F::ONE + mu_plane), F::TWO, F::TWO * (F::ONE - mu_plane), F::ZERO],
+            ],
         })
     }
 

@@ -84,7 +84,7 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 48, max_global_rejects: 4096, ..ProptestConfig::default() })]
 
     /// Frictionless walls, from rest, constant total compression: the steady state holds only
-    /// omega' = +-1 (each mean within the chatter band `dt a_max`), and the pattern is the one
+    /// omega' = +-1 (each mean within `L` chatter bands `dt a_max`), and the pattern is the one
     /// the oracle predicts from the transient structure (phase I + counter-rotating array,
     /// Eq. (17)). The phase-I length obeys the corrected closed-form bound `L1 <= X + 1`,
     /// and `X < L1` when no cylinder decelerates from the start (docs/errata.md).
@@ -110,8 +110,11 @@ proptest! {
         let steady = steady.unwrap();
         prop_assert!(steady.is_some(), "no steady state within 5000 time units");
         let steady = steady.unwrap();
+        // A cylinder k contacts along a stuck cluster from a rolling one deviates by up to k + 1
+        // one-step bands (each stuck contact's relative velocity stays within one band).
+        let tol = l as f64 * band;
         for w in &steady.omega_mean {
-            prop_assert!((w.abs() - 1.0).abs() <= band, "mean omega' {w} not within {band} of +-1 ({:?})", steady.omega_mean);
+            prop_assert!((w.abs() - 1.0).abs() <= tol, "mean omega' {w} not within {tol} of +-1 ({:?})", steady.omega_mean);
         }
         prop_assert_eq!(rollchain_host::run::pattern_of(&steady.omega_mean), pred.pattern.clone());
         if tr.l1 >= 1 && tr.l1 < l {
@@ -213,7 +216,7 @@ proptest! {
     /// against a wall (and neighbours jammed against it). One cylinder between rough walls
     /// accelerates at 2 mu'/(1 - mu' mu'') - 2 mu'' C while 0 < omega' < 1 and at
     /// 2 mu'/(1 + mu' mu'') + 2 mu'' C > 0 below 0, so it ends at 0 when the former is negative,
-    /// at 1 otherwise. Longer chains: every steady mean is within the chatter band of -1, 0 or 1.
+    /// at 1 otherwise. Longer chains: every steady mean is within `L` chatter bands of -1, 0 or 1.
     #[test]
     fn wall_friction_adds_the_jammed_state(
         l in 1usize..=6,
@@ -231,9 +234,11 @@ proptest! {
         let steady = steady.unwrap();
         prop_assert!(steady.is_some(), "no steady state within 5000 time units");
         let steady = steady.unwrap();
+        // as above: up to L one-step bands along a stuck cluster
+        let tol = l as f64 * band;
         for w in &steady.omega_mean {
             let d = [(w - 1.0).abs(), w.abs(), (w + 1.0).abs()].into_iter().fold(f64::INFINITY, f64::min);
-            prop_assert!(d <= band, "mean omega' {w} not within {band} of -1, 0, 1 ({:?})", steady.omega_mean);
+            prop_assert!(d <= tol, "mean omega' {w} not within {tol} of -1, 0, 1 ({:?})", steady.omega_mean);
         }
         if l == 1 {
             let up = oracle::one_cylinder_accel(mu_plane, mu_wall, c, 1.0);
