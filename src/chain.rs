@@ -257,7 +257,14 @@ impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>, A: Rotation<F, L>
             &mut self.omega,
         ) {
             self.omega = old;
-            return Err(diagnose(&self.params, self.control, c, &old, &self.update, t));
+            return Err(diagnose(
+                &self.params,
+                self.control,
+                c,
+                &old,
+                &self.update,
+                t,
+            ));
         }
         self.angles.advance(&old, &self.omega, self.half_dt);
         self.steps += 1;

@@ -12,19 +12,20 @@
 //!
 //! Eliminating `S_i` and `R_i` gives the first-order recurrence
 //! `N_i (1 - mu' s_i m_i) = N_{i-1} (1 - mu' s_i m_{i-1}) + mu' s_i` with `m_k = mu_k sigma_k`,
-//! `N_i = f_i N_{i-1} + g_i`, so `N_L = a_L N_0 + b_L` with `a_i = a_{i-1} f_i`,
-//! `b_i = b_{i-1} f_i + g_i`. The closure is
-//! `N_0 = (C - b_L) / (1 + a_L)` for [`Control::Total`] and `N_0 = C` for [`Control::Left`].
-//! The factors `f_i, g_i` take only 27 values per cylinder type, tabulated in
-//! [`crate::Params`] and looked up by the three signs, so the per-cylinder loop has no
-//! division: one division per solve closes the chain.
+//! i.e. `N_i = f_i N_{i-1} + g_i`. Run from the left to the middle contact `m = L / 2` it gives
+//! `N_m = a N_0 + b`, run backwards from the right `N_m = c N_L + d`; the control
+//! (`N_0 + N_L = C` for [`Control::Total`], `N_0 = C` for [`Control::Left`]) closes the chain
+//! with one division (two side by side for the total). The factors take only 27 values per
+//! cylinder type, tabulated in [`crate::Params`] and looked up by the three signs, so the
+//! per-cylinder loops have no division.
 
 use crate::error::StepError;
 use crate::float::Float;
 use crate::params::{sign_slot, Control, Params, Recurrence, Walls};
 
-/// Receives the forces of a solve, contact by contact, left to right. `()` discards them at
-/// no cost; [`Forces`] stores them.
+/// Receives the forces of a solve: the left wall first, then every cylinder once, in an
+/// unspecified order (the solve works from both ends). `()` discards them at no cost; [`Forces`]
+/// stores them.
 pub trait ForceSink<F: Float, const L: usize> {
     /// The left wall contact: `N_0`, `T_0`, and the compression `C(t')`.
     fn left_wall(&mut self, n0: F, t0: F, compression: F);
@@ -193,7 +194,12 @@ impl Carried {
     /// Table index `9 (s+1) + 3 (sigma_l+1) + (sigma_r+1)` of cylinder `j` and its sign slots
     /// `(s, sigma_l, sigma_r)`.
     #[inline(always)]
-    fn next<F: Float, const L: usize>(&mut self, side: Side, omega: &[F; L], j: usize) -> (usize, usize, usize, usize) {
+    fn next<F: Float, const L: usize>(
+        &mut self,
+        side: Side,
+        omega: &[F; L],
+        j: usize,
+    ) -> (usize, usize, usize, usize) {
         let w = omega[j];
         let s = sign_slot(F::ONE - w);
         let (sl, sr) = match side {
@@ -240,15 +246,15 @@ pub(crate) fn solve<F: Float, W: Walls<F>, K: ForceSink<F, L>, const L: usize>(
     let (mut a, mut b, mut cr, mut d) = (F::ONE, F::ZERO, F::ONE, F::ZERO);
     let mut carried = Carried::start(omega);
     two_ended::<F, W, L>(p, |side, j, table| {
-        let (k, _, _, _) = carried.next(side, omega, j);
+        let (k, s, sl, sr) = carried.next(side, omega, j);
         match side {
             Side::Left => {
                 a = a * table.f[k];
-                b = b * table.f[k] + table.g[k];
+                b = b * table.f[k] + table.g[(3 * s + sr) & 15];
             }
             Side::Right => {
                 cr = cr * table.f_back[k];
-                d = d * table.f_back[k] + table.g_back[k];
+                d = d * table.f_back[k] + table.g_back[(3 * s + sl) & 15];
             }
         }
     });
@@ -266,7 +272,11 @@ pub(crate) fn solve<F: Float, W: Walls<F>, K: ForceSink<F, L>, const L: usize>(
     let (t0, tl) = if W::FRICTIONLESS {
         (F::ZERO, F::ZERO)
     } else {
-        let (first, last) = if L == 1 { (&p.single, &p.single) } else { (&p.first, &p.last) };
+        let (first, last) = if L == 1 {
+            (&p.single, &p.single)
+        } else {
+            (&p.first, &p.last)
+        };
         (first.tan_left[sigma0 & 3] * n0, last.tan[sigma_l & 3] * nl)
     };
     sink.left_wall(n0, t0, c);
@@ -285,7 +295,11 @@ pub(crate) fn solve<F: Float, W: Walls<F>, K: ForceSink<F, L>, const L: usize>(
         let (nl_, tl_, nr_, tr_) = match side {
             Side::Left => {
                 // the middle contact N_m comes straight from pass 1, off the chains
-                let n = if j + 1 == m { n_mid } else { table.f[k] * n_left + table.g[k] };
+                let n = if j + 1 == m {
+                    n_mid
+                } else {
+                    table.f[k] * n_left + table.g[(3 * s + sr) & 15]
+                };
                 let t = table.tan[sr & 3] * n;
                 let left = (n_left, t_left);
                 n_left = n;
@@ -293,7 +307,11 @@ pub(crate) fn solve<F: Float, W: Walls<F>, K: ForceSink<F, L>, const L: usize>(
                 (left.0, left.1, n, t)
             }
             Side::Right => {
-                let n = if j == m { n_mid } else { table.f_back[k] * n_right + table.g_back[k] };
+                let n = if j == m {
+                    n_mid
+                } else {
+                    table.f_back[k] * n_right + table.g_back[(3 * s + sl) & 15]
+                };
                 let t = table.tan_left[sl & 3] * n;
                 let right = (n_right, t_right);
                 n_right = n;

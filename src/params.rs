@@ -113,15 +113,17 @@ pub(crate) fn sign_slot<F: Float>(x: F) -> usize {
 /// `f = (1 - mu' mu_l s sigma_l) / (1 - mu' mu_r s sigma_r)` and
 /// `g = mu' s / (1 - mu' mu_r s sigma_r)`, so that `N_i = f N_{i-1} + g`, and backwards
 /// `N_{i-1} = N_i / f - g / f`. Both denominators stay positive (`mu_k mu' < 1`, checked in
-/// [`Params::with_walls`]). Tables are padded to 32 so that masked indexing needs no bounds check.
+/// [`Params::with_walls`]). Tables are padded to a power of two so that masked indexing needs
+/// no bounds check.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Recurrence<F> {
     pub f: [F; 32],
-    pub g: [F; 32],
-    /// `1 / f`.
+    /// `g` by `3 (s+1) + (sigma_r+1)` (it does not depend on `sigma_l`).
+    pub g: [F; 16],
+    /// `1 / f`, indexed like `f`.
     pub f_back: [F; 32],
-    /// `-g / f`.
-    pub g_back: [F; 32],
+    /// `-g / f = -mu' s / (1 - mu' mu_l s sigma_l)` by `3 (s+1) + (sigma_l+1)`.
+    pub g_back: [F; 16],
     /// `-mu_l sigma_l`: `T_{i-1} = tan_left N_{i-1}`, index `sigma_l + 1`.
     pub tan_left: [F; 4],
     /// `-mu_r sigma_r`: `T_i = tan N_i`, index `sigma_r + 1`.
@@ -130,8 +132,8 @@ pub(crate) struct Recurrence<F> {
 
 impl<F: Float> Recurrence<F> {
     fn new(mu_left: F, mu_right: F, mu_plane: F) -> Self {
-        let z = [F::ZERO; 32];
-        let (mut f, mut g, mut f_back, mut g_back) = (z, z, z, z);
+        let (mut f, mut f_back) = ([F::ZERO; 32], [F::ZERO; 32]);
+        let (mut g, mut g_back) = ([F::ZERO; 16], [F::ZERO; 16]);
         let sign = [-F::ONE, F::ZERO, F::ONE];
         for (si, &s) in sign.iter().enumerate() {
             for (ri, &sr) in sign.iter().enumerate() {
@@ -140,9 +142,9 @@ impl<F: Float> Recurrence<F> {
                     let num = F::ONE - mu_plane * mu_left * s * sl;
                     let k = 9 * si + 3 * li + ri;
                     f[k] = num / den;
-                    g[k] = mu_plane * s / den;
                     f_back[k] = den / num;
-                    g_back[k] = -(mu_plane * s) / num;
+                    g[3 * si + ri] = mu_plane * s / den;
+                    g_back[3 * si + li] = -(mu_plane * s) / num;
                 }
             }
         }
@@ -227,8 +229,18 @@ impl<F: Float, W: Walls<F>> Params<F, W> {
             plane: [-mu_plane, F::ZERO, mu_plane, F::ZERO],
             accel: [
                 [-F::TWO * mu_plane, F::ZERO, F::TWO * mu_plane, F::ZERO],
-                [F::TWO * (F::ONE - mu_plane), F::TWO, F::TWO * (F::ONE + mu_plane), F::ZERO],
-                [F::TWO * (F::ONE + mu_plane), F::TWO, F::TWO * (F::ONE - mu_plane), F::ZERO],
+                [
+                    F::TWO * (F::ONE - mu_plane),
+                    F::TWO,
+                    F::TWO * (F::ONE + mu_plane),
+                    F::ZERO,
+                ],
+                [
+                    F::TWO * (F::ONE + mu_plane),
+                    F::TWO,
+                    F::TWO * (F::ONE - mu_plane),
+                    F::ZERO,
+                ],
             ],
         })
     }
