@@ -378,6 +378,28 @@ pub fn steady_pattern(
     // at most the leading run of positive initial accelerations.
     let start = all_sliding_accel(cylinders, c, control, value);
     let max_l1 = start.iter().take_while(|&&a| a > 0.0).count();
+    pattern_with_phase1_at_most(cylinders, c, control, value, max_l1)
+}
+
+/// The pattern a chain whose left part already rolls settles into when the compression moves
+/// slowly (quasi-static drive): the longest self-consistent phase I, without the start-up cap
+/// of [`steady_pattern`] (phase I persists where a start from rest would not build it).
+pub fn rolling_pattern(
+    cylinders: usize,
+    c: &Coefficients,
+    control: Control,
+    value: f64,
+) -> Result<Option<PatternPrediction>, OracleError> {
+    pattern_with_phase1_at_most(cylinders, c, control, value, cylinders)
+}
+
+fn pattern_with_phase1_at_most(
+    cylinders: usize,
+    c: &Coefficients,
+    control: Control,
+    value: f64,
+    max_l1: usize,
+) -> Result<Option<PatternPrediction>, OracleError> {
     let mut best = None;
     for l1 in 0..=max_l1 {
         if l1 > 0 && c.mu >= 1.0 {

@@ -177,8 +177,9 @@ fn pattern_at(s: &Scene, c: f64) -> Option<String> {
         .map(|p| p.pattern)
 }
 
-/// Quasi-static expectation for a slow drive: the time average, over the run, of the steady
-/// pattern predicted at the instantaneous compression (`+1`/`-1` per cylinder), from `t_from`.
+/// Quasi-static expectation for a slow drive: the time average, over the run, of the pattern
+/// predicted at the instantaneous compression for a chain that already rolls
+/// ([`oracle::rolling_pattern`], `+1`/`-1` per cylinder), from `t_from`.
 pub fn quasi_static_mean(s: &Scene, t_from: f64) -> Vec<f64> {
     let t_end = s.dt * s.steps as f64;
     let n = 4000;
@@ -187,7 +188,8 @@ pub fn quasi_static_mean(s: &Scene, t_from: f64) -> Vec<f64> {
     for k in 0..n {
         let t = t_from + (t_end - t_from) * (k as f64 + 0.5) / n as f64;
         let c = s.compression + s.amplitude * (s.angular_frequency * t).cos();
-        if let Some(p) = pattern_at(s, c) {
+        if let Ok(Some(p)) = oracle::rolling_pattern(s.cylinders, &coeffs(s), s.control, c) {
+            let p = p.pattern;
             for (a, ch) in acc.iter_mut().zip(p.chars()) {
                 *a += if ch == '+' { 1.0 } else { -1.0 };
             }
