@@ -113,8 +113,11 @@ pub fn polar(
     let mut svg = String::new();
     {
         let n = angles.len().max(1) as f64;
-        let width = (180.0 * n).clamp(400.0, 1800.0) as u32;
-        let root = SVGBackend::with_string(&mut svg, (width, 300)).into_drawing_area();
+        // equal scales on both axes: each cylinder's panel is 2.4 x 2.4 units
+        let panel = (1800.0 / n).clamp(60.0, 200.0);
+        let width = (panel * n) as u32 + 20;
+        let height = panel as u32 + 50;
+        let root = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| e.to_string())?;
         let mut chart = ChartBuilder::on(&root)
             .caption(title, ("sans-serif", 16))
