@@ -81,11 +81,16 @@ pub fn oracle_report(
 
 /// The oracle's predictions for a simulated scene (constant-compression predictions only when
 /// the drive amplitude is zero).
-pub fn predictions(scene: &sim::Scene, c: &Coefficients, _n_left_mean: Option<f64>) -> Value {
+pub fn predictions(scene: &sim::Scene) -> Value {
     let value = if scene.amplitude == 0.0 {
         scene.compression
     } else {
         f64::NAN
     };
-    oracle_report(c, scene.control, value, Some(scene.cylinders))
+    oracle_report(
+        &scene.coefficients(),
+        scene.control,
+        value,
+        Some(scene.cylinders),
+    )
 }

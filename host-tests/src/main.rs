@@ -52,11 +52,9 @@ impl Confinement {
     }
 }
 
+/// Friction coefficients (dimensionless).
 #[derive(Args, Debug)]
-struct SimulateArgs {
-    /// Number of cylinders L (1..=256).
-    #[arg(long)]
-    cylinders: usize,
+struct Friction {
     /// Cylinder-cylinder friction mu.
     #[arg(long, allow_negative_numbers = true)]
     mu: f64,
@@ -66,6 +64,25 @@ struct SimulateArgs {
     /// Cylinder-wall friction mu''.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     mu_wall: f64,
+}
+
+impl Friction {
+    fn coefficients(&self) -> Coefficients {
+        Coefficients {
+            mu: self.mu,
+            mu_plane: self.mu_plane,
+            mu_wall: self.mu_wall,
+        }
+    }
+}
+
+#[derive(Args, Debug)]
+struct SimulateArgs {
+    /// Number of cylinders L (1..=256).
+    #[arg(long)]
+    cylinders: usize,
+    #[command(flatten)]
+    friction: Friction,
     #[command(flatten)]
     confinement: Confinement,
     /// Drive amplitude A: compression C + A cos(W t').
@@ -108,15 +125,8 @@ struct SceneArgs {
 
 #[derive(Args, Debug)]
 struct OracleArgs {
-    /// Cylinder-cylinder friction mu.
-    #[arg(long, allow_negative_numbers = true)]
-    mu: f64,
-    /// Cylinder-plane friction mu'.
-    #[arg(long, allow_negative_numbers = true)]
-    mu_plane: f64,
-    /// Cylinder-wall friction mu''.
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
-    mu_wall: f64,
+    #[command(flatten)]
+    friction: Friction,
     /// Total confinement N_0 + N_L (needs --cylinders for the pattern prediction).
     #[arg(long, allow_negative_numbers = true, conflicts_with = "left")]
     total: Option<f64>,
@@ -144,9 +154,9 @@ fn simulate(a: SimulateArgs) -> Result<(), String> {
     }
     let scene = Scene {
         cylinders: a.cylinders,
-        mu: a.mu,
-        mu_plane: a.mu_plane,
-        mu_wall: a.mu_wall,
+        mu: a.friction.mu,
+        mu_plane: a.friction.mu_plane,
+        mu_wall: a.friction.mu_wall,
         control,
         compression: value,
         amplitude: a.amplitude,
@@ -154,11 +164,6 @@ fn simulate(a: SimulateArgs) -> Result<(), String> {
         dt: a.dt,
         steps: a.steps,
         omega0: a.omega0.clone(),
-    };
-    let coeffs = Coefficients {
-        mu: a.mu,
-        mu_plane: a.mu_plane,
-        mu_wall: a.mu_wall,
     };
     let mut rows = Vec::new();
     let keep = a.csv.is_some();
@@ -172,7 +177,7 @@ fn simulate(a: SimulateArgs) -> Result<(), String> {
         write_csv_atomic(path, &csv_header(a.cylinders, a.forces), &rows)
             .map_err(|e| format!("--csv {}: {e}", path.display()))?;
     }
-    let oracle = predictions(&scene, &coeffs, Some(summary.n_left_mean));
+    let oracle = predictions(&scene);
     if a.json {
         let mut v = serde_json::to_value(&summary).map_err(|e| e.to_string())?;
         v["oracle"] = oracle;
@@ -190,12 +195,8 @@ fn simulate(a: SimulateArgs) -> Result<(), String> {
 }
 
 fn oracle(a: OracleArgs) -> Result<(), String> {
-    let coeffs = Coefficients {
-        mu: a.mu,
-        mu_plane: a.mu_plane,
-        mu_wall: a.mu_wall,
-    };
-    rollchain::Params::with_wall_friction(a.mu, a.mu_plane, a.mu_wall)
+    let coeffs = a.friction.coefficients();
+    rollchain::Params::with_wall_friction(coeffs.mu, coeffs.mu_plane, coeffs.mu_wall)
         .map_err(|e| e.to_string())?;
     let (control, value) = match (a.total, a.left) {
         (Some(c), _) => (Control::Total, c),

@@ -6,7 +6,7 @@
 //! `2 pi nu = 0.02` (given, Fig. 9), `0.2` (period near the transition time of Fig. 7) and
 //! `2.0`; `mu = 0.4` where the paper leaves it unstated (Fig. 5, where it plays no role).
 
-use crate::oracle::{self, Coefficients};
+use crate::oracle;
 use crate::plot;
 use crate::run::{csv_header, csv_row, run, write_csv_atomic, Sample, Summary};
 use crate::sim::Scene;
@@ -125,14 +125,6 @@ impl Recorded {
     }
 }
 
-fn coeffs(s: &Scene) -> Coefficients {
-    Coefficients {
-        mu: s.mu,
-        mu_plane: s.mu_plane,
-        mu_wall: s.mu_wall,
-    }
-}
-
 /// Fig. 5: one cylinder, `N_0 + N_1 = 4`, `mu' = 0.3`, from `omega' = -1`.
 pub fn fig5_scene() -> Scene {
     let mut s = Scene::new(1, 0.4, 0.3, 4.0, 0.005, 2000);
@@ -171,7 +163,7 @@ pub fn fig10_scene(w: f64) -> Scene {
 
 /// Predicted pattern from rest at constant compression `c`.
 fn pattern_at(s: &Scene, c: f64) -> Option<String> {
-    oracle::steady_pattern(s.cylinders, &coeffs(s), s.control, c)
+    oracle::steady_pattern(s.cylinders, &s.coefficients(), s.control, c)
         .ok()
         .flatten()
         .map(|p| p.pattern)
@@ -188,7 +180,7 @@ pub fn quasi_static_mean(s: &Scene, t_from: f64) -> Vec<f64> {
     for k in 0..n {
         let t = t_from + (t_end - t_from) * (k as f64 + 0.5) / n as f64;
         let c = s.compression + s.amplitude * (s.angular_frequency * t).cos();
-        if let Ok(Some(p)) = oracle::rolling_pattern(s.cylinders, &coeffs(s), s.control, c) {
+        if let Ok(Some(p)) = oracle::rolling_pattern(s.cylinders, &s.coefficients(), s.control, c) {
             let p = p.pattern;
             for (a, ch) in acc.iter_mut().zip(p.chars()) {
                 *a += if ch == '+' { 1.0 } else { -1.0 };
@@ -264,7 +256,7 @@ fn fig7(out: &Path, rows: &mut Vec<Row>) -> Result<(), String> {
             &name,
             &format!("Fig. 7: L = 4, N0 + NL = {c}, mu = 0.4, mu' = 0.3"),
         )?;
-        let pred = oracle::steady_pattern(4, &coeffs(&r.scene), Control::Total, c)
+        let pred = oracle::steady_pattern(4, &r.scene.coefficients(), Control::Total, c)
             .map_err(|e| e.to_string())?
             .ok_or("fig7: no prediction")?;
         let window: Vec<(f64, f64)> = r

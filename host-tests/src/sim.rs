@@ -79,6 +79,15 @@ impl Scene {
             omega0: Vec::new(),
         }
     }
+    /// The friction coefficients, for the oracle.
+    pub fn coefficients(&self) -> crate::oracle::Coefficients {
+        crate::oracle::Coefficients {
+            mu: self.mu,
+            mu_plane: self.mu_plane,
+            mu_wall: self.mu_wall,
+        }
+    }
+
     /// The compression drive of this scene.
     pub fn drive(&self) -> Result<Drive, rollchain::ParamError> {
         if self.amplitude == 0.0 {

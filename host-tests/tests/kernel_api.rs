@@ -269,3 +269,48 @@ fn si_scales_of_the_experiment() {
     assert!((e.newtons(1.0) - 0.0561 * 9.81).abs() < 1e-15);
     assert!((e.radians(1.0) - 75e-6 * 75e-6 / (9.81 * 0.0125)).abs() < 1e-20);
 }
+
+/// The kernel's trajectory against the independent dense implementation of the same scheme
+/// (`reference::step`, Gaussian elimination of the 5L+2 system), step by step from the same
+/// start. Both round differently (about eps per operation), so the trajectories agree to
+/// accumulated round-off, `n * 64 L eps` after n steps (a relative velocity rounding to the
+/// other side of zero in one of them would break this; it does not happen on these scenes).
+#[test]
+fn trajectory_matches_the_dense_reference() {
+    use rollchain_host::reference;
+    use rollchain_host::scenes::{fig5_scene, fig6_scene, fig7_scene, fig8_scene};
+    let mut scenes = vec![
+        fig5_scene(),
+        fig6_scene(),
+        fig7_scene(1.4),
+        fig7_scene(1.6),
+        fig8_scene(1.58, 0.2),
+    ];
+    let mut long = rollchain_host::sim::Scene::new(16, 0.1, 0.2, 3.6, 0.01, 0);
+    long.mu_wall = 0.1;
+    scenes.push(long);
+    for mut s in scenes {
+        s.steps = 1500;
+        let mut chain = rollchain_host::sim::build(&s).unwrap();
+        let mut w: Vec<f64> = if s.omega0.is_empty() {
+            vec![0.0; s.cylinders]
+        } else {
+            s.omega0.clone()
+        };
+        let drive = s.drive().unwrap();
+        for n in 1..=s.steps {
+            let t = (n - 1) as f64 * s.dt;
+            let c = rollchain::Compression::at(&drive, t);
+            w = reference::step(s.mu, s.mu_plane, s.mu_wall, s.control, c, &w, s.dt).unwrap();
+            chain.step(None).unwrap();
+            let tol = n as f64 * 64.0 * s.cylinders as f64 * f64::EPSILON;
+            for (a, b) in chain.omega().iter().zip(&w) {
+                assert!(
+                    (a - b).abs() <= tol,
+                    "L = {}, step {n}: {a} vs {b}",
+                    s.cylinders
+                );
+            }
+        }
+    }
+}

@@ -5,16 +5,8 @@
 mod common;
 use common::*;
 use rollchain::Control;
-use rollchain_host::oracle::{self, Coefficients};
+use rollchain_host::oracle;
 use rollchain_host::scenes::{fig5_scene, fig6_scene, fig7_scene, fig8_scene};
-
-fn coeffs(s: &rollchain_host::sim::Scene) -> Coefficients {
-    Coefficients {
-        mu: s.mu,
-        mu_plane: s.mu_plane,
-        mu_wall: s.mu_wall,
-    }
-}
 
 /// Fig. 5: from omega' = -1 the cylinder spins up at exactly 2 mu' (constant acceleration:
 /// the Euler step is exact, error is round-off, n eps per step), then stays within one step
@@ -85,7 +77,7 @@ fn fig7_patterns_and_array_acceleration() {
             s.dt = dt;
             s.steps = (60.0 / dt) as u64;
             let r = record(&s);
-            let pred = oracle::steady_pattern(4, &coeffs(&s), Control::Total, c)
+            let pred = oracle::steady_pattern(4, &s.coefficients(), Control::Total, c)
                 .unwrap()
                 .unwrap();
             assert_eq!(r.summary.pattern, paper, "C = {c}, dt {dt}");
@@ -146,7 +138,7 @@ fn fig8_low_and_high_frequency() {
             (frac - expected).abs() <= 0.05,
             "mean {mean}: fraction {frac}"
         );
-        let at_mean = oracle::steady_pattern(4, &coeffs(&s), Control::Total, mean)
+        let at_mean = oracle::steady_pattern(4, &s.coefficients(), Control::Total, mean)
             .unwrap()
             .unwrap();
         assert_eq!(at_mean.pattern.as_bytes()[1] == b'+', dominant_positive);

@@ -5,17 +5,9 @@ mod common;
 use common::*;
 use proptest::prelude::*;
 use rollchain::{Control, StepError};
-use rollchain_host::oracle::{self, Coefficients};
+use rollchain_host::oracle;
 use rollchain_host::reference;
 use rollchain_host::sim::{build, Scene};
-
-fn coeffs(s: &Scene) -> Coefficients {
-    Coefficients {
-        mu: s.mu,
-        mu_plane: s.mu_plane,
-        mu_wall: s.mu_wall,
-    }
-}
 
 /// Angular velocities with exact zeros of the relative velocities mixed in, so that the
 /// `sgn(0) = 0` branches are exercised.
@@ -97,7 +89,7 @@ proptest! {
     ) {
         let c = l as f64 * mu_plane + excess;
         let s = Scene::new(l, mu, mu_plane, c, 0.005, 0);
-        let pred = oracle::steady_pattern(l, &coeffs(&s), Control::Total, c).unwrap();
+        let pred = oracle::steady_pattern(l, &s.coefficients(), Control::Total, c).unwrap();
         prop_assume!(pred.is_some());
         let pred = pred.unwrap();
         let tr = &pred.transient;
@@ -118,10 +110,10 @@ proptest! {
         }
         prop_assert_eq!(rollchain_host::run::pattern_of(&steady.omega_mean), pred.pattern.clone());
         if tr.l1 >= 1 && tr.l1 < l {
-            let x = oracle::phase1_bound(&coeffs(&s), tr.normal[0]).unwrap();
+            let x = oracle::phase1_bound(&s.coefficients(), tr.normal[0]).unwrap();
             // Lower bound: when the phase is cut by the force criterion, not by a cylinder
             // that decelerates from the start.
-            let spin_up = oracle::all_sliding_accel(l, &coeffs(&s), Control::Total, c);
+            let spin_up = oracle::all_sliding_accel(l, &s.coefficients(), Control::Total, c);
             if spin_up.iter().take_while(|&&a| a > 0.0).count() > tr.l1 {
                 prop_assert!(tr.l1 as f64 > x - 1e-9, "L1 = {} but X = {x}", tr.l1);
             }
@@ -147,7 +139,7 @@ proptest! {
     ) {
         let c = l as f64 * mu_plane + extra;
         let mut s = Scene::new(l, mu, mu_plane, c, 0.002, 0);
-        let tr = oracle::two_phase(l, &coeffs(&s), Control::Total, c, 0).unwrap();
+        let tr = oracle::two_phase(l, &s.coefficients(), Control::Total, c, 0).unwrap();
         prop_assume!(tr.array_sticks && tr.admissible);
         let accel = oracle::counter_rotating_accel(mu_plane, l, 0.0, 0.0).unwrap();
         prop_assert!((accel - tr.accel).abs() <= 1e-12);
@@ -188,7 +180,7 @@ proptest! {
         let l = 8;
         let c = l as f64 * mu_plane + excess;
         let s = Scene::new(l, mu, mu_plane, c, 0.005, 0);
-        let pred = oracle::steady_pattern(l, &coeffs(&s), Control::Total, c).unwrap();
+        let pred = oracle::steady_pattern(l, &s.coefficients(), Control::Total, c).unwrap();
         prop_assume!(pred.as_ref().is_some_and(|p| p.leading_plus >= 3 && p.transient.accel.abs() > 0.01));
         let pred = pred.unwrap();
         let band = chatter(&s, c);
