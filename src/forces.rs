@@ -223,12 +223,12 @@ impl Carried {
 }
 
 /// One force solve at angular velocities `omega` and compression `c`, writing the explicit
-/// update `omega + dt * accel` (coefficients in `update`) into `out`. Returns `true` when every `N_k >= 0`, every
-/// `R_i >= 0` and every new angular velocity is finite.
+/// update `omega + dt * accel` (coefficients in `update`) into `out`. Returns `true` when every
+/// `N_k >= 0`, every `R_i >= 0` and every new angular velocity is finite.
 ///
 /// No scratch array. Pass 1 carries the recurrence from both ends to the middle contact
 /// `m = L / 2`: `N_m = a N_0 + b` from the left, `N_m = c N_L + d` from the right, which with
-/// the control closes the chain (one division). Pass 2 runs both recurrences again from the
+/// the control closes the chain (the only divisions of the step). Pass 2 runs both recurrences again from the
 /// now known `N_0`, `N_m = a N_0 + b` and `N_L` and evaluates the forces on the way. Each pass
 /// is two independent chains of about `L / 2` dependent multiply-adds; the sign and table work
 /// overlaps with them.
@@ -260,16 +260,16 @@ pub(crate) fn solve<F: Float, W: Walls<F>, K: ForceSink<F, L>, const L: usize>(
     });
     // Closure: a N_0 + b = cr N_L + d with N_0 + N_L = C (total) or N_0 = C (left).
     // (Two divisions side by side rather than N_L = C - N_0, so that neither end waits.)
-    let (n0, nl) = match control {
+    let (n0, n_last) = match control {
         Control::Total => {
             let den = a + cr;
             ((cr * c + (d - b)) / den, (a * c + (b - d)) / den)
         }
         Control::Left => (c, (a * c + (b - d)) / cr),
     };
-    let sigma0 = sign_slot(omega[0]);
-    let sigma_l = sign_slot(omega[L - 1]);
-    let (t0, tl) = if W::FRICTIONLESS {
+    let sigma_first = sign_slot(omega[0]);
+    let sigma_last = sign_slot(omega[L - 1]);
+    let (t0, t_last) = if W::FRICTIONLESS {
         (F::ZERO, F::ZERO)
     } else {
         let (first, last) = if L == 1 {
@@ -277,22 +277,25 @@ pub(crate) fn solve<F: Float, W: Walls<F>, K: ForceSink<F, L>, const L: usize>(
         } else {
             (&p.first, &p.last)
         };
-        (first.tan_left[sigma0 & 3] * n0, last.tan[sigma_l & 3] * nl)
+        (
+            first.tan_left[sigma_first & 3] * n0,
+            last.tan[sigma_last & 3] * n_last,
+        )
     };
     sink.left_wall(n0, t0, c);
     // Pass 2: forces, accelerations and the update.
     let m = L / 2;
     let n_mid = a * n0 + b;
-    let mut min_n = if n0 < nl { n0 } else { nl };
+    let mut min_n = if n0 < n_last { n0 } else { n_last };
     let mut min_r = F::ONE;
     let mut nan = F::ZERO; // stays 0 unless a new omega is infinite or NaN
     let (mut n_left, mut t_left) = (n0, t0); // left chain: contact left of the next cylinder
-    let (mut n_right, mut t_right) = (nl, tl); // right chain: contact right of the next cylinder
+    let (mut n_right, mut t_right) = (n_last, t_last); // right chain: contact right of the next
     let mut carried = Carried::start(omega);
     two_ended::<F, W, L>(p, |side, j, table| {
         let (k, s, sl, sr) = carried.next(side, omega, j);
-        // (N, T) of the cylinder's left and right contacts
-        let (nl_, tl_, nr_, tr_) = match side {
+        // (N, T) of the cylinder's left contact and of its right contact
+        let ((n_lc, t_lc), (n_rc, t_rc)) = match side {
             Side::Left => {
                 // the middle contact N_m comes straight from pass 1, off the chains
                 let n = if j + 1 == m {
@@ -304,7 +307,7 @@ pub(crate) fn solve<F: Float, W: Walls<F>, K: ForceSink<F, L>, const L: usize>(
                 let left = (n_left, t_left);
                 n_left = n;
                 t_left = t;
-                (left.0, left.1, n, t)
+                (left, (n, t))
             }
             Side::Right => {
                 let n = if j == m {
@@ -316,28 +319,30 @@ pub(crate) fn solve<F: Float, W: Walls<F>, K: ForceSink<F, L>, const L: usize>(
                 let right = (n_right, t_right);
                 n_right = n;
                 t_right = t;
-                (n, t, right.0, right.1)
+                ((n, t), right)
             }
         };
-        let r = F::ONE - tr_ + tl_;
+        let r = F::ONE - t_rc + t_lc;
         // Plane law S_i = mu' s_i R_i (equal to N_i - N_{i-1} by the recurrence, without its
         // cancellation at large compression).
         let plane = p.plane[s & 3] * r;
         // d omega'/dt' = 2 (T_{i-1} + T_i + S_i) = c0 + c1 T_{i-1} + c2 T_i (only for the sink)
-        let accel = p.accel[0][s & 3] + p.accel[1][s & 3] * tl_ + p.accel[2][s & 3] * tr_;
+        let accel = p.accel[0][s & 3] + p.accel[1][s & 3] * t_lc + p.accel[2][s & 3] * t_rc;
         let u = &update.scaled;
-        let w = (omega[j] + u[0][s & 3]) + u[1][s & 3] * tl_ + u[2][s & 3] * tr_;
+        let w = (omega[j] + u[0][s & 3]) + u[1][s & 3] * t_lc + u[2][s & 3] * t_rc;
+        // the contact force this side has just computed
         let n = match side {
-            Side::Left => nr_,
-            Side::Right => nl_,
+            Side::Left => n_rc,
+            Side::Right => n_lc,
         };
         min_n = if n < min_n { n } else { min_n };
         min_r = if r < min_r { r } else { min_r };
         nan += w * F::ZERO;
-        sink.cylinder(j, nr_, tr_, r, plane, accel);
+        sink.cylinder(j, n_rc, t_rc, r, plane, accel);
         out[j] = w;
     });
-    // NaN anywhere reaches `w` (and fails `nan == 0`); NaN in n or r also fails the minima.
+    // A NaN or infinite force reaches `w` through T (0 x NaN is NaN), so `nan == 0` catches it;
+    // NaN compares false, so the minima alone would not.
     (min_n >= F::ZERO) & (min_r >= F::ZERO) & (nan == F::ZERO)
 }
 
