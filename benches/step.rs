@@ -10,11 +10,9 @@
 use core::hint::black_box;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use rollchain::{
-    Chain, Compression, Constant, Control, Float, Forces, Oscillating, Params, WallFriction,
+    Chain, Constant, Control, Float, Forces, Oscillating, Params, WallFriction,
 };
 use std::time::Duration;
-
-const SIZES: [usize; 5] = [1, 4, 16, 64, 256];
 
 fn compression<F: Float>(l: usize) -> F {
     F::from_f64(l as f64 * 0.02 + 0.5)
@@ -125,7 +123,6 @@ fn bench_variants(cr: &mut Criterion) {
         bn.iter(|| black_box(&mut cosine).step().unwrap())
     });
     g.finish();
-    let _ = black_box(Constant::new(1.0).unwrap().at(0.0));
 }
 
 fn benches(c: &mut Criterion) {
@@ -140,7 +137,6 @@ fn benches(c: &mut Criterion) {
     bench_size::<f32, 64>(c, "f32");
     bench_size::<f32, 256>(c, "f32");
     bench_variants(c);
-    let _ = SIZES;
 }
 
 criterion_group! {

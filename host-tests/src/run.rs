@@ -121,8 +121,8 @@ pub fn run(
     record(&sample(chain.as_ref(), initial_forces));
     for n in 1..=scene.steps {
         let in_tail = n > scene.steps - tail.min(scene.steps);
-        let want_forces = in_tail || (forces && n % every == 0);
-        chain.step(if want_forces { Some(&mut f) } else { None })?;
+        // the tail's N_0 comes from the step's own solve; samples re-solve at the new state
+        chain.step(if in_tail { Some(&mut f) } else { None })?;
         if in_tail {
             for (s, w) in sum.iter_mut().zip(chain.omega()) {
                 *s += w;
