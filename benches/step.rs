@@ -9,9 +9,7 @@
 
 use core::hint::black_box;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use rollchain::{
-    Chain, Constant, Control, Float, Forces, Oscillating, Params, WallFriction,
-};
+use rollchain::{Chain, Constant, Control, Float, Forces, Oscillating, Params, WallFriction};
 use std::time::Duration;
 
 fn compression<F: Float>(l: usize) -> F {

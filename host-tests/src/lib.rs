@@ -63,6 +63,13 @@ pub fn oracle_report(
                     )),
                 );
             }
+            m.insert(
+                "start_accel".into(),
+                json!(oracle::all_sliding_accel(l, c, control, value)),
+            );
+            if let Ok(Some(p)) = oracle::rolling_pattern(l, c, control, value) {
+                m.insert("rolling_pattern".into(), json!(p.pattern));
+            }
             if let Ok(Some(p)) = oracle::steady_pattern(l, c, control, value) {
                 m.insert("steady_pattern".into(), json!(p.pattern));
                 m.insert("transient_phase1_length".into(), json!(p.transient.l1));

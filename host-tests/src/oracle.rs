@@ -367,15 +367,20 @@ pub fn all_sliding_accel(
 
 /// Predicts the steady pattern from rest (see [`PatternPrediction`]). `None` when the
 /// structure is not self-consistent (an array contact that would slip, an inadmissible force,
-/// or an array at exactly zero acceleration).
+/// or an array at exactly zero acceleration), or when the start from rest makes it ambiguous.
+///
+/// The rule, checked against the simulation over random parameters (`docs/errata.md`, E1):
+/// a cylinder whose initial acceleration from rest ([`all_sliding_accel`]) is negative may
+/// never join phase I, so the prediction is the longest self-consistent phase I within the
+/// leading run of positive initial accelerations, followed by the counter-rotating array. When
+/// no such structure is self-consistent (the transient has more parts than phase I and one
+/// array, and which of them wins is a race), no pattern is predicted.
 pub fn steady_pattern(
     cylinders: usize,
     c: &Coefficients,
     control: Control,
     value: f64,
 ) -> Result<Option<PatternPrediction>, OracleError> {
-    // A cylinder that decelerates from the start never reaches the rolling state: phase I is
-    // at most the leading run of positive initial accelerations.
     let start = all_sliding_accel(cylinders, c, control, value);
     let max_l1 = start.iter().take_while(|&&a| a > 0.0).count();
     pattern_with_phase1_at_most(cylinders, c, control, value, max_l1)

@@ -354,9 +354,145 @@ fn fig10_11(out: &Path, rows: &mut Vec<Row>, w: f64, name: &str) -> Result<(), S
     Ok(())
 }
 
+/// Mean of each force over the samples (every sample must carry forces).
+fn mean_forces(samples: &[Sample], pick: impl Fn(&crate::sim::DynForces) -> &Vec<f64>) -> Vec<f64> {
+    let n = samples.len() as f64;
+    let mut acc: Vec<f64> = Vec::new();
+    for f in samples.iter().filter_map(|s| s.forces.as_ref()) {
+        let v = pick(f);
+        acc.resize(v.len(), 0.0);
+        for (a, x) in acc.iter_mut().zip(v) {
+            *a += x / n;
+        }
+    }
+    acc
+}
+
+/// The oracle's closed forms against the kernel, off the paper's figures: Eq. (14), the
+/// one-cylinder rate with wall friction, Eqs. (17)-(18) on a counter-rotating array, the
+/// phase-I force growth and the phase-I length.
+fn checks(rows: &mut Vec<Row>) -> Result<(), String> {
+    let name = "checks";
+    // Eq. (14): all contacts sliding forward, every interior cylinder at 4 (T_{i-1} - T*).
+    let mut s = Scene::new(8, 0.2, 0.3, 2.6, 0.01, 0);
+    s.omega0 = vec![0.5; 8];
+    let f = crate::sim::build(&s)
+        .map_err(|e| e.to_string())?
+        .forces()
+        .map_err(|e| e.to_string())?;
+    let ts = oracle::t_star(s.mu, s.mu_plane);
+    let err = (1..7)
+        .map(|j| (f.accel[j] - 4.0 * (f.tangential[j] - ts)).abs())
+        .fold(0.0, f64::max);
+    rows.push(num_row(
+        name,
+        "Eq. (14): max abs(a_i - 4 (T_{i-1} - T*)), L = 8, mu = 0.2, mu' = 0.3, all sliding",
+        err,
+        0.0,
+    ));
+    // One cylinder between rough walls, rotating backwards.
+    let mut s = Scene::new(1, 0.4, 0.3, 1.0, 0.001, 400);
+    s.mu_wall = 0.2;
+    s.omega0 = vec![-0.5];
+    let r = record(s, 400)?;
+    let &(t1, w1) = r.omega_series(0).last().ok_or("checks: no samples")?;
+    rows.push(num_row(
+        name,
+        "one cylinder, mu'' = 0.2, C = 1: d omega'/dt' for omega' < 0",
+        (w1 + 0.5) / t1,
+        oracle::one_cylinder_accel(0.3, 0.2, 1.0, -1.0),
+    ));
+    // Counter-rotating array from the left wall to the right wall, Eqs. (17), (18).
+    let l = 5;
+    let mut s = Scene::new(l, 0.4, 0.2, 1.5, 0.002, 0);
+    let tr =
+        oracle::two_phase(l, &s.coefficients(), s.control, 1.5, 0).map_err(|e| e.to_string())?;
+    if !(tr.array_sticks && tr.admissible) {
+        return Err("checks: the array scene does not stick".into());
+    }
+    let accel =
+        oracle::counter_rotating_accel(s.mu_plane, l, 0.0, 0.0).map_err(|e| e.to_string())?;
+    s.steps = (0.4 / accel.abs() / s.dt) as u64;
+    s.omega0 = (0..l)
+        .map(|i| if i % 2 == 0 { 0.3 } else { -0.3 })
+        .collect();
+    let mut samples = Vec::new();
+    crate::run::run(&s, 1, true, |x| samples.push(x.clone())).map_err(|e| e.to_string())?;
+    let (ta, wa) = (samples[0].t, samples[0].omega[0]);
+    let last = samples.last().ok_or("checks: no samples")?;
+    rows.push(num_row(
+        name,
+        "Eq. (17): array of 5, mu = 0.4, mu' = 0.2, C = 1.5, d omega'_1/dt'",
+        (last.omega[0] - wa) / (last.t - ta),
+        accel,
+    ));
+    let mean_t = mean_forces(&samples, |f| &f.tangential);
+    let err = (1..l)
+        .map(|k| {
+            oracle::counter_rotating_tangential(s.mu_plane, l, 0.0, 0.0, k)
+                .map(|exact| (mean_t[k] - exact).abs())
+        })
+        .collect::<Result<Vec<f64>, _>>()
+        .map_err(|e| e.to_string())?
+        .into_iter()
+        .fold(0.0, f64::max);
+    rows.push(num_row(
+        name,
+        "Eq. (18): same array, max abs(<T_k> - T_k), time-averaged",
+        err,
+        0.0,
+    ));
+    // Phase-I growth in a steady state: L = 8, mu = mu' = 0.2, C = 1.7 (pattern ++++-+-+).
+    let s = Scene::new(8, 0.2, 0.2, 1.7, 0.005, 200_000);
+    let mut samples = Vec::new();
+    let summary = crate::run::run(&s, 1, false, |_| {}).map_err(|e| e.to_string())?;
+    let mut tail = s.clone();
+    tail.omega0 = summary.omega.clone();
+    tail.steps = 40_000;
+    crate::run::run(&tail, 1, true, |x| samples.push(x.clone())).map_err(|e| e.to_string())?;
+    let mean_t = mean_forces(&samples, |f| &f.tangential);
+    let mean_n = mean_forces(&samples, |f| &f.normal);
+    let err = (1..=3)
+        .map(|i| {
+            oracle::phase1_tangential(s.mu, 0.0, mean_n[0], i)
+                .map(|exact| (mean_t[i] - exact).abs())
+        })
+        .collect::<Result<Vec<f64>, _>>()
+        .map_err(|e| e.to_string())?
+        .into_iter()
+        .fold(0.0, f64::max);
+    rows.push(num_row(
+        name,
+        "phase-I growth: L = 8, C = 1.7, max over i <= 3 of abs(<T_i> - q^(i-1) T_1)",
+        err,
+        0.0,
+    ));
+    rows.push(text_row(
+        name,
+        "phase-I growth: steady pattern (oracle)",
+        &summary.pattern,
+        &pattern_at(&s, 1.7).unwrap_or_default(),
+    ));
+    // Phase-I length: Fig. 7 at 1.4, transient phase I = cylinder 1.
+    let c = Scene::new(4, 0.4, 0.3, 1.4, 0.01, 0).coefficients();
+    let tr =
+        oracle::two_phase(4, &c, rollchain::Control::Total, 1.4, 1).map_err(|e| e.to_string())?;
+    let x = oracle::phase1_bound(&c, tr.normal[0]).map_err(|e| e.to_string())?;
+    rows.push(text_row(
+        name,
+        "phase-I length, Fig. 7 at 1.4: X < L1 <= X + 1 (printed: L1 <= X)",
+        "L1 = 1",
+        &format!(
+            "X = {x:.4}, floor(X) + 1 = {}",
+            oracle::phase1_length(&c, tr.normal[0], 4).map_err(|e| e.to_string())?
+        ),
+    ));
+    Ok(())
+}
+
 /// Names accepted by [`run_named`].
-pub const NAMES: [&str; 8] = [
-    "fig5", "fig6", "fig7", "fig8", "fig9", "fig10", "fig11", "all",
+pub const NAMES: [&str; 9] = [
+    "fig5", "fig6", "fig7", "fig8", "fig9", "fig10", "fig11", "checks", "all",
 ];
 
 /// Runs one figure (or `all`) into `out`, prints the table and writes it as `table.md`.
@@ -387,6 +523,9 @@ pub fn run_named(name: &str, out: &Path) -> Result<(), String> {
     }
     if all || name == "fig11" {
         fig10_11(out, &mut rows, 1e-3, "fig11")?;
+    }
+    if all || name == "checks" {
+        checks(&mut rows)?;
     }
     let table = markdown(&rows);
     print!("{table}");

@@ -9,7 +9,7 @@ use rollchain_host::oracle::{self, Coefficients};
 use rollchain_host::sim::{build, Scene};
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+    #![proptest_config(config(256))]
 
     /// Eq. (14): with every contact sliding forward (omega' = 0.5 everywhere), an interior
     /// cylinder accelerates at exactly 4 (T_{i-1} - T*). Round-off: the kernel's accel is a sum

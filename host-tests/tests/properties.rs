@@ -19,7 +19,7 @@ fn omega_strategy(l: usize) -> impl Strategy<Value = Vec<f64>> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+    #![proptest_config(config(256))]
 
     /// The O(L) recurrence against the dense 5L+2 system: same forces and accelerations to
     /// round-off. Both are backward-stable solves of the same system; the bound is
@@ -73,7 +73,7 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 48, max_global_rejects: 4096, ..ProptestConfig::default() })]
+    #![proptest_config(config(48))]
 
     /// Frictionless walls, from rest, constant total compression: the steady state holds only
     /// omega' = +-1 (each mean within `L` chatter bands `dt a_max`), and the pattern is the one
@@ -202,7 +202,7 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 48, max_global_rejects: 4096, ..ProptestConfig::default() })]
+    #![proptest_config(config(48))]
 
     /// Wall friction (mu'' > 0) adds a third steady value: omega' = 0, a cylinder jammed
     /// against a wall (and neighbours jammed against it). One cylinder between rough walls

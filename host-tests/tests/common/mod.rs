@@ -125,3 +125,26 @@ pub fn run_to_steady(
         }
     }
 }
+
+/// Property-test configuration: `cases` cases (override with `PROPTEST_CASES`), from a fixed
+/// seed so that CI is reproducible (set `PROPTEST_RNG_SEED` to explore other draws).
+pub fn config(cases: u32) -> proptest::test_runner::Config {
+    use proptest::test_runner::{Config, RngSeed};
+    let base = Config::default(); // reads the PROPTEST_* variables
+    let cases = std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(cases);
+    let rng_seed = if std::env::var("PROPTEST_RNG_SEED").is_ok() {
+        base.rng_seed
+    } else {
+        RngSeed::Fixed(2000)
+    };
+    Config {
+        cases,
+        max_global_rejects: 16 * cases.max(256),
+        rng_seed,
+        failure_persistence: None,
+        ..base
+    }
+}
