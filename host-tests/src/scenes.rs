@@ -368,6 +368,16 @@ fn mean_forces(samples: &[Sample], pick: impl Fn(&crate::sim::DynForces) -> &Vec
     acc
 }
 
+/// Largest `|measured - exact|` over pairs.
+fn max_error(
+    mut pairs: impl Iterator<Item = Result<(f64, f64), oracle::OracleError>>,
+) -> Result<f64, String> {
+    pairs.try_fold(0.0, |m, p| {
+        p.map(|(a, b)| f64::max(m, (a - b).abs()))
+            .map_err(|e| e.to_string())
+    })
+}
+
 /// The oracle's closed forms against the kernel, off the paper's figures: Eq. (14), the
 /// one-cylinder rate with wall friction, Eqs. (17)-(18) on a counter-rotating array, the
 /// phase-I force growth and the phase-I length.
@@ -427,15 +437,10 @@ fn checks(rows: &mut Vec<Row>) -> Result<(), String> {
         accel,
     ));
     let mean_t = mean_forces(&samples, |f| &f.tangential);
-    let err = (1..l)
-        .map(|k| {
-            oracle::counter_rotating_tangential(s.mu_plane, l, 0.0, 0.0, k)
-                .map(|exact| (mean_t[k] - exact).abs())
-        })
-        .collect::<Result<Vec<f64>, _>>()
-        .map_err(|e| e.to_string())?
-        .into_iter()
-        .fold(0.0, f64::max);
+    let err = max_error((1..l).map(|k| {
+        oracle::counter_rotating_tangential(s.mu_plane, l, 0.0, 0.0, k)
+            .map(|exact| (mean_t[k], exact))
+    }))?;
     rows.push(num_row(
         name,
         "Eq. (18): same array, max abs(<T_k> - T_k), time-averaged",
@@ -445,22 +450,16 @@ fn checks(rows: &mut Vec<Row>) -> Result<(), String> {
     // Phase-I growth in a steady state: L = 8, mu = mu' = 0.2, C = 1.7 (pattern ++++-+-+).
     let s = Scene::new(8, 0.2, 0.2, 1.7, 0.005, 200_000);
     let mut samples = Vec::new();
-    let summary = crate::run::run(&s, 1, false, |_| {}).map_err(|e| e.to_string())?;
+    let summary = crate::run::run(&s, s.steps, false, |_| {}).map_err(|e| e.to_string())?;
     let mut tail = s.clone();
     tail.omega0 = summary.omega.clone();
     tail.steps = 40_000;
     crate::run::run(&tail, 1, true, |x| samples.push(x.clone())).map_err(|e| e.to_string())?;
     let mean_t = mean_forces(&samples, |f| &f.tangential);
     let mean_n = mean_forces(&samples, |f| &f.normal);
-    let err = (1..=3)
-        .map(|i| {
-            oracle::phase1_tangential(s.mu, 0.0, mean_n[0], i)
-                .map(|exact| (mean_t[i] - exact).abs())
-        })
-        .collect::<Result<Vec<f64>, _>>()
-        .map_err(|e| e.to_string())?
-        .into_iter()
-        .fold(0.0, f64::max);
+    let err = max_error((1..=3).map(|i| {
+        oracle::phase1_tangential(s.mu, 0.0, mean_n[0], i).map(|exact| (mean_t[i], exact))
+    }))?;
     rows.push(num_row(
         name,
         "phase-I growth: L = 8, C = 1.7, max over i <= 3 of abs(<T_i> - q^(i-1) T_1)",
@@ -469,9 +468,12 @@ fn checks(rows: &mut Vec<Row>) -> Result<(), String> {
     ));
     rows.push(text_row(
         name,
-        "phase-I growth: steady pattern (oracle)",
+        "phase-I growth: steady pattern (longest self-consistent phase I)",
         &summary.pattern,
-        &pattern_at(&s, 1.7).unwrap_or_default(),
+        &oracle::rolling_pattern(8, &s.coefficients(), s.control, 1.7)
+            .map_err(|e| e.to_string())?
+            .map(|p| p.pattern)
+            .unwrap_or_default(),
     ));
     // Phase-I length: Fig. 7 at 1.4, transient phase I = cylinder 1.
     let c = Scene::new(4, 0.4, 0.3, 1.4, 0.01, 0).coefficients();
