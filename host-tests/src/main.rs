@@ -4,7 +4,7 @@ use clap::{Args, Parser, Subcommand};
 use rollchain::Control;
 use rollchain_host::oracle::Coefficients;
 use rollchain_host::predictions;
-use rollchain_host::run::{csv_header, csv_row, run, write_csv_atomic};
+use rollchain_host::run::{csv_header, csv_row, run, AtomicCsv, RunError};
 use rollchain_host::scenes;
 use rollchain_host::sim::{Scene, MAX_CYLINDERS};
 use std::path::PathBuf;
@@ -165,17 +165,29 @@ fn simulate(a: SimulateArgs) -> Result<(), String> {
         steps: a.steps,
         omega0: a.omega0.clone(),
     };
-    let mut rows = Vec::new();
-    let keep = a.csv.is_some();
+    // The CSV streams into a partial file, renamed only when the run succeeds.
+    let csv_error = |path: &std::path::Path, e: RunError| format!("--csv {}: {e}", path.display());
+    let mut csv = match &a.csv {
+        Some(path) => Some(
+            AtomicCsv::create(path, &csv_header(a.cylinders, a.forces))
+                .map_err(|e| csv_error(path, e))?,
+        ),
+        None => None,
+    };
+    let mut write_error = None;
     let summary = run(&scene, a.every, a.forces, |s| {
-        if keep {
-            rows.push(csv_row(s));
+        if let Some(out) = csv.as_mut() {
+            if let Err(e) = out.row(&csv_row(s)) {
+                write_error.get_or_insert(e);
+            }
         }
     })
     .map_err(|e| e.to_string())?;
-    if let Some(path) = &a.csv {
-        write_csv_atomic(path, &csv_header(a.cylinders, a.forces), &rows)
-            .map_err(|e| format!("--csv {}: {e}", path.display()))?;
+    if let (Some(out), Some(path)) = (csv, &a.csv) {
+        if let Some(e) = write_error {
+            return Err(csv_error(path, e));
+        }
+        out.commit().map_err(|e| csv_error(path, e))?;
     }
     let oracle = predictions(&scene);
     if a.json {

@@ -190,32 +190,68 @@ pub fn csv_row(s: &Sample) -> Vec<f64> {
     r
 }
 
-/// Writes `rows` to `path` through a temporary file renamed at the end, so a failure leaves
-/// no partial file.
-pub fn write_csv_atomic(path: &Path, header: &[String], rows: &[Vec<f64>]) -> Result<(), RunError> {
-    let tmp = path.with_extension("csv.partial");
-    let result = (|| -> Result<(), RunError> {
+/// A CSV file written through `<path>.partial`, renamed to `path` by [`AtomicCsv::commit`];
+/// dropped uncommitted (a failed run), it removes the partial file, so no partial output is
+/// left behind. Values are written in shortest round-trip form.
+pub struct AtomicCsv {
+    path: std::path::PathBuf,
+    tmp: std::path::PathBuf,
+    writer: Option<csv::Writer<std::io::BufWriter<std::fs::File>>>,
+}
+
+impl AtomicCsv {
+    /// Creates the partial file and writes the header.
+    pub fn create(path: &Path, header: &[String]) -> Result<Self, RunError> {
+        let tmp = path.with_extension("csv.partial");
         let file = std::fs::File::create(&tmp)?;
-        let mut w = csv::Writer::from_writer(std::io::BufWriter::new(file));
-        w.write_record(header).map_err(std::io::Error::from)?;
-        for r in rows {
-            w.write_record(r.iter().map(|x| format!("{x:e}")))
-                .map_err(std::io::Error::from)?;
-        }
-        let mut inner = w
-            .into_inner()
-            .map_err(|e| std::io::Error::other(e.to_string()))?;
-        inner.flush()?;
-        Ok(())
-    })();
-    match result {
-        Ok(()) => {
-            std::fs::rename(&tmp, path)?;
-            Ok(())
-        }
-        Err(e) => {
-            let _ = std::fs::remove_file(&tmp);
-            Err(e)
+        let mut out = Self {
+            path: path.to_path_buf(),
+            tmp,
+            writer: Some(csv::Writer::from_writer(std::io::BufWriter::new(file))),
+        };
+        out.record(header.iter().cloned())?;
+        Ok(out)
+    }
+
+    fn record(&mut self, fields: impl IntoIterator<Item = String>) -> Result<(), RunError> {
+        match self.writer.as_mut() {
+            Some(w) => w.write_record(fields).map_err(|e| RunError::Io(e.into())),
+            None => Ok(()),
         }
     }
+
+    /// Appends one row.
+    pub fn row(&mut self, values: &[f64]) -> Result<(), RunError> {
+        self.record(values.iter().map(|x| format!("{x:e}")))
+    }
+
+    /// Flushes and renames the file into place.
+    pub fn commit(mut self) -> Result<(), RunError> {
+        if let Some(w) = self.writer.take() {
+            let mut inner = w
+                .into_inner()
+                .map_err(|e| std::io::Error::other(e.to_string()))?;
+            inner.flush()?;
+        }
+        std::fs::rename(&self.tmp, &self.path)?;
+        Ok(())
+    }
+}
+
+impl Drop for AtomicCsv {
+    fn drop(&mut self) {
+        if self.writer.is_some() {
+            self.writer = None;
+            let _ = std::fs::remove_file(&self.tmp);
+        }
+    }
+}
+
+/// Writes `rows` to `path` atomically (see [`AtomicCsv`]).
+pub fn write_csv_atomic(path: &Path, header: &[String], rows: &[Vec<f64>]) -> Result<(), RunError> {
+    let mut out = AtomicCsv::create(path, header)?;
+    for r in rows {
+        out.row(r)?;
+    }
+    out.commit()
 }
