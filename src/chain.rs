@@ -242,31 +242,61 @@ impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>, A: Rotation<F, L>
         Ok(())
     }
 
+    /// Chains up to this length keep the new state in a local array (see `step_into`).
+    const IN_REGISTERS: usize = 8;
+
     #[inline(always)]
     fn step_into<K: ForceSink<F, L>>(&mut self, sink: &mut K) -> Result<(), StepError> {
         let t = self.time();
         let c = self.schedule.at(t);
-        let old = self.omega;
-        if !solve(
-            &self.params,
-            self.control,
-            c,
-            &old,
-            &self.update,
-            sink,
-            &mut self.omega,
-        ) {
-            self.omega = old;
-            return Err(diagnose(
+        // Where the new state is written is a matter of speed only (the arithmetic is the same):
+        // a short chain's new state stays in registers and is stored once; a long chain keeps a
+        // copy of the old state and is updated in place (one copy instead of two).
+        if L <= Self::IN_REGISTERS {
+            let mut next = self.omega;
+            if !solve(
+                &self.params,
+                self.control,
+                c,
+                &self.omega,
+                &self.update,
+                sink,
+                &mut next,
+            ) {
+                return Err(diagnose(
+                    &self.params,
+                    self.control,
+                    c,
+                    &self.omega,
+                    &self.update,
+                    t,
+                ));
+            }
+            self.angles.advance(&self.omega, &next, self.half_dt);
+            self.omega = next;
+        } else {
+            let old = self.omega;
+            if !solve(
                 &self.params,
                 self.control,
                 c,
                 &old,
                 &self.update,
-                t,
-            ));
+                sink,
+                &mut self.omega,
+            ) {
+                self.omega = old;
+                return Err(diagnose(
+                    &self.params,
+                    self.control,
+                    c,
+                    &old,
+                    &self.update,
+                    t,
+                ));
+            }
+            self.angles.advance(&old, &self.omega, self.half_dt);
         }
-        self.angles.advance(&old, &self.omega, self.half_dt);
         self.steps += 1;
         Ok(())
     }
