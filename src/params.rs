@@ -49,11 +49,11 @@ pub(crate) fn positive<F: Float>(name: &'static str, value: F) -> Result<F, Para
 
 /// Friction at the two confining walls (contacts `0` and `L`, coefficient `mu''`), chosen by type.
 ///
-/// [`Frictionless`] (the paper's case) is zero-sized and its coefficient is the constant 0, so
-/// the wall terms fold away at compile time.
+/// [`Frictionless`] (the paper's case) is zero-sized and its coefficient is the constant 0.
 pub trait Walls<F: Float>: Copy + core::fmt::Debug {
-    /// `true` when `mu_wall` is identically zero; the step then skips the wall terms at
-    /// compile time.
+    /// `true` when `mu_wall` is identically zero; the step then skips the wall forces `T_0`,
+    /// `T_L` at compile time (the recurrence tables cover the walls either way, so wall
+    /// friction by value costs the same per step).
     const FRICTIONLESS: bool = false;
     /// The wall coefficient `mu''` (dimensionless, >= 0).
     fn mu_wall(&self) -> F;

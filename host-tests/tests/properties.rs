@@ -95,13 +95,7 @@ proptest! {
         let tr = &pred.transient;
         prop_assume!(tr.l1 == l || tr.accel.abs() >= 0.01);
         let band = chatter(&s, c);
-        let steady = run_to_steady(&s, band, 20_000, 5_000.0);
-        // The sign ansatz may report a chatter-induced lift-off (a known limit of the scheme,
-        // handled by the implicit stepper); such cases say nothing about the steady state.
-        prop_assume!(steady.is_ok());
-        let steady = steady.unwrap();
-        prop_assert!(steady.is_some(), "no steady state within 5000 time units");
-        let steady = steady.unwrap();
+        let steady = steady_state(&s, band)?;
         // A cylinder k contacts along a stuck cluster from a rolling one deviates by up to k + 1
         // one-step bands (each stuck contact's relative velocity stays within one band).
         let tol = l as f64 * band;
@@ -184,9 +178,7 @@ proptest! {
         prop_assume!(pred.as_ref().is_some_and(|p| p.leading_plus >= 3 && p.transient.accel.abs() > 0.01));
         let pred = pred.unwrap();
         let band = chatter(&s, c);
-        let steady = run_to_steady(&s, band, 20_000, 5_000.0);
-        prop_assume!(steady.is_ok());
-        let steady = steady.unwrap().expect("steady within 5000 time units");
+        let steady = steady_state(&s, band)?;
         let q = (1.0 + mu) / (1.0 - mu);
         let per = mu * steady.residual / (2.0 * (1.0 - mu)) + 1e-12;
         let n0 = steady.normal_mean[0];
@@ -221,11 +213,7 @@ proptest! {
         let mut s = Scene::new(l, mu, mu_plane, c, 0.005, 0);
         s.mu_wall = mu_wall;
         let band = chatter(&s, c);
-        let steady = run_to_steady(&s, band, 20_000, 5_000.0);
-        prop_assume!(steady.is_ok());
-        let steady = steady.unwrap();
-        prop_assert!(steady.is_some(), "no steady state within 5000 time units");
-        let steady = steady.unwrap();
+        let steady = steady_state(&s, band)?;
         // as above: up to L one-step bands along a stuck cluster
         let tol = l as f64 * band;
         for w in &steady.omega_mean {

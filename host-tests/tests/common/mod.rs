@@ -13,9 +13,9 @@ pub fn accel_bound(scene: &Scene, n_max: f64) -> f64 {
 }
 
 /// Chatter amplitude of the sign ansatz: one step of the largest acceleration, `dt a_max`.
-/// A stuck contact's relative velocity, or a rolling cylinder's `omega' - 1`, stays within it
-/// once reached (each step moves at most that far past the fixed point and is then pushed
-/// back).
+/// A single stuck contact's relative velocity, or a lone rolling cylinder's `omega' - 1`,
+/// stays within it once reached (each step moves at most that far past the fixed point and is
+/// then pushed back); along a stuck cluster of k contacts the deviations add up to k bands.
 pub fn chatter(scene: &Scene, n_max: f64) -> f64 {
     scene.dt * accel_bound(scene, n_max)
 }
@@ -146,5 +146,22 @@ pub fn config(cases: u32) -> proptest::test_runner::Config {
         rng_seed,
         failure_persistence: None,
         ..base
+    }
+}
+
+/// [`run_to_steady`] for property tests (window 20 000 steps, at most 5000 time units): a
+/// step error rejects the case (a chatter-induced lift-off of the sign ansatz says nothing about
+/// the steady state; the stick-capturing stepper handles such scenes), no steady state fails it.
+pub fn steady_state(
+    scene: &Scene,
+    band: f64,
+) -> Result<Steady, proptest::test_runner::TestCaseError> {
+    use proptest::test_runner::TestCaseError;
+    match run_to_steady(scene, band, 20_000, 5_000.0) {
+        Err(e) => Err(TestCaseError::reject(format!("sign ansatz: {e}"))),
+        Ok(None) => Err(TestCaseError::fail(
+            "no steady state within 5000 time units",
+        )),
+        Ok(Some(steady)) => Ok(steady),
     }
 }
