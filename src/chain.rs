@@ -10,6 +10,7 @@ use crate::error::{ParamError, StepError};
 use crate::float::Float;
 use crate::forces::{diagnose, solve, ForceSink, Forces, Update};
 use crate::params::{finite, positive, Control, Frictionless, Params, Walls};
+use crate::steppers::{Sign, StepContext, Stepper};
 
 /// What the chain keeps of the rotation angles, chosen by type.
 pub trait Rotation<F: Float, const L: usize>: Clone + core::fmt::Debug {
@@ -64,7 +65,8 @@ impl<F: Float, const L: usize> Rotation<F, L> for Angles<F, L> {
 /// * `F`: `f32` or `f64`;
 /// * `S`: compression schedule ([`Constant`] by default);
 /// * `W`: wall friction ([`Frictionless`] by default);
-/// * `A`: angle keeping ([`NoAngles`] by default, or [`Angles`]).
+/// * `A`: angle keeping ([`NoAngles`] by default, or [`Angles`]);
+/// * `M`: stepper ([`Sign`] by default, [`crate::Implicit`], [`crate::Regularized`]).
 ///
 /// ```
 /// use rollchain::{Chain, Constant, Control, Params};
@@ -82,6 +84,7 @@ pub struct Chain<
     S: Compression<F> = Constant<F>,
     W: Walls<F> = Frictionless,
     A: Rotation<F, L> = NoAngles,
+    M: Stepper<F, L> = Sign,
 > {
     params: Params<F, W>,
     control: Control,
@@ -92,9 +95,10 @@ pub struct Chain<
     omega: [F; L],
     angles: A,
     steps: u64,
+    stepper: M,
 }
 
-impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>> Chain<F, L, S, W, NoAngles> {
+impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>> Chain<F, L, S, W, NoAngles, Sign> {
     const NONEMPTY: () = assert!(L > 0, "a chain needs at least one cylinder (L >= 1)");
 
     /// A chain at rest (`omega' = 0`) at `t' = 0`. `dt`: reduced time step `dt' > 0`, finite.
@@ -117,11 +121,17 @@ impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>> Chain<F, L, S, W,
             omega: [F::ZERO; L],
             angles: NoAngles,
             steps: 0,
+            stepper: Sign,
         })
     }
 
+}
+
+impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>, M: Stepper<F, L>>
+    Chain<F, L, S, W, NoAngles, M>
+{
     /// Keep the rotation angles from now on (starting at zero).
-    pub fn with_angles(self) -> Chain<F, L, S, W, Angles<F, L>> {
+    pub fn with_angles(self) -> Chain<F, L, S, W, Angles<F, L>, M> {
         Chain {
             params: self.params,
             control: self.control,
@@ -132,20 +142,54 @@ impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>> Chain<F, L, S, W,
             omega: self.omega,
             angles: Angles::start(),
             steps: self.steps,
+            stepper: self.stepper,
         }
     }
 }
 
-impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>> Chain<F, L, S, W, Angles<F, L>> {
+impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>, A: Rotation<F, L>>
+    Chain<F, L, S, W, A, Sign>
+{
+    /// Use another stepper from now on (e.g. [`crate::Implicit`]).
+    pub fn with_stepper<M: Stepper<F, L>>(self, stepper: M) -> Chain<F, L, S, W, A, M> {
+        Chain {
+            params: self.params,
+            control: self.control,
+            schedule: self.schedule,
+            dt: self.dt,
+            half_dt: self.half_dt,
+            update: self.update,
+            omega: self.omega,
+            angles: self.angles,
+            steps: self.steps,
+            stepper,
+        }
+    }
+}
+
+impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>, M: Stepper<F, L>>
+    Chain<F, L, S, W, Angles<F, L>, M>
+{
     /// Reduced rotation angles `theta'_i` (index `i - 1`).
     pub fn angles(&self) -> &[F; L] {
         &self.angles.0
     }
 }
 
-impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>, A: Rotation<F, L>>
-    Chain<F, L, S, W, A>
+impl<
+        F: Float,
+        const L: usize,
+        S: Compression<F>,
+        W: Walls<F>,
+        A: Rotation<F, L>,
+        M: Stepper<F, L>,
+    > Chain<F, L, S, W, A, M>
 {
+    /// The stepper (with its state, e.g. the implicit stepper's contact states).
+    pub fn stepper(&self) -> &M {
+        &self.stepper
+    }
+
     /// Sets the reduced angular velocities (index `i - 1`); each must be finite. On error the
     /// chain is unchanged.
     pub fn set_omega(&mut self, omega: [F; L]) -> Result<(), ParamError> {
@@ -247,53 +291,30 @@ impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>, A: Rotation<F, L>
 
     #[inline(always)]
     fn step_into<K: ForceSink<F, L>>(&mut self, sink: &mut K) -> Result<(), StepError> {
-        let t = self.time();
-        let c = self.schedule.at(t);
+        let ctx = StepContext {
+            params: &self.params,
+            control: self.control,
+            update: &self.update,
+            time: self.time(),
+            dt: self.dt,
+        };
         // Where the new state is written is a matter of speed only (the arithmetic is the same):
         // a short chain's new state stays in registers and is stored once; a long chain keeps a
         // copy of the old state and is updated in place (one copy instead of two).
         if L <= Self::IN_REGISTERS {
             let mut next = self.omega;
-            if !solve(
-                &self.params,
-                self.control,
-                c,
-                &self.omega,
-                &self.update,
-                sink,
-                &mut next,
-            ) {
-                return Err(diagnose(
-                    &self.params,
-                    self.control,
-                    c,
-                    &self.omega,
-                    &self.update,
-                    t,
-                ));
-            }
+            self.stepper
+                .advance(&ctx, &self.schedule, &self.omega, &mut next, sink)?;
             self.angles.advance(&self.omega, &next, self.half_dt);
             self.omega = next;
         } else {
             let old = self.omega;
-            if !solve(
-                &self.params,
-                self.control,
-                c,
-                &old,
-                &self.update,
-                sink,
-                &mut self.omega,
-            ) {
+            if let Err(e) = self
+                .stepper
+                .advance(&ctx, &self.schedule, &old, &mut self.omega, sink)
+            {
                 self.omega = old;
-                return Err(diagnose(
-                    &self.params,
-                    self.control,
-                    c,
-                    &old,
-                    &self.update,
-                    t,
-                ));
+                return Err(e);
             }
             self.angles.advance(&old, &self.omega, self.half_dt);
         }

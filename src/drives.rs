@@ -12,6 +12,14 @@ pub trait Compression<F: Float> {
     /// The imposed force at reduced time `t`. Returning a non-finite value makes the step fail
     /// with [`crate::StepError::NotFinite`].
     fn at(&self, t: F) -> F;
+
+    /// The mean `(1 / (t1 - t0)) integral_{t0}^{t1} C(t') dt'` over a step, used by the
+    /// implicit steppers (the accelerations are affine in `C` while the contact states hold, so
+    /// the step is exact with the mean). Default: the trapezoid `(C(t0) + C(t1)) / 2`, exact
+    /// for piecewise-linear schedules between their points.
+    fn mean_over(&self, t0: F, t1: F) -> F {
+        F::HALF * (self.at(t0) + self.at(t1))
+    }
 }
 
 /// Constant compression `C` (units of m g). Evaluates no transcendental function.
@@ -33,6 +41,10 @@ impl<F: Float> Constant<F> {
 impl<F: Float> Compression<F> for Constant<F> {
     #[inline(always)]
     fn at(&self, _t: F) -> F {
+        self.0
+    }
+    #[inline(always)]
+    fn mean_over(&self, _t0: F, _t1: F) -> F {
         self.0
     }
 }
@@ -73,6 +85,20 @@ impl<F: Float> Compression<F> for Oscillating<F> {
     #[inline]
     fn at(&self, t: F) -> F {
         self.mean + self.amplitude * (self.angular_frequency * t).cos()
+    }
+    /// Exact: `mean + A cos(w tm) sin(w h) / (w h)` with `tm = (t0 + t1) / 2`,
+    /// `h = (t1 - t0) / 2` (no cancellation for small steps).
+    #[inline]
+    fn mean_over(&self, t0: F, t1: F) -> F {
+        let w = self.angular_frequency;
+        let h = F::HALF * (t1 - t0);
+        let x = w * h;
+        let sinc = if x.abs() < F::from_f64(1e-4) {
+            F::ONE - x * x / F::from_f64(6.0)
+        } else {
+            x.sin() / x
+        };
+        self.mean + self.amplitude * (w * F::HALF * (t0 + t1)).cos() * sinc
     }
 }
 

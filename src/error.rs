@@ -90,6 +90,51 @@ pub enum StepError {
         /// Reduced time `t'` at the start of the step.
         time: f64,
     },
+    /// The sign ansatz made a plane reaction `R_i` negative while the stick-capturing
+    /// ([`crate::Implicit`]) forces at the same state are admissible: the chattering tangential
+    /// force `+-mu N` of a contact that should stick is an artefact of the explicit scheme, not
+    /// physics. Use the implicit stepper for this scene.
+    ChatterLiftOff {
+        /// Cylinder index `i`, 1-based.
+        cylinder: usize,
+        /// The sign ansatz's `R_i` (units of m g).
+        reaction: f64,
+        /// Reduced time `t'` at the start of the step.
+        time: f64,
+    },
+    /// The implicit stepper's contact-state iteration did not settle.
+    NoConvergence {
+        /// Solves tried.
+        iterations: u32,
+        /// Reduced time `t'` at the start of the step.
+        time: f64,
+    },
+    /// The implicit stepper's linear solve met a zero pivot for the contact states tried
+    /// (e.g. `mu' = 1` with a stuck neighbour, or `mu = 1` with a sliding contact beside a stuck
+    /// plane contact).
+    Degenerate {
+        /// Cylinder index `i`, 1-based, where the pivot vanished.
+        cylinder: usize,
+        /// Reduced time `t'` at the start of the step.
+        time: f64,
+    },
+    /// The explicit regularised step would be unstable: `dt` exceeds the stability bound
+    /// `eps / max_i (2 mu N_{i-1} + 2 mu N_i + mu' R_i)` at this state.
+    Unstable {
+        /// The time step `dt'`.
+        dt: f64,
+        /// The bound at this state.
+        limit: f64,
+        /// Reduced time `t'` at the start of the step.
+        time: f64,
+    },
+    /// The implicit regularised step's Newton iteration did not converge.
+    NewtonFails {
+        /// Iterations tried.
+        iterations: u32,
+        /// Reduced time `t'` at the start of the step.
+        time: f64,
+    },
     /// A force, the compression or the new angular velocity is NaN or infinite.
     NotFinite {
         /// Which quantity: `"compression"`, `"N"`, `"R"`, `"omega"`.
@@ -119,6 +164,30 @@ impl fmt::Display for StepError {
             } => write!(
                 f,
                 "inadmissible at t' = {time}: plane reaction R_{cylinder} = {reaction} < 0 (cylinder {cylinder} lifts off)"
+            ),
+            StepError::ChatterLiftOff {
+                cylinder,
+                reaction,
+                time,
+            } => write!(
+                f,
+                "sign-ansatz chatter at t' = {time}: plane reaction R_{cylinder} = {reaction} < 0, although the sticking forces are admissible (use the implicit stepper)"
+            ),
+            StepError::NoConvergence { iterations, time } => write!(
+                f,
+                "implicit step at t' = {time}: contact states did not settle in {iterations} solves"
+            ),
+            StepError::Degenerate { cylinder, time } => write!(
+                f,
+                "implicit step at t' = {time}: zero pivot at cylinder {cylinder}"
+            ),
+            StepError::Unstable { dt, limit, time } => write!(
+                f,
+                "explicit regularised step at t' = {time}: dt = {dt} exceeds the stability bound {limit}"
+            ),
+            StepError::NewtonFails { iterations, time } => write!(
+                f,
+                "implicit regularised step at t' = {time}: Newton did not converge in {iterations} iterations"
             ),
             StepError::NotFinite {
                 quantity,

@@ -51,6 +51,10 @@ pub trait Float:
     fn from_u64(n: u64) -> Self;
     /// Cosine, through `libm`.
     fn cos(self) -> Self;
+    /// Sine, through `libm`.
+    fn sin(self) -> Self;
+    /// Hyperbolic tangent, through `libm`.
+    fn tanh(self) -> Self;
     /// Natural logarithm, through `libm`.
     fn ln(self) -> Self;
     /// `ln(1 + x)`, through `libm`.
@@ -73,7 +77,7 @@ pub trait Float:
 }
 
 macro_rules! impl_float {
-    ($t:ty, $cos:path, $ln:path, $ln1p:path, $expm1:path, $exp:path, $abs:path) => {
+    ($t:ty, $cos:path, $sin:path, $tanh:path, $ln:path, $ln1p:path, $expm1:path, $exp:path, $abs:path) => {
         impl Float for $t {
             const ZERO: Self = 0.0;
             const ONE: Self = 1.0;
@@ -97,6 +101,14 @@ macro_rules! impl_float {
             #[inline]
             fn cos(self) -> Self {
                 $cos(self)
+            }
+            #[inline]
+            fn sin(self) -> Self {
+                $sin(self)
+            }
+            #[inline]
+            fn tanh(self) -> Self {
+                $tanh(self)
             }
             #[inline]
             fn ln(self) -> Self {
@@ -129,6 +141,8 @@ macro_rules! impl_float {
 impl_float!(
     f64,
     libm::cos,
+    libm::sin,
+    libm::tanh,
     libm::log,
     libm::log1p,
     libm::expm1,
@@ -138,6 +152,8 @@ impl_float!(
 impl_float!(
     f32,
     libm::cosf,
+    libm::sinf,
+    libm::tanhf,
     libm::logf,
     libm::log1pf,
     libm::expm1f,

@@ -6,7 +6,7 @@ use rollchain_host::oracle::Coefficients;
 use rollchain_host::predictions;
 use rollchain_host::run::{csv_header, csv_row, run, AtomicCsv, RunError};
 use rollchain_host::scenes;
-use rollchain_host::sim::{Scene, MAX_CYLINDERS};
+use rollchain_host::sim::{LawChoice, Scene, StepperChoice, MAX_CYLINDERS};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -23,7 +23,7 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// Integrate one chain with the paper's explicit sign-ansatz step.
+    /// Integrate one chain (sign-ansatz, implicit or regularised stepper).
     Simulate(SimulateArgs),
     /// Reproduce one of the paper's numerical figures (fig5 ... fig11, or all): CSV, SVG, table.
     Scene(SceneArgs),
@@ -112,6 +112,45 @@ struct SimulateArgs {
     /// Print one JSON object on stdout.
     #[arg(long)]
     json: bool,
+    /// Stepper: the paper's explicit sign ansatz, the stick-capturing implicit step, or the
+    /// regularised law (explicit or implicit).
+    #[arg(long, value_enum, default_value_t = StepperArg::Sign)]
+    stepper: StepperArg,
+    /// Regularisation function of the regularised steppers.
+    #[arg(long, value_enum, default_value_t = LawArg::Ramp)]
+    law: LawArg,
+    /// Regularisation velocity eps of the regularised steppers (units of v_p, > 0).
+    #[arg(long, default_value_t = 1e-3, allow_negative_numbers = true)]
+    epsilon: f64,
+}
+
+/// `--stepper` values.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+enum StepperArg {
+    Sign,
+    Implicit,
+    Regularized,
+    RegularizedImplicit,
+}
+
+/// `--law` values.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+enum LawArg {
+    Ramp,
+    Tanh,
+}
+
+fn stepper_choice(s: StepperArg, law: LawArg, epsilon: f64) -> StepperChoice {
+    let law = match law {
+        LawArg::Ramp => LawChoice::Ramp,
+        LawArg::Tanh => LawChoice::Tanh,
+    };
+    match s {
+        StepperArg::Sign => StepperChoice::Sign,
+        StepperArg::Implicit => StepperChoice::Implicit,
+        StepperArg::Regularized => StepperChoice::Regularized { law, epsilon },
+        StepperArg::RegularizedImplicit => StepperChoice::RegularizedImplicit { law, epsilon },
+    }
 }
 
 #[derive(Args, Debug)]
@@ -164,6 +203,7 @@ fn simulate(a: SimulateArgs) -> Result<(), String> {
         dt: a.dt,
         steps: a.steps,
         omega0: a.omega0.clone(),
+        stepper: stepper_choice(a.stepper, a.law, a.epsilon),
     };
     // The CSV streams into a partial file, renamed only when the run succeeds.
     let csv_error = |path: &std::path::Path, e: RunError| format!("--csv {}: {e}", path.display());
@@ -193,6 +233,7 @@ fn simulate(a: SimulateArgs) -> Result<(), String> {
     if a.json {
         let mut v = serde_json::to_value(&summary).map_err(|e| e.to_string())?;
         v["oracle"] = oracle;
+        v["stepper"] = serde_json::to_value(scene.stepper).map_err(|e| e.to_string())?;
         println!("{}", serde_json::to_string(&v).map_err(|e| e.to_string())?);
     } else {
         println!(

@@ -2,8 +2,8 @@
 //! `L = 1..=256` (f64, wall friction by value, angles kept), behind a trait object.
 
 use rollchain::{
-    Angles, Chain, Compression, Constant, Control, Forces, Oscillating, Params, StepError,
-    WallFriction,
+    Angles, Chain, Compression, Constant, Control, ForceSink, Forces, Implicit, Oscillating,
+    Params, Ramp, Regularized, Sign, StepContext, StepError, Stepper, Tanh, WallFriction, Walls,
 };
 
 /// Largest chain length the host programs accept.
@@ -24,6 +24,109 @@ impl Compression<f64> for Drive {
         match self {
             Drive::Constant(c) => c.at(t),
             Drive::Oscillating(o) => o.at(t),
+        }
+    }
+    #[inline]
+    fn mean_over(&self, t0: f64, t1: f64) -> f64 {
+        match self {
+            Drive::Constant(c) => c.mean_over(t0, t1),
+            Drive::Oscillating(o) => o.mean_over(t0, t1),
+        }
+    }
+}
+
+/// The regularisation function of the regularised steppers.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum LawChoice {
+    /// `clamp(x, -1, 1)`.
+    Ramp,
+    /// `tanh(x)`.
+    Tanh,
+}
+
+/// Which stepper a scene runs with.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[serde(rename_all = "kebab-case", tag = "kind")]
+pub enum StepperChoice {
+    /// The paper's explicit sign ansatz.
+    Sign,
+    /// Stick-capturing implicit step.
+    Implicit,
+    /// Explicit regularised law.
+    Regularized {
+        /// The regularisation function.
+        law: LawChoice,
+        /// Regularisation velocity (units of `v_p`).
+        epsilon: f64,
+    },
+    /// Implicit (backward Euler) regularised law.
+    RegularizedImplicit {
+        /// The regularisation function.
+        law: LawChoice,
+        /// Regularisation velocity (units of `v_p`).
+        epsilon: f64,
+    },
+}
+
+impl StepperChoice {
+    /// The CLI name: `sign`, `implicit`, `regularized`, `regularized-implicit`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            StepperChoice::Sign => "sign",
+            StepperChoice::Implicit => "implicit",
+            StepperChoice::Regularized { .. } => "regularized",
+            StepperChoice::RegularizedImplicit { .. } => "regularized-implicit",
+        }
+    }
+}
+
+/// A stepper chosen at run time (one monomorphisation of the chain per length).
+#[derive(Clone, Debug)]
+pub enum AnyStepper<const L: usize> {
+    /// [`Sign`].
+    Sign(Sign),
+    /// [`Implicit`].
+    Implicit(Box<Implicit<L>>),
+    /// [`Regularized`] with [`Ramp`].
+    Ramp(Regularized<f64, Ramp>),
+    /// [`Regularized`] with [`Tanh`].
+    Tanh(Regularized<f64, Tanh>),
+}
+
+impl<const L: usize> AnyStepper<L> {
+    fn new(choice: StepperChoice) -> Result<Self, rollchain::ParamError> {
+        Ok(match choice {
+            StepperChoice::Sign => AnyStepper::Sign(Sign),
+            StepperChoice::Implicit => AnyStepper::Implicit(Box::default()),
+            StepperChoice::Regularized { law, epsilon }
+            | StepperChoice::RegularizedImplicit { law, epsilon } => {
+                let implicit = matches!(choice, StepperChoice::RegularizedImplicit { .. });
+                match (law, implicit) {
+                    (LawChoice::Ramp, false) => AnyStepper::Ramp(Regularized::explicit(epsilon)?),
+                    (LawChoice::Ramp, true) => AnyStepper::Ramp(Regularized::implicit(epsilon)?),
+                    (LawChoice::Tanh, false) => AnyStepper::Tanh(Regularized::explicit(epsilon)?),
+                    (LawChoice::Tanh, true) => AnyStepper::Tanh(Regularized::implicit(epsilon)?),
+                }
+            }
+        })
+    }
+}
+
+impl<const L: usize> Stepper<f64, L> for AnyStepper<L> {
+    fn advance<S: Compression<f64>, W: Walls<f64>, K: ForceSink<f64, L>>(
+        &mut self,
+        ctx: &StepContext<'_, f64, W>,
+        schedule: &S,
+        old: &[f64; L],
+        new: &mut [f64; L],
+        sink: &mut K,
+    ) -> Result<(), StepError> {
+        match self {
+            AnyStepper::Sign(s) => s.advance(ctx, schedule, old, new, sink),
+            AnyStepper::Implicit(s) => s.advance(ctx, schedule, old, new, sink),
+            AnyStepper::Ramp(s) => s.advance(ctx, schedule, old, new, sink),
+            AnyStepper::Tanh(s) => s.advance(ctx, schedule, old, new, sink),
         }
     }
 }
@@ -53,6 +156,8 @@ pub struct Scene {
     pub steps: u64,
     /// Initial reduced angular velocities (empty: at rest).
     pub omega0: Vec<f64>,
+    /// The stepper.
+    pub stepper: StepperChoice,
 }
 
 impl Scene {
@@ -77,7 +182,13 @@ impl Scene {
             dt,
             steps,
             omega0: Vec::new(),
+            stepper: StepperChoice::Sign,
         }
+    }
+    /// The same scene with another stepper.
+    pub fn with_stepper(mut self, stepper: StepperChoice) -> Self {
+        self.stepper = stepper;
+        self
     }
     /// The friction coefficients, for the oracle.
     pub fn coefficients(&self) -> crate::oracle::Coefficients {
@@ -152,7 +263,8 @@ pub trait DynChain {
     fn time(&self) -> f64;
 }
 
-type HostChain<const L: usize> = Chain<f64, L, Drive, WallFriction<f64>, Angles<f64, L>>;
+type HostChain<const L: usize> =
+    Chain<f64, L, Drive, WallFriction<f64>, Angles<f64, L>, AnyStepper<L>>;
 
 impl<const L: usize> DynChain for HostChain<L> {
     fn step(&mut self, forces: Option<&mut DynForces>) -> Result<(), StepError> {
@@ -232,6 +344,7 @@ fn build_fixed<const L: usize>(scene: &Scene) -> Result<Box<dyn DynChain>, Build
         scene.drive()?,
         scene.dt,
     )?
+    .with_stepper(AnyStepper::<L>::new(scene.stepper)?)
     .with_angles();
     if !scene.omega0.is_empty() {
         let mut w = [0.0; L];

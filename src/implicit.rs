@@ -1,0 +1,717 @@
+//! The stick-capturing implicit step (Moreau-Jean): velocities at the end of the step, each
+//! contact either sliding with `T = -mu sgn(v_rel^+) N` or sticking with `v_rel^+ = 0` and
+//! `|T| <= mu N` (the paper's generalised Coulomb law (2)/(3), Sec. III A).
+//!
+//! # The per-step problem
+//!
+//! With `a_i = (omega'^+_i - omega'_i) / dt` the step's mean acceleration and the forces the
+//! step's mean forces (impulses over `dt`), the equations are the paper's (8)-(10):
+//! `N_i = N_{i-1} + S_i`, `R_i = 1 - T_i + T_{i-1}`, `a_i = 2 (T_{i-1} + T_i + S_i)`, the control
+//! (`N_0 + N_L = C` or `N_0 = C`, with `C` the schedule's mean over the step), and one law per
+//! contact: sliding `T_k = -mu_k sigma_k N_k`, `S_i = mu' s_i R_i`, or sticking, which
+//! replaces the force law by the velocity condition (`omega'^+_i = 1` on the plane,
+//! `omega'^+_k + omega'^+_{k+1} = 0` between cylinders, `omega'^+ = 0` at a wall).
+//!
+//! For given contact states the problem is linear. It is solved in one sweep along the chain,
+//! each quantity carried as an affine function of `N_0` and at most one further unknown `lambda`
+//! (the tangential force of the first stuck contact of the current cluster of cylinders
+//! locked together by stuck contacts), followed by one back-substitution pass: O(L).
+//!
+//! # Hyperstatic clusters (Sec. III B 2)
+//!
+//! A cluster locked to the plane or a wall at `g >= 2` contacts (a "ground" each) has `g - 1`
+//! redundant velocity conditions, and its forces are not unique. Selection rule: scanning from
+//! the left, the first ground of a cluster imposes its velocity; every later ground keeps
+//! `v_rel^+ = 0` (it holds automatically) but carries the force at the edge of its friction
+//! cone, `S_i = mu' q_i R_i` (or `T_L = -mu'' q N_L` at the right wall), with the saturation sign
+//! `q` of the sliding motion it had before it stuck (continuity of the force at the sticking
+//! event). If that leaves a stuck contact of the cluster outside its cone, the cluster's
+//! saturation signs are flipped once in that step before any contact is released.
+//!
+//! # Iteration
+//!
+//! The states start from the previous step's (warm start; the common step is one solve). A
+//! sliding contact whose new relative velocity has the wrong sign sticks; a stuck contact whose
+//! force leaves the cone slides against it. The iteration stops when nothing changes, after at
+//! most `max_iterations` solves; otherwise the step fails with [`StepError::NoConvergence`].
+
+use crate::drives::Compression;
+use crate::error::StepError;
+use crate::float::Float;
+use crate::forces::ForceSink;
+use crate::params::{Control, Params, Walls};
+use crate::steppers::{StepContext, Stepper};
+
+/// Contact state code: stuck (sliding contacts store the sign of their relative velocity).
+const STUCK: i8 = 0;
+
+/// Affine form `c0 + c1 N_0 + c2 lambda`.
+type Aff<F> = [F; 3];
+
+#[inline(always)]
+fn cst<F: Float>(c: F) -> Aff<F> {
+    [c, F::ZERO, F::ZERO]
+}
+#[inline(always)]
+fn add<F: Float>(a: Aff<F>, b: Aff<F>) -> Aff<F> {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+#[inline(always)]
+fn sub<F: Float>(a: Aff<F>, b: Aff<F>) -> Aff<F> {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+#[inline(always)]
+fn mul<F: Float>(k: F, a: Aff<F>) -> Aff<F> {
+    [k * a[0], k * a[1], k * a[2]]
+}
+/// Substitutes `lambda = e0 + e1 N_0`.
+#[inline(always)]
+fn subst<F: Float>(a: Aff<F>, e: [F; 2]) -> Aff<F> {
+    [a[0] + a[2] * e[0], a[1] + a[2] * e[1], F::ZERO]
+}
+
+/// Stick-capturing implicit stepper (Moreau-Jean), holding the contact states of the last step
+/// for the warm start. Create with [`Implicit::new`] (or `Default`, 8 + 4 L iterations at most).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Implicit<const L: usize> {
+    /// Plane contacts: sign of `1 - omega'_i` when sliding, 0 when stuck.
+    plane: [i8; L],
+    /// Saturation sign of each plane contact (sign of its force when it is a redundant ground).
+    plane_q: [i8; L],
+    /// Contacts `k = 0..L-1` (0 = left wall): sign of the relative velocity, 0 when stuck.
+    contact: [i8; L],
+    /// Right wall contact `k = L`.
+    right: i8,
+    /// Saturation sign of the right wall.
+    right_q: i8,
+    /// States have been guessed from the velocities once.
+    started: bool,
+    max_iterations: u16,
+}
+
+impl<const L: usize> Default for Implicit<L> {
+    fn default() -> Self {
+        Self::new(8 + 4 * L.min(4000) as u16)
+    }
+}
+
+impl<const L: usize> Implicit<L> {
+    /// An implicit stepper that gives up after `max_iterations` solves per step (at least 1).
+    pub fn new(max_iterations: u16) -> Self {
+        Self {
+            plane: [1; L],
+            plane_q: [1; L],
+            contact: [1; L],
+            right: 1,
+            right_q: 1,
+            started: false,
+            max_iterations: max_iterations.max(1),
+        }
+    }
+
+    /// Contact states of the last step: `(plane, contacts 0..L-1, right wall)`, each the sign
+    /// of the sliding velocity or 0 when stuck.
+    pub fn states(&self) -> ([i8; L], [i8; L], i8) {
+        (self.plane, self.contact, self.right)
+    }
+
+    /// Guesses the states from the velocities: sliding with the sign of the relative velocity,
+    /// stuck where it is zero.
+    fn guess<F: Float>(&mut self, omega: &[F; L]) {
+        for j in 0..L {
+            self.plane[j] = (F::ONE - omega[j]).sgn();
+            self.plane_q[j] = 1;
+            let u = if j == 0 {
+                omega[0]
+            } else {
+                omega[j - 1] + omega[j]
+            };
+            self.contact[j] = u.sgn();
+        }
+        self.right = omega[L - 1].sgn();
+        self.right_q = if self.right == 0 { 1 } else { self.right };
+    }
+}
+
+/// A degenerate pivot of the per-step solve (cylinder, 1-based).
+struct Degenerate(usize);
+
+/// The solution of one linear solve.
+struct Solution<F, const L: usize> {
+    n0: F,
+    t0: F,
+    n: [F; L],
+    t: [F; L],
+    s: [F; L],
+    r: [F; L],
+    a: [F; L],
+    /// New angular velocities, exact on locked clusters.
+    omega: [F; L],
+    /// First cylinder (0-based) of the cluster of each cylinder.
+    cluster: [usize; L],
+    /// Plane contact `j` is a redundant ground (saturated).
+    sat_plane: [bool; L],
+    /// The right wall is a redundant ground (saturated).
+    sat_right: bool,
+}
+
+/// Solves the linear problem for the states in `m`.
+#[allow(clippy::too_many_arguments)]
+fn solve_states<F: Float, W: Walls<F>, const L: usize>(
+    p: &Params<F, W>,
+    control: Control,
+    c: F,
+    dt: F,
+    omega: &[F; L],
+    m: &Implicit<L>,
+    x: &mut Solution<F, L>,
+) -> Result<(), Degenerate> {
+    let inv_dt = F::ONE / dt;
+    let mu = p.mu();
+    let mup = p.mu_plane();
+    let muw = p.mu_wall();
+    let z = F::ZERO;
+    let tiny = F::EPSILON * F::from_f64(16.0);
+
+    // Per cylinder: S, N, T, a as affine forms, and the generation of their lambda.
+    let mut ss = [[z; 3]; L];
+    let mut nn = [[z; 3]; L];
+    let mut tt = [[z; 3]; L];
+    let mut aa = [[z; 3]; L];
+    let mut gen = [usize::MAX; L];
+    // Elimination of each lambda generation (indexed by its contact): lambda = e0 + e1 N_0.
+    let mut elim = [[z; 2]; L];
+
+    let mut lam: Option<usize> = None;
+    let mut eliminate = |r: Aff<F>,
+                         lam: &mut Option<usize>,
+                         carried: &mut [&mut Aff<F>],
+                         cyl: usize|
+     -> Result<(), Degenerate> {
+        let g = lam.ok_or(Degenerate(cyl))?;
+        let e = [-r[0] / r[2], -r[1] / r[2]];
+        if r[2] == F::ZERO || !e[0].is_finite() || !e[1].is_finite() {
+            return Err(Degenerate(cyl));
+        }
+        elim[g] = e;
+        for v in carried.iter_mut() {
+            **v = subst(**v, e);
+        }
+        *lam = None;
+        Ok(())
+    };
+
+    // Left wall: N_0 = nu.
+    let mut nl: Aff<F> = [z, F::ONE, z];
+    let mut tl: Aff<F>;
+    let mut pend: Option<Aff<F>> = None;
+    let mut grounded = false;
+    let t0_form: Aff<F>;
+    let left_free = muw == z;
+    if left_free || m.contact[0] != STUCK {
+        tl = [z, -muw * F::from_f64(m.contact[0] as f64), z];
+    } else {
+        tl = [z, z, F::ONE];
+        lam = Some(0);
+        pend = Some(cst(-omega[0] * inv_dt));
+        grounded = true;
+    }
+    t0_form = tl;
+
+    let mut start = 0usize;
+    for j in 0..L {
+        if pend.is_none() {
+            start = j;
+        }
+        x.cluster[j] = start;
+        x.sat_plane[j] = false;
+        let last = j == L - 1;
+        let mu_r = if last { muw } else { mu };
+        let cmode = if last { m.right } else { m.contact[j + 1] };
+        let right_free = mu_r == z;
+
+        let mut a_known = pend;
+        let mut grounded_now = grounded && pend.is_some();
+        // Plane law (mu' s) or a stick target.
+        let mut pl: Option<F> = None;
+        if mup == z {
+            pl = Some(z);
+        } else if m.plane[j] != STUCK {
+            pl = Some(mup * F::from_f64(m.plane[j] as f64));
+        } else {
+            let target = cst((F::ONE - omega[j]) * inv_dt);
+            match a_known {
+                None => {
+                    a_known = Some(target);
+                    grounded_now = true;
+                }
+                Some(pa) if !grounded_now => {
+                    let r = sub(pa, target);
+                    let mut carried = [&mut nl, &mut tl];
+                    eliminate(r, &mut lam, &mut carried, j + 1)?;
+                    a_known = Some(target);
+                    grounded_now = true;
+                }
+                Some(_) => {
+                    x.sat_plane[j] = true;
+                    pl = Some(mup * F::from_f64(m.plane_q[j] as f64));
+                }
+            }
+        }
+        // Contact law `T = -m N` (Some(m)) or stuck (None).
+        let mut cl: Option<F> = if right_free {
+            Some(z)
+        } else if cmode != STUCK {
+            Some(mu_r * F::from_f64(cmode as f64))
+        } else {
+            None
+        };
+        if last {
+            x.sat_right = false;
+        }
+        if last && cl.is_none() {
+            // Right wall stuck: omega'^+_L = 0.
+            let target = cst(-omega[j] * inv_dt);
+            match a_known {
+                None => {
+                    a_known = Some(target);
+                    grounded_now = true;
+                }
+                Some(pa) if !grounded_now => {
+                    let r = sub(pa, target);
+                    let mut carried = [&mut nl, &mut tl];
+                    eliminate(r, &mut lam, &mut carried, j + 1)?;
+                    a_known = Some(target);
+                    grounded_now = true;
+                }
+                Some(_) => {
+                    x.sat_right = true;
+                    cl = Some(muw * F::from_f64(m.right_q as f64));
+                }
+            }
+        }
+
+        let (s, n, t, a);
+        match (a_known, pl, cl) {
+            (Some(ak), Some(pl), Some(mc)) => {
+                // Over-determined by one: the cluster ends here and fixes its lambda.
+                let mut s1 = mul(
+                    pl / (F::ONE - pl * mc),
+                    add(cst(F::ONE), add(mul(mc, nl), tl)),
+                );
+                let mut n1 = add(nl, s1);
+                let mut t1 = mul(-mc, n1);
+                let r = sub(mul(F::TWO, add(add(tl, t1), s1)), ak);
+                let mut a1 = ak;
+                let mut carried = [&mut s1, &mut n1, &mut t1, &mut a1, &mut nl, &mut tl];
+                eliminate(r, &mut lam, &mut carried, j + 1)?;
+                s = s1;
+                n = n1;
+                t = t1;
+                a = a1;
+            }
+            (Some(ak), Some(pl), None) => {
+                let piv = F::ONE - pl;
+                if !(piv.abs() > tiny) {
+                    return Err(Degenerate(j + 1));
+                }
+                t = mul(
+                    F::ONE / piv,
+                    sub(sub(mul(F::HALF, ak), mul(F::ONE + pl, tl)), cst(pl)),
+                );
+                s = mul(pl, add(sub(cst(F::ONE), t), tl));
+                n = add(nl, s);
+                a = ak;
+            }
+            (Some(ak), None, Some(mc)) => {
+                let piv = F::ONE - mc;
+                if !(piv.abs() > tiny) {
+                    return Err(Degenerate(j + 1));
+                }
+                s = mul(
+                    F::ONE / piv,
+                    add(sub(mul(F::HALF, ak), tl), mul(mc, nl)),
+                );
+                n = add(nl, s);
+                t = mul(-mc, n);
+                a = ak;
+            }
+            (Some(ak), None, None) => {
+                if lam.is_some() {
+                    return Err(Degenerate(j + 1));
+                }
+                lam = Some(j + 1);
+                t = [z, z, F::ONE];
+                s = sub(sub(mul(F::HALF, ak), tl), t);
+                n = add(nl, s);
+                a = ak;
+            }
+            (None, Some(pl), Some(mc)) => {
+                s = mul(
+                    pl / (F::ONE - pl * mc),
+                    add(cst(F::ONE), add(mul(mc, nl), tl)),
+                );
+                n = add(nl, s);
+                t = mul(-mc, n);
+                a = mul(F::TWO, add(add(tl, t), s));
+            }
+            (None, Some(pl), None) => {
+                if lam.is_some() {
+                    return Err(Degenerate(j + 1));
+                }
+                lam = Some(j + 1);
+                t = [z, z, F::ONE];
+                s = mul(pl, add(sub(cst(F::ONE), t), tl));
+                n = add(nl, s);
+                a = mul(F::TWO, add(add(tl, t), s));
+            }
+            (None, None, _) => return Err(Degenerate(j + 1)),
+        }
+        ss[j] = s;
+        nn[j] = n;
+        tt[j] = t;
+        aa[j] = a;
+        gen[j] = lam.unwrap_or(usize::MAX);
+        nl = n;
+        tl = t;
+        if cl.is_none() && !last {
+            let u = omega[j] + omega[j + 1];
+            pend = Some(sub(cst(-u * inv_dt), a));
+            grounded = grounded_now;
+        } else {
+            pend = None;
+            grounded = false;
+            if lam.is_some() {
+                return Err(Degenerate(j + 1));
+            }
+        }
+    }
+
+    // Control closes the chain: N_L = n0 + n1 nu.
+    let nlast = nn[L - 1];
+    let nu = match control {
+        Control::Total => {
+            let den = F::ONE + nlast[1];
+            if !(den.abs() > tiny) {
+                return Err(Degenerate(L));
+            }
+            (c - nlast[0]) / den
+        }
+        Control::Left => c,
+    };
+    let val = |f: Aff<F>, g: usize| -> F {
+        let l = if g == usize::MAX || f[2] == F::ZERO {
+            F::ZERO
+        } else {
+            elim[g][0] + elim[g][1] * nu
+        };
+        f[0] + f[1] * nu + f[2] * l
+    };
+    x.n0 = nu;
+    x.t0 = val(t0_form, 0);
+    let mut t_prev = x.t0;
+    for j in 0..L {
+        let g = gen[j];
+        x.s[j] = val(ss[j], g);
+        x.n[j] = val(nn[j], g);
+        x.t[j] = val(tt[j], g);
+        x.a[j] = val(aa[j], g);
+        x.r[j] = F::ONE - x.t[j] + t_prev;
+        t_prev = x.t[j];
+        x.omega[j] = omega[j] + dt * x.a[j];
+    }
+    // Locked clusters take their exact velocities: +-1 from a stuck plane contact, 0 from a
+    // stuck wall, alternating signs along the cluster.
+    let mut j = 0;
+    while j < L {
+        let a0 = j;
+        let mut b = j;
+        while b + 1 < L && x.cluster[b + 1] == a0 {
+            b += 1;
+        }
+        let mut v0: Option<F> = None;
+        if a0 == 0 && !left_free && m.contact[0] == STUCK {
+            v0 = Some(F::ZERO);
+        }
+        if v0.is_none() {
+            for k in a0..=b {
+                if mup != z && m.plane[k] == STUCK && !x.sat_plane[k] {
+                    let sign = if (k - a0) % 2 == 0 { F::ONE } else { -F::ONE };
+                    v0 = Some(sign);
+                    break;
+                }
+            }
+        }
+        if v0.is_none() && b == L - 1 && muw != z && m.right == STUCK && !x.sat_right {
+            v0 = Some(F::ZERO);
+        }
+        let mut v = v0.unwrap_or(x.omega[a0]);
+        for k in a0..=b {
+            x.omega[k] = v;
+            v = -v;
+        }
+        j = b + 1;
+    }
+    Ok(())
+}
+
+impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
+    fn advance<S: Compression<F>, W: Walls<F>, K: ForceSink<F, L>>(
+        &mut self,
+        ctx: &StepContext<'_, F, W>,
+        schedule: &S,
+        old: &[F; L],
+        new: &mut [F; L],
+        sink: &mut K,
+    ) -> Result<(), StepError> {
+        let t = ctx.time;
+        let c = schedule.mean_over(t, t + ctx.dt);
+        if !c.is_finite() {
+            return Err(StepError::NotFinite {
+                quantity: "compression",
+                index: 0,
+                time: t.to_f64(),
+            });
+        }
+        let mut m = *self;
+        if !m.started {
+            m.guess(old);
+            m.started = true;
+        }
+        let x = implicit_solve(ctx.params, ctx.control, c, ctx.dt, old, &mut m, t)?;
+        sink.left_wall(x.n0, x.t0, c);
+        for j in 0..L {
+            sink.cylinder(j, x.n[j], x.t[j], x.r[j], x.s[j], x.a[j]);
+        }
+        *new = x.omega;
+        *self = m;
+        Ok(())
+    }
+}
+
+/// The active-set iteration (see the module docs). On success `m` holds the consistent
+/// states.
+#[allow(clippy::too_many_arguments)]
+fn implicit_solve<F: Float, W: Walls<F>, const L: usize>(
+    p: &Params<F, W>,
+    control: Control,
+    c: F,
+    dt: F,
+    omega: &[F; L],
+    m: &mut Implicit<L>,
+    t: F,
+) -> Result<Solution<F, L>, StepError> {
+    let z = F::ZERO;
+    let mut x = Solution {
+        n0: z,
+        t0: z,
+        n: [z; L],
+        t: [z; L],
+        s: [z; L],
+        r: [z; L],
+        a: [z; L],
+        omega: [z; L],
+        cluster: [0; L],
+        sat_plane: [false; L],
+        sat_right: false,
+    };
+    let mu = p.mu();
+    let mup = p.mu_plane();
+    let muw = p.mu_wall();
+    let eps = F::EPSILON * F::from_f64(64.0);
+    let mut flipped = [false; L];
+    for _ in 0..m.max_iterations {
+        if let Err(Degenerate(i)) = solve_states(p, control, c, dt, omega, m, &mut x) {
+            return Err(StepError::Degenerate {
+                cylinder: i,
+                time: t.to_f64(),
+            });
+        }
+        for j in 0..L {
+            let fin = x.n[j].is_finite()
+                && x.t[j].is_finite()
+                && x.s[j].is_finite()
+                && x.omega[j].is_finite();
+            if !fin {
+                return Err(StepError::NotFinite {
+                    quantity: "omega",
+                    index: j + 1,
+                    time: t.to_f64(),
+                });
+            }
+        }
+        let mut changed = false;
+        // Clusters whose saturation signs are flipped in this iteration.
+        let mut flip = [false; L];
+        let mut release = [false; L]; // plane j
+        let mut release_c = [false; L]; // contact j (0..L-1)
+        let mut release_r = false;
+        let mut next = *m;
+        // Velocity tolerance: round-off of omega + dt a.
+        let tol_u = |k: usize| eps * (F::ONE + omega[k].abs() + (dt * x.a[k]).abs());
+        let tol_f = |nk: F, tk: F| eps * (F::ONE + nk.abs() + tk.abs() + c.abs());
+        // Plane contacts.
+        for j in 0..L {
+            if mup == z {
+                continue;
+            }
+            let w = F::ONE - x.omega[j];
+            let tu = tol_u(j);
+            if m.plane[j] != STUCK {
+                let s = F::from_f64(m.plane[j] as f64);
+                if s * w < -tu {
+                    next.plane[j] = STUCK;
+                    next.plane_q[j] = m.plane[j];
+                    changed = true;
+                }
+            } else if x.sat_plane[j] {
+                if w.abs() > tu {
+                    next.plane[j] = w.sgn();
+                    changed = true;
+                }
+            } else if x.s[j].abs() > mup * x.r[j] + tol_f(x.r[j], x.s[j]) {
+                release[j] = true;
+            }
+        }
+        // Contacts between cylinders and the walls.
+        for k in 0..=L {
+            let (mode, muk, nk, tk, u) = if k == 0 {
+                (m.contact[0], muw, x.n0, x.t0, x.omega[0])
+            } else if k == L {
+                (m.right, muw, x.n[L - 1], x.t[L - 1], x.omega[L - 1])
+            } else {
+                (m.contact[k], mu, x.n[k - 1], x.t[k - 1], x.omega[k - 1] + x.omega[k])
+            };
+            if muk == z {
+                continue;
+            }
+            let tu = if k == 0 {
+                tol_u(0)
+            } else if k == L {
+                tol_u(L - 1)
+            } else {
+                tol_u(k - 1) + tol_u(k)
+            };
+            if mode != STUCK {
+                let sgn = F::from_f64(mode as f64);
+                if sgn * u < -tu {
+                    if k == L {
+                        next.right = STUCK;
+                        next.right_q = mode;
+                    } else {
+                        next.contact[k] = STUCK;
+                    }
+                    changed = true;
+                }
+            } else if k == L && x.sat_right {
+                if u.abs() > tu {
+                    next.right = u.sgn();
+                    changed = true;
+                }
+            } else if tk.abs() > muk * nk + tol_f(nk, tk) {
+                if k == L {
+                    release_r = true;
+                } else {
+                    release_c[k] = true;
+                }
+            }
+        }
+        // Cone violations: flip the cluster's saturation signs once, else release.
+        let has_sat = |a0: usize, x: &Solution<F, L>| {
+            (a0..L)
+                .take_while(|&k| x.cluster[k] == a0)
+                .any(|k| x.sat_plane[k] || (k == L - 1 && x.sat_right))
+        };
+        let cyl_of_contact = |k: usize| if k == 0 { 0 } else { k - 1 };
+        for j in 0..L {
+            if release[j] {
+                let a0 = x.cluster[j];
+                if has_sat(a0, &x) && !flipped[a0] {
+                    flip[a0] = true;
+                } else {
+                    next.plane[j] = x.s[j].sgn();
+                    changed = true;
+                }
+            }
+        }
+        for k in 0..L {
+            if release_c[k] {
+                let a0 = x.cluster[cyl_of_contact(k)];
+                if has_sat(a0, &x) && !flipped[a0] {
+                    flip[a0] = true;
+                } else {
+                    next.contact[k] = -x.t_at(k).sgn();
+                    changed = true;
+                }
+            }
+        }
+        if release_r {
+            let a0 = x.cluster[L - 1];
+            if has_sat(a0, &x) && !flipped[a0] {
+                flip[a0] = true;
+            } else {
+                next.right = -x.t[L - 1].sgn();
+                changed = true;
+            }
+        }
+        for a0 in 0..L {
+            if flip[a0] {
+                flipped[a0] = true;
+                changed = true;
+                for k in (a0..L).take_while(|&k| x.cluster[k] == a0) {
+                    if x.sat_plane[k] {
+                        next.plane_q[k] = -next.plane_q[k];
+                    }
+                    if k == L - 1 && x.sat_right {
+                        next.right_q = -next.right_q;
+                    }
+                }
+            }
+        }
+        if !changed {
+            // Consistent: admissibility of the normal forces and reactions.
+            if x.n0 < -tol_f(x.n0, z) {
+                return Err(StepError::ChainOpens {
+                    contact: 0,
+                    normal: x.n0.to_f64(),
+                    time: t.to_f64(),
+                });
+            }
+            for j in 0..L {
+                if x.n[j] < -tol_f(x.n[j], z) {
+                    return Err(StepError::ChainOpens {
+                        contact: j + 1,
+                        normal: x.n[j].to_f64(),
+                        time: t.to_f64(),
+                    });
+                }
+            }
+            for j in 0..L {
+                if x.r[j] < -tol_f(x.r[j], z) {
+                    return Err(StepError::LiftsOff {
+                        cylinder: j + 1,
+                        reaction: x.r[j].to_f64(),
+                        time: t.to_f64(),
+                    });
+                }
+            }
+            return Ok(x);
+        }
+        *m = next;
+    }
+    Err(StepError::NoConvergence {
+        iterations: m.max_iterations as u32,
+        time: t.to_f64(),
+    })
+}
+
+impl<F: Float, const L: usize> Solution<F, L> {
+    /// `T_k`, contact `k = 0..L-1`.
+    fn t_at(&self, k: usize) -> F {
+        if k == 0 {
+            self.t0
+        } else {
+            self.t[k - 1]
+        }
+    }
+}

@@ -1,0 +1,393 @@
+//! The regularised Coulomb law (the paper's Ref. [4]): `T_k = -mu_k N_k reg(v_k / eps)` at
+//! every contact and `S_i = mu' R_i reg((1 - omega'_i) / eps)` on the plane, with `reg` a
+//! [`Ramp`] (`clamp(x, -1, 1)`) or [`Tanh`] and `eps` a reduced velocity (units of `v_p`).
+//!
+//! The force balance (8)-(10) is the sign ansatz's with the signs replaced by `reg` values in
+//! `[-1, 1]`: `N_i (1 - mu' r_i mu_r r_r) = N_{i-1} (1 - mu' r_i mu_l r_l) + mu' r_i`, solved
+//! forwards as `N_i = A_i N_0 + B_i` and closed by the control (one division per cylinder).
+//!
+//! * Explicit ([`Regularized::explicit`]): forward Euler. With normals frozen, the Jacobian of
+//!   the accelerations is symmetric tridiagonal with Gershgorin radius
+//!   `(2 / eps) (2 mu_l N_{i-1} + 2 mu_r N_i + mu' R_i)` on row `i`, so the step is stable for
+//!   `dt <= eps / max_i (2 mu_l N_{i-1} + 2 mu_r N_i + mu' R_i)`; a larger `dt` fails with
+//!   [`StepError::Unstable`] before anything changes.
+//! * Implicit ([`Regularized::implicit`]): backward Euler `omega^+ = omega + dt a(omega^+, C)`
+//!   (`C` the schedule's mean over the step), by Newton's method on the tridiagonal
+//!   frozen-normal Jacobian (Thomas algorithm, O(L)), the normals updated every iteration, so
+//!   the fixed point is the exact backward-Euler solution. Unconditionally stable; gives up
+//!   with [`StepError::NewtonFails`] after `max_iterations`.
+
+use crate::drives::Compression;
+use crate::error::StepError;
+use crate::float::Float;
+use crate::forces::ForceSink;
+use crate::params::{Control, Params, Walls};
+use crate::steppers::{StepContext, Stepper};
+
+/// A regularisation `reg(x)` of `sgn(x)`: odd, increasing, `|reg| <= 1`, slope at most 1.
+pub trait Law<F: Float>: Copy + core::fmt::Debug + Default {
+    /// `reg(x)`.
+    fn reg(x: F) -> F;
+    /// `d reg / dx`.
+    fn slope(x: F) -> F;
+}
+
+/// `reg(x) = clamp(x, -1, 1)` (zero-sized).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Ramp;
+
+impl<F: Float> Law<F> for Ramp {
+    #[inline(always)]
+    fn reg(x: F) -> F {
+        if x > F::ONE {
+            F::ONE
+        } else if x < -F::ONE {
+            -F::ONE
+        } else {
+            x
+        }
+    }
+    #[inline(always)]
+    fn slope(x: F) -> F {
+        if x.abs() < F::ONE {
+            F::ONE
+        } else {
+            F::ZERO
+        }
+    }
+}
+
+/// `reg(x) = tanh(x)` (zero-sized; through `libm`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Tanh;
+
+impl<F: Float> Law<F> for Tanh {
+    #[inline(always)]
+    fn reg(x: F) -> F {
+        x.tanh()
+    }
+    #[inline(always)]
+    fn slope(x: F) -> F {
+        let t = x.tanh();
+        F::ONE - t * t
+    }
+}
+
+/// Regularised-law stepper, explicit or implicit, with law `G`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Regularized<F, G = Ramp> {
+    eps: F,
+    implicit: bool,
+    max_iterations: u16,
+    law: G,
+}
+
+impl<F: Float, G: Law<F>> Regularized<F, G> {
+    fn make(eps: F, implicit: bool) -> Result<Self, crate::ParamError> {
+        Ok(Self {
+            eps: crate::params::positive("epsilon", eps)?,
+            implicit,
+            max_iterations: 60,
+            law: G::default(),
+        })
+    }
+    /// Explicit (forward Euler) step with regularisation velocity `eps > 0` (units of `v_p`).
+    pub fn explicit(eps: F) -> Result<Self, crate::ParamError> {
+        Self::make(eps, false)
+    }
+    /// Implicit (backward Euler, Newton) step with regularisation velocity `eps > 0`.
+    pub fn implicit(eps: F) -> Result<Self, crate::ParamError> {
+        Self::make(eps, true)
+    }
+    /// The regularisation velocity `eps`.
+    pub fn epsilon(&self) -> F {
+        self.eps
+    }
+    /// `true` for the backward-Euler variant.
+    pub fn is_implicit(&self) -> bool {
+        self.implicit
+    }
+    /// The explicit step's stability bound at the forces `x`:
+    /// `eps / max_i (2 mu_l N_{i-1} + 2 mu_r N_i + mu' R_i)` (infinite when all are zero).
+    fn bound<W: Walls<F>, const L: usize>(&self, p: &Params<F, W>, x: &RegForces<F, L>) -> F {
+        let mut worst = F::ZERO;
+        let mut nl = x.n0;
+        for j in 0..L {
+            let mu_l = if j == 0 { p.mu_wall() } else { p.mu() };
+            let mu_r = if j == L - 1 { p.mu_wall() } else { p.mu() };
+            let k = F::TWO * mu_l * nl.abs()
+                + F::TWO * mu_r * x.n[j].abs()
+                + p.mu_plane() * x.r[j].abs();
+            if k > worst {
+                worst = k;
+            }
+            nl = x.n[j];
+        }
+        if worst > F::ZERO {
+            self.eps / worst
+        } else {
+            F::MAX
+        }
+    }
+}
+
+/// Forces of the regularised law at one state.
+struct RegForces<F, const L: usize> {
+    n0: F,
+    t0: F,
+    n: [F; L],
+    t: [F; L],
+    r: [F; L],
+    s: [F; L],
+    a: [F; L],
+}
+
+/// Contact velocities: `u_0 = omega_1`, `u_k = omega_k + omega_{k+1}`, `u_L = omega_L`, by
+/// `k`; `u(L)` is the right wall.
+#[inline(always)]
+fn u_at<F: Float, const L: usize>(omega: &[F; L], k: usize) -> F {
+    if k == 0 {
+        omega[0]
+    } else if k == L {
+        omega[L - 1]
+    } else {
+        omega[k - 1] + omega[k]
+    }
+}
+
+/// The regularised forces and accelerations at `omega`.
+fn reg_forces<F: Float, W: Walls<F>, G: Law<F>, const L: usize>(
+    p: &Params<F, W>,
+    control: Control,
+    c: F,
+    inv_eps: F,
+    omega: &[F; L],
+    x: &mut RegForces<F, L>,
+) {
+    let mup = p.mu_plane();
+    let mu_k = |k: usize| {
+        if k == 0 || k == L {
+            p.mu_wall()
+        } else {
+            p.mu()
+        }
+    };
+    // N_i = A_i N_0 + B_i (stored in n, t temporarily).
+    let (mut ca, mut cb) = (F::ONE, F::ZERO);
+    let mut ml = mu_k(0) * G::reg(u_at(omega, 0) * inv_eps);
+    for j in 0..L {
+        let mr = mu_k(j + 1) * G::reg(u_at(omega, j + 1) * inv_eps);
+        let sp = mup * G::reg((F::ONE - omega[j]) * inv_eps);
+        let den = F::ONE - sp * mr;
+        let f = (F::ONE - sp * ml) / den;
+        let g = sp / den;
+        ca = f * ca;
+        cb = f * cb + g;
+        x.n[j] = ca;
+        x.t[j] = cb;
+        ml = mr;
+    }
+    let nu = match control {
+        Control::Total => (c - cb) / (F::ONE + ca),
+        Control::Left => c,
+    };
+    x.n0 = nu;
+    x.t0 = -mu_k(0) * G::reg(u_at(omega, 0) * inv_eps) * nu;
+    let mut tl = x.t0;
+    for j in 0..L {
+        let n = x.n[j] * nu + x.t[j];
+        let t = -mu_k(j + 1) * G::reg(u_at(omega, j + 1) * inv_eps) * n;
+        let r = F::ONE - t + tl;
+        let s = mup * G::reg((F::ONE - omega[j]) * inv_eps) * r;
+        x.n[j] = n;
+        x.t[j] = t;
+        x.r[j] = r;
+        x.s[j] = s;
+        x.a[j] = F::TWO * (tl + t + s);
+        tl = t;
+    }
+}
+
+/// Admissibility and finiteness of regularised forces.
+fn check<F: Float, const L: usize>(x: &RegForces<F, L>, omega: &[F; L], t: F) -> Result<(), StepError> {
+    let time = t.to_f64();
+    if !(x.n0.is_finite()) {
+        return Err(StepError::NotFinite {
+            quantity: "N",
+            index: 0,
+            time,
+        });
+    }
+    if x.n0 < F::ZERO {
+        return Err(StepError::ChainOpens {
+            contact: 0,
+            normal: x.n0.to_f64(),
+            time,
+        });
+    }
+    for j in 0..L {
+        if !(x.n[j].is_finite() && x.r[j].is_finite() && x.a[j].is_finite()) {
+            return Err(StepError::NotFinite {
+                quantity: "N",
+                index: j + 1,
+                time,
+            });
+        }
+        if !omega[j].is_finite() {
+            return Err(StepError::NotFinite {
+                quantity: "omega",
+                index: j + 1,
+                time,
+            });
+        }
+        if x.n[j] < F::ZERO {
+            return Err(StepError::ChainOpens {
+                contact: j + 1,
+                normal: x.n[j].to_f64(),
+                time,
+            });
+        }
+        if x.r[j] < F::ZERO {
+            return Err(StepError::LiftsOff {
+                cylinder: j + 1,
+                reaction: x.r[j].to_f64(),
+                time,
+            });
+        }
+    }
+    Ok(())
+}
+
+impl<F: Float, G: Law<F>, const L: usize> Stepper<F, L> for Regularized<F, G> {
+    fn advance<S: Compression<F>, W: Walls<F>, K: ForceSink<F, L>>(
+        &mut self,
+        ctx: &StepContext<'_, F, W>,
+        schedule: &S,
+        old: &[F; L],
+        new: &mut [F; L],
+        sink: &mut K,
+    ) -> Result<(), StepError> {
+        let p = ctx.params;
+        let dt = ctx.dt;
+        let t = ctx.time;
+        let inv_eps = F::ONE / self.eps;
+        let z = F::ZERO;
+        let mut x = RegForces {
+            n0: z,
+            t0: z,
+            n: [z; L],
+            t: [z; L],
+            r: [z; L],
+            s: [z; L],
+            a: [z; L],
+        };
+        let c = if self.implicit {
+            schedule.mean_over(t, t + dt)
+        } else {
+            schedule.at(t)
+        };
+        if !c.is_finite() {
+            return Err(StepError::NotFinite {
+                quantity: "compression",
+                index: 0,
+                time: t.to_f64(),
+            });
+        }
+        if !self.implicit {
+            reg_forces::<F, W, G, L>(p, ctx.control, c, inv_eps, old, &mut x);
+            check(&x, old, t)?;
+            let limit = self.bound(p, &x);
+            if dt > limit {
+                return Err(StepError::Unstable {
+                    dt: dt.to_f64(),
+                    limit: limit.to_f64(),
+                    time: t.to_f64(),
+                });
+            }
+            let mut next = *old;
+            for j in 0..L {
+                next[j] = old[j] + dt * x.a[j];
+            }
+            check(&x, &next, t)?;
+            report(&x, c, sink);
+            *new = next;
+            return Ok(());
+        }
+        // Backward Euler by Newton on the frozen-normal tridiagonal Jacobian.
+        let mut w = *old;
+        let mup = p.mu_plane();
+        let tol = F::EPSILON * F::from_f64(8.0);
+        for _ in 0..self.max_iterations {
+            reg_forces::<F, W, G, L>(p, ctx.control, c, inv_eps, &w, &mut x);
+            check(&x, &w, t)?;
+            // Residual g_i = w_i - old_i - dt a_i and Jacobian I - dt J (J = d a / d w with
+            // the normals frozen): diag d_i, off-diagonal e_i between i and i + 1.
+            let mut g = [z; L];
+            let mut d = [z; L];
+            let mut e = [z; L];
+            let mut nl = x.n0;
+            for j in 0..L {
+                let mu_l = if j == 0 { p.mu_wall() } else { p.mu() };
+                let mu_r = if j == L - 1 { p.mu_wall() } else { p.mu() };
+                let kl = F::TWO * mu_l * nl * G::slope(u_at(&w, j) * inv_eps) * inv_eps;
+                let kr = F::TWO * mu_r * x.n[j] * G::slope(u_at(&w, j + 1) * inv_eps) * inv_eps;
+                let kp = F::TWO * mup * x.r[j] * G::slope((F::ONE - w[j]) * inv_eps) * inv_eps;
+                g[j] = w[j] - old[j] - dt * x.a[j];
+                d[j] = F::ONE + dt * (kl + kr + kp);
+                e[j] = if j + 1 < L { dt * kr } else { z };
+                nl = x.n[j];
+            }
+            // Thomas algorithm for the symmetric tridiagonal system (d, e) delta = -g.
+            let mut cp = [z; L];
+            let mut dp = [z; L];
+            let mut den = d[0];
+            cp[0] = e[0] / den;
+            dp[0] = -g[0] / den;
+            for j in 1..L {
+                den = d[j] - e[j - 1] * cp[j - 1];
+                cp[j] = e[j] / den;
+                dp[j] = (-g[j] - e[j - 1] * dp[j - 1]) / den;
+            }
+            let mut delta = [z; L];
+            delta[L - 1] = dp[L - 1];
+            for j in (0..L - 1).rev() {
+                delta[j] = dp[j] - cp[j] * delta[j + 1];
+            }
+            let mut big = z;
+            let mut scale = F::ONE;
+            for j in 0..L {
+                w[j] += delta[j];
+                if delta[j].abs() > big {
+                    big = delta[j].abs();
+                }
+                if w[j].abs() > scale {
+                    scale = w[j].abs();
+                }
+            }
+            if !big.is_finite() {
+                break;
+            }
+            if big <= tol * scale {
+                reg_forces::<F, W, G, L>(p, ctx.control, c, inv_eps, &w, &mut x);
+                check(&x, &w, t)?;
+                for j in 0..L {
+                    x.a[j] = (w[j] - old[j]) / dt;
+                }
+                report(&x, c, sink);
+                *new = w;
+                return Ok(());
+            }
+        }
+        Err(StepError::NewtonFails {
+            iterations: self.max_iterations as u32,
+            time: t.to_f64(),
+        })
+    }
+}
+
+fn report<F: Float, K: ForceSink<F, L>, const L: usize>(x: &RegForces<F, L>, c: F, sink: &mut K) {
+    sink.left_wall(x.n0, x.t0, c);
+    for j in 0..L {
+        sink.cylinder(j, x.n[j], x.t[j], x.r[j], x.s[j], x.a[j]);
+    }
+}

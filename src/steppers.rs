@@ -1,0 +1,98 @@
+//! Steppers, chosen by type parameter of [`crate::Chain`]:
+//!
+//! * [`Sign`] (default, zero-sized): the paper's explicit sign-ansatz step (Sec. III C),
+//!   `omega'_{n+1} = omega'_n + dt f(omega'_n, C(t'_n))` with `T = -mu sgn(v_rel) N`,
+//!   `sgn(0) = 0`. It chatters around stuck contacts with an amplitude `~ dt`.
+//! * [`crate::Implicit`]: stick-capturing implicit step (Moreau-Jean); stuck contacts hold
+//!   exactly.
+//! * [`crate::Regularized`]: regularised Coulomb law `T = -mu N reg(v_rel / eps)`, explicit
+//!   (with its stability bound) or implicit (backward Euler).
+
+use crate::drives::Compression;
+use crate::error::StepError;
+use crate::float::Float;
+use crate::forces::{diagnose, solve, ForceSink, Update};
+use crate::params::{Control, Params, Walls};
+
+/// What a stepper sees of the chain for one step.
+#[derive(Debug)]
+pub struct StepContext<'a, F: Float, W: Walls<F>> {
+    pub(crate) params: &'a Params<F, W>,
+    pub(crate) control: Control,
+    pub(crate) update: &'a Update<F>,
+    /// Reduced time `t'_n` at the start of the step.
+    pub(crate) time: F,
+    /// Reduced time step `dt'`.
+    pub(crate) dt: F,
+}
+
+/// A time-stepping scheme. Implemented by [`Sign`], [`crate::Implicit`] and
+/// [`crate::Regularized`]; the context's fields are private to the kernel.
+pub trait Stepper<F: Float, const L: usize>: Clone + core::fmt::Debug {
+    /// Writes the angular velocities at `t'_n + dt` into `new` (which holds a copy of `old` on
+    /// entry) and reports the step's forces to `sink`. On error the stepper's own state is
+    /// unchanged (the chain restores `new`).
+    fn advance<S: Compression<F>, W: Walls<F>, K: ForceSink<F, L>>(
+        &mut self,
+        ctx: &StepContext<'_, F, W>,
+        schedule: &S,
+        old: &[F; L],
+        new: &mut [F; L],
+        sink: &mut K,
+    ) -> Result<(), StepError>;
+}
+
+/// The paper's explicit sign-ansatz step (zero-sized, the default). Bit-for-bit the scheme of
+/// the kernel's first release.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Sign;
+
+impl<F: Float, const L: usize> Stepper<F, L> for Sign {
+    #[inline(always)]
+    fn advance<S: Compression<F>, W: Walls<F>, K: ForceSink<F, L>>(
+        &mut self,
+        ctx: &StepContext<'_, F, W>,
+        schedule: &S,
+        old: &[F; L],
+        new: &mut [F; L],
+        sink: &mut K,
+    ) -> Result<(), StepError> {
+        let c = schedule.at(ctx.time);
+        if solve(ctx.params, ctx.control, c, old, ctx.update, sink, new) {
+            Ok(())
+        } else {
+            Err(sign_failure(ctx, schedule, old, c))
+        }
+    }
+}
+
+/// The sign stepper's failure: the first violation, and [`StepError::ChatterLiftOff`] when a
+/// lift-off comes from the ansatz's chatter (the stick-capturing step is admissible there).
+#[cold]
+#[inline(never)]
+fn sign_failure<F: Float, W: Walls<F>, S: Compression<F>, const L: usize>(
+    ctx: &StepContext<'_, F, W>,
+    schedule: &S,
+    old: &[F; L],
+    c: F,
+) -> StepError {
+    let e = diagnose(ctx.params, ctx.control, c, old, ctx.update, ctx.time);
+    if let StepError::LiftsOff {
+        cylinder,
+        reaction,
+        time,
+    } = e
+    {
+        let mut implicit = crate::Implicit::<L>::default();
+        let mut new = *old;
+        let exact = implicit.advance(ctx, schedule, old, &mut new, &mut ());
+        if exact.is_ok() {
+            return StepError::ChatterLiftOff {
+                cylinder,
+                reaction,
+                time,
+            };
+        }
+    }
+    e
+}
