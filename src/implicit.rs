@@ -464,28 +464,185 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
         new: &mut [F; L],
         sink: &mut K,
     ) -> Result<(), StepError> {
-        let t = ctx.time;
-        let c = schedule.mean_over(t, t + ctx.dt);
-        if !c.is_finite() {
-            return Err(StepError::NotFinite {
-                quantity: "compression",
-                index: 0,
-                time: t.to_f64(),
-            });
-        }
+        let p = ctx.params;
         let mut m = *self;
         if !m.started {
             m.guess(old);
             m.started = true;
         }
-        let x = implicit_solve(ctx.params, ctx.control, c, ctx.dt, old, &mut m, t)?;
-        sink.left_wall(x.n0, x.t0, c);
-        for j in 0..L {
-            sink.cylinder(j, x.n[j], x.t[j], x.r[j], x.s[j], x.a[j]);
+        let start = ctx.time;
+        let end = start + ctx.dt;
+        let mut t = start;
+        let mut h = ctx.dt;
+        let mut w = *old;
+        let mut x = Solution::zero();
+        let mut c;
+        // Each split consumes one change of contact state, so 2 L + 2 splits cover a step
+        // in which every contact changes once.
+        let max_split = 2 * L + 2;
+        let mut split = 0;
+        loop {
+            c = schedule.mean_over(t, t + h);
+            if !c.is_finite() {
+                return Err(StepError::NotFinite {
+                    quantity: "compression",
+                    index: 0,
+                    time: start.to_f64(),
+                });
+            }
+            if let Err(Degenerate(i)) = solve_states(p, ctx.control, c, h, &w, &m, &mut x) {
+                return Err(StepError::Degenerate {
+                    cylinder: i,
+                    time: t.to_f64(),
+                });
+            }
+            if split < max_split && stuck_admissible(p, &m, &x, c) {
+                if let Some(theta) = first_crossing(p, &m, &w, &x.omega) {
+                    // Advance to the change of state with the current states, then go on.
+                    let h1 = h * theta;
+                    let c1 = schedule.mean_over(t, t + h1);
+                    if let Err(Degenerate(i)) =
+                        solve_states(p, ctx.control, c1, h1, &w, &m, &mut x)
+                    {
+                        return Err(StepError::Degenerate {
+                            cylinder: i,
+                            time: t.to_f64(),
+                        });
+                    }
+                    w = x.omega;
+                    t += h1;
+                    h = end - t;
+                    split += 1;
+                    if h > F::ZERO {
+                        continue;
+                    }
+                    break;
+                }
+            }
+            x = implicit_solve(p, ctx.control, c, h, &w, &mut m, start, x)?;
+            w = x.omega;
+            break;
         }
-        *new = x.omega;
+        sink.left_wall(x.n0, x.t0, c);
+        let inv_dt = F::ONE / ctx.dt;
+        for j in 0..L {
+            sink.cylinder(j, x.n[j], x.t[j], x.r[j], x.s[j], (w[j] - old[j]) * inv_dt);
+        }
+        *new = w;
         *self = m;
         Ok(())
+    }
+}
+
+/// Whether every stuck (non-saturated) contact of `x` is inside its friction cone.
+fn stuck_admissible<F: Float, W: Walls<F>, const L: usize>(
+    p: &Params<F, W>,
+    m: &Implicit<L>,
+    x: &Solution<F, L>,
+    c: F,
+) -> bool {
+    let eps = F::EPSILON * F::from_f64(64.0);
+    let tol = |n: F, t: F| eps * (F::ONE + n.abs() + t.abs() + c.abs());
+    let mup = p.mu_plane();
+    for j in 0..L {
+        if mup != F::ZERO
+            && m.plane[j] == STUCK
+            && !x.sat_plane[j]
+            && x.s[j].abs() > mup * x.r[j] + tol(x.r[j], x.s[j])
+        {
+            return false;
+        }
+    }
+    for k in 0..=L {
+        let (mode, muk, nk, tk) = if k == 0 {
+            (m.contact[0], p.mu_wall(), x.n0, x.t0)
+        } else if k == L {
+            (m.right, p.mu_wall(), x.n[L - 1], x.t[L - 1])
+        } else {
+            (m.contact[k], p.mu(), x.n[k - 1], x.t[k - 1])
+        };
+        let sat = k == L && x.sat_right;
+        if muk != F::ZERO && mode == STUCK && !sat && tk.abs() > muk * nk + tol(nk, tk) {
+            return false;
+        }
+    }
+    true
+}
+
+/// The earliest fraction `theta` in (0, 1) of the step at which a sliding contact's relative
+/// velocity, linear in time from `w0` to `w1`, reaches zero.
+fn first_crossing<F: Float, W: Walls<F>, const L: usize>(
+    p: &Params<F, W>,
+    m: &Implicit<L>,
+    w0: &[F; L],
+    w1: &[F; L],
+) -> Option<F> {
+    let eps = F::EPSILON * F::from_f64(64.0);
+    let mut best: Option<F> = None;
+    let mut consider = |sigma: i8, u0: F, u1: F, scale: F| {
+        if sigma == STUCK {
+            return;
+        }
+        let s = F::from_f64(sigma as f64);
+        let (a, b) = (s * u0, s * u1);
+        let tol = eps * scale;
+        if a > tol && b < -tol {
+            let theta = a / (a - b);
+            if theta < F::ONE && best.is_none_or(|x| theta < x) {
+                best = Some(theta);
+            }
+        }
+    };
+    if p.mu_plane() != F::ZERO {
+        for j in 0..L {
+            consider(
+                m.plane[j],
+                F::ONE - w0[j],
+                F::ONE - w1[j],
+                F::ONE + w0[j].abs() + w1[j].abs(),
+            );
+        }
+    }
+    let scale = |k: usize| {
+        let mut s = F::ONE;
+        for j in k.saturating_sub(1)..(k + 1).min(L) {
+            s += w0[j].abs() + w1[j].abs();
+        }
+        s
+    };
+    if p.mu_wall() != F::ZERO {
+        consider(m.contact[0], w0[0], w1[0], scale(0));
+        consider(m.right, w0[L - 1], w1[L - 1], scale(L));
+    }
+    if p.mu() != F::ZERO {
+        for k in 1..L {
+            consider(
+                m.contact[k],
+                w0[k - 1] + w0[k],
+                w1[k - 1] + w1[k],
+                scale(k),
+            );
+        }
+    }
+    best
+}
+
+impl<F: Float, const L: usize> Solution<F, L> {
+    fn zero() -> Self {
+        let z = F::ZERO;
+        Solution {
+            n0: z,
+            t0: z,
+            n: [z; L],
+            t: [z; L],
+            s: [z; L],
+            r: [z; L],
+            a: [z; L],
+            omega: [z; L],
+            cluster: [0; L],
+            sat_plane: [false; L],
+            sat_right: false,
+        }
     }
 }
 
@@ -500,33 +657,27 @@ fn implicit_solve<F: Float, W: Walls<F>, const L: usize>(
     omega: &[F; L],
     m: &mut Implicit<L>,
     t: F,
+    first: Solution<F, L>,
 ) -> Result<Solution<F, L>, StepError> {
     let z = F::ZERO;
-    let mut x = Solution {
-        n0: z,
-        t0: z,
-        n: [z; L],
-        t: [z; L],
-        s: [z; L],
-        r: [z; L],
-        a: [z; L],
-        omega: [z; L],
-        cluster: [0; L],
-        sat_plane: [false; L],
-        sat_right: false,
-    };
+    // `first` is the solve of the states in `m`.
+    let mut x = first;
+    let mut solved = true;
     let mu = p.mu();
     let mup = p.mu_plane();
     let muw = p.mu_wall();
     let eps = F::EPSILON * F::from_f64(64.0);
     let mut flipped = [false; L];
     for _ in 0..m.max_iterations {
-        if let Err(Degenerate(i)) = solve_states(p, control, c, dt, omega, m, &mut x) {
-            return Err(StepError::Degenerate {
-                cylinder: i,
-                time: t.to_f64(),
-            });
+        if !solved {
+            if let Err(Degenerate(i)) = solve_states(p, control, c, dt, omega, m, &mut x) {
+                return Err(StepError::Degenerate {
+                    cylinder: i,
+                    time: t.to_f64(),
+                });
+            }
         }
+        solved = false;
         for j in 0..L {
             let fin = x.n[j].is_finite()
                 && x.t[j].is_finite()

@@ -30,6 +30,8 @@ pub trait Law<F: Float>: Copy + core::fmt::Debug + Default {
     fn reg(x: F) -> F;
     /// `d reg / dx`.
     fn slope(x: F) -> F;
+    /// The even convex antiderivative `H(x)`, `H' = reg`, `H(0) = 0`.
+    fn potential(x: F) -> F;
 }
 
 /// `reg(x) = clamp(x, -1, 1)` (zero-sized).
@@ -55,6 +57,16 @@ impl<F: Float> Law<F> for Ramp {
             F::ZERO
         }
     }
+    /// Huber: `x^2 / 2` inside, `|x| - 1/2` outside.
+    #[inline(always)]
+    fn potential(x: F) -> F {
+        let a = x.abs();
+        if a <= F::ONE {
+            F::HALF * a * a
+        } else {
+            a - F::HALF
+        }
+    }
 }
 
 /// `reg(x) = tanh(x)` (zero-sized; through `libm`).
@@ -70,6 +82,12 @@ impl<F: Float> Law<F> for Tanh {
     fn slope(x: F) -> F {
         let t = x.tanh();
         F::ONE - t * t
+    }
+    /// `ln cosh x = |x| + ln(1 + e^{-2|x|}) - ln 2`, without overflow.
+    #[inline(always)]
+    fn potential(x: F) -> F {
+        let a = x.abs();
+        a + (-(F::TWO * a)).exp().ln_1p() - F::from_f64(core::f64::consts::LN_2)
     }
 }
 
@@ -107,6 +125,94 @@ impl<F: Float, G: Law<F>> Regularized<F, G> {
     pub fn is_implicit(&self) -> bool {
         self.implicit
     }
+    /// One backward-Euler step of size `h` from `old` by Newton's method: the true residual
+    /// `g(w) = w - old - h a(w)` (normals recomputed at every iterate), the frozen-normal
+    /// tridiagonal Jacobian (Thomas algorithm) and a backtracking line search on `|g|^2`.
+    /// `Ok(None)` when it does not converge in `max_iterations`.
+    #[allow(clippy::too_many_arguments)]
+    fn newton<W: Walls<F>, const L: usize>(
+        &self,
+        p: &Params<F, W>,
+        control: Control,
+        c: F,
+        h: F,
+        inv_eps: F,
+        old: &[F; L],
+        x: &mut RegForces<F, L>,
+        t: F,
+    ) -> Result<Option<[F; L]>, StepError> {
+        let z = F::ZERO;
+        let mup = p.mu_plane();
+        let tol = F::EPSILON * F::from_f64(8.0);
+        let residual = |w: &[F; L], x: &mut RegForces<F, L>, g: &mut [F; L]| -> F {
+            reg_forces::<F, W, G, L>(p, control, c, inv_eps, w, x);
+            let mut norm = F::ZERO;
+            for j in 0..L {
+                g[j] = w[j] - old[j] - h * x.a[j];
+                norm += g[j] * g[j];
+            }
+            norm
+        };
+        let mut w = *old;
+        let mut g = [z; L];
+        let mut norm = residual(&w, x, &mut g);
+        for _ in 0..self.max_iterations {
+            check(x, &w, t)?;
+            let mut d = [z; L];
+            let mut e = [z; L];
+            let mut nl = x.n0;
+            for j in 0..L {
+                let mu_l = if j == 0 { p.mu_wall() } else { p.mu() };
+                let mu_r = if j == L - 1 { p.mu_wall() } else { p.mu() };
+                let kl = F::TWO * mu_l * nl * G::slope(u_at(&w, j) * inv_eps) * inv_eps;
+                let kr = F::TWO * mu_r * x.n[j] * G::slope(u_at(&w, j + 1) * inv_eps) * inv_eps;
+                let kp = F::TWO * mup * x.r[j] * G::slope((F::ONE - w[j]) * inv_eps) * inv_eps;
+                d[j] = F::ONE + h * (kl + kr + kp);
+                e[j] = if j + 1 < L { h * kr } else { z };
+                nl = x.n[j];
+            }
+            let delta = thomas(&d, &e, &g);
+            let (mut big, mut scale) = (z, F::ONE);
+            for j in 0..L {
+                if delta[j].abs() > big {
+                    big = delta[j].abs();
+                }
+                if w[j].abs() > scale {
+                    scale = w[j].abs();
+                }
+            }
+            if !big.is_finite() {
+                return Ok(None);
+            }
+            if big <= tol * scale {
+                // Converged: x holds the forces at w.
+                return Ok(Some(w));
+            }
+            let mut alpha = F::ONE;
+            let mut trial = w;
+            let mut gt = [z; L];
+            let mut accepted = false;
+            for _ in 0..30 {
+                for j in 0..L {
+                    trial[j] = w[j] + alpha * delta[j];
+                }
+                let nt = residual(&trial, x, &mut gt);
+                if nt < norm || nt == F::ZERO {
+                    norm = nt;
+                    accepted = true;
+                    break;
+                }
+                alpha = alpha * F::HALF;
+            }
+            if !accepted {
+                return Ok(None);
+            }
+            w = trial;
+            g = gt;
+        }
+        Ok(None)
+    }
+
     /// The explicit step's stability bound at the forces `x`:
     /// `eps / max_i (2 mu_l N_{i-1} + 2 mu_r N_i + mu' R_i)` (infinite when all are zero).
     fn bound<W: Walls<F>, const L: usize>(&self, p: &Params<F, W>, x: &RegForces<F, L>) -> F {
@@ -313,63 +419,26 @@ impl<F: Float, G: Law<F>, const L: usize> Stepper<F, L> for Regularized<F, G> {
             *new = next;
             return Ok(());
         }
-        // Backward Euler by Newton on the frozen-normal tridiagonal Jacobian.
-        let mut w = *old;
-        let mup = p.mu_plane();
-        let tol = F::EPSILON * F::from_f64(8.0);
-        for _ in 0..self.max_iterations {
-            reg_forces::<F, W, G, L>(p, ctx.control, c, inv_eps, &w, &mut x);
-            check(&x, &w, t)?;
-            // Residual g_i = w_i - old_i - dt a_i and Jacobian I - dt J (J = d a / d w with
-            // the normals frozen): diag d_i, off-diagonal e_i between i and i + 1.
-            let mut g = [z; L];
-            let mut d = [z; L];
-            let mut e = [z; L];
-            let mut nl = x.n0;
-            for j in 0..L {
-                let mu_l = if j == 0 { p.mu_wall() } else { p.mu() };
-                let mu_r = if j == L - 1 { p.mu_wall() } else { p.mu() };
-                let kl = F::TWO * mu_l * nl * G::slope(u_at(&w, j) * inv_eps) * inv_eps;
-                let kr = F::TWO * mu_r * x.n[j] * G::slope(u_at(&w, j + 1) * inv_eps) * inv_eps;
-                let kp = F::TWO * mup * x.r[j] * G::slope((F::ONE - w[j]) * inv_eps) * inv_eps;
-                g[j] = w[j] - old[j] - dt * x.a[j];
-                d[j] = F::ONE + dt * (kl + kr + kp);
-                e[j] = if j + 1 < L { dt * kr } else { z };
-                nl = x.n[j];
-            }
-            // Thomas algorithm for the symmetric tridiagonal system (d, e) delta = -g.
-            let mut cp = [z; L];
-            let mut dp = [z; L];
-            let mut den = d[0];
-            cp[0] = e[0] / den;
-            dp[0] = -g[0] / den;
-            for j in 1..L {
-                den = d[j] - e[j - 1] * cp[j - 1];
-                cp[j] = e[j] / den;
-                dp[j] = (-g[j] - e[j - 1] * dp[j - 1]) / den;
-            }
-            let mut delta = [z; L];
-            delta[L - 1] = dp[L - 1];
-            for j in (0..L - 1).rev() {
-                delta[j] = dp[j] - cp[j] * delta[j + 1];
-            }
-            let mut big = z;
-            let mut scale = F::ONE;
-            for j in 0..L {
-                w[j] += delta[j];
-                if delta[j].abs() > big {
-                    big = delta[j].abs();
-                }
-                if w[j].abs() > scale {
-                    scale = w[j].abs();
+        // Backward Euler; a step whose Newton iteration fails is retried as 2, 4, ... up to
+        // 64 backward-Euler sub-steps.
+        let mut w;
+        let mut pieces = 1u32;
+        while pieces <= 64 {
+            let h = dt / F::from_u64(pieces as u64);
+            let mut ok = true;
+            w = *old;
+            for k in 0..pieces {
+                let t0 = t + h * F::from_u64(k as u64);
+                let ck = schedule.mean_over(t0, t0 + h);
+                match self.newton(p, ctx.control, ck, h, inv_eps, &w, &mut x, t)? {
+                    Some(next) => w = next,
+                    None => {
+                        ok = false;
+                        break;
+                    }
                 }
             }
-            if !big.is_finite() {
-                break;
-            }
-            if big <= tol * scale {
-                reg_forces::<F, W, G, L>(p, ctx.control, c, inv_eps, &w, &mut x);
-                check(&x, &w, t)?;
+            if ok {
                 for j in 0..L {
                     x.a[j] = (w[j] - old[j]) / dt;
                 }
@@ -377,12 +446,35 @@ impl<F: Float, G: Law<F>, const L: usize> Stepper<F, L> for Regularized<F, G> {
                 *new = w;
                 return Ok(());
             }
+            pieces *= 2;
         }
         Err(StepError::NewtonFails {
             iterations: self.max_iterations as u32,
             time: t.to_f64(),
         })
     }
+}
+
+/// Solves the symmetric tridiagonal system `(d, e) delta = -g` (Thomas algorithm; the
+/// matrix `I - dt J` is diagonally dominant, so no pivoting is needed).
+fn thomas<F: Float, const L: usize>(d: &[F; L], e: &[F; L], g: &[F; L]) -> [F; L] {
+    let z = F::ZERO;
+    let mut cp = [z; L];
+    let mut dp = [z; L];
+    let mut den = d[0];
+    cp[0] = e[0] / den;
+    dp[0] = -g[0] / den;
+    for j in 1..L {
+        den = d[j] - e[j - 1] * cp[j - 1];
+        cp[j] = e[j] / den;
+        dp[j] = (-g[j] - e[j - 1] * dp[j - 1]) / den;
+    }
+    let mut delta = [z; L];
+    delta[L - 1] = dp[L - 1];
+    for j in (0..L - 1).rev() {
+        delta[j] = dp[j] - cp[j] * delta[j + 1];
+    }
+    delta
 }
 
 fn report<F: Float, K: ForceSink<F, L>, const L: usize>(x: &RegForces<F, L>, c: F, sink: &mut K) {

@@ -1,8 +1,10 @@
 //! std host harness for the `rollchain` kernel: run-time sized chains, the analytic oracle,
 //! the paper's scenes and their plots.
 
+pub mod exact;
 pub mod oracle;
 pub mod plot;
+pub mod precision;
 pub mod reference;
 pub mod run;
 pub mod scenes;

@@ -1,0 +1,764 @@
+//! The exact event-driven reference for the generalised Coulomb law (2)/(3).
+//!
+//! While the contact states hold, the equations (8)-(10) with the contact laws are linear and
+//! the compression enters only the control's right-hand side, so every force and acceleration
+//! is affine in `C`: `a(C) = a0 + C a1`. With `C(t') = C0 + A cos(w t')` the angular velocities
+//! are then `omega(t') = omega(t0) + a0 (t' - t0) + a1 integral_{t0}^{t'} C`, exactly. The
+//! integrator advances from one change of contact state to the next:
+//!
+//! * a sliding contact's relative velocity reaching zero (linear in `t'` at constant drive:
+//!   solved exactly; otherwise sampled at 1/200 of the period and bisected to round-off);
+//! * a stuck contact's force leaving its cone, or a normal force or reaction reaching zero
+//!   (affine in `C(t')`; only with a varying drive).
+//!
+//! At each event the new states are found at the acceleration level: contacts with a nonzero
+//! relative velocity slide with its sign; the others start stuck, and the iteration releases
+//! a stuck contact whose force leaves its cone (sliding against the force) and re-sticks a
+//! released contact that would accelerate against its sliding direction. Hyperstatic clusters
+//! use the selection rule of [`rollchain::Implicit`] (the later grounds of a cluster carry the
+//! force at the edge of their cone, with the sign of their sliding before they stuck, flipped
+//! once if the cluster is otherwise inadmissible); everything else (assembly, dense solve,
+//! acceleration-level states, events) is independent of the kernel. The per-state problem is
+//! the dense `5 L + 2` system solved by Gaussian elimination with partial pivoting.
+
+use crate::sim::Scene;
+use rollchain::Control;
+
+/// Which contact: the plane contact of cylinder `i` (1-based) or contact `k = 0..=L`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum ContactId {
+    /// Cylinder-plane contact of cylinder `i` (1-based).
+    Plane(usize),
+    /// Contact `k` between cylinders `k` and `k + 1` (0 and L are the walls).
+    Contact(usize),
+}
+
+impl core::fmt::Display for ContactId {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            ContactId::Plane(i) => write!(f, "plane {i}"),
+            ContactId::Contact(k) => write!(f, "contact {k}"),
+        }
+    }
+}
+
+/// A stretch of constant contact states.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Segment {
+    /// Start `t0`.
+    pub t0: f64,
+    /// End.
+    pub t1: f64,
+    /// `omega'(t0)`.
+    pub omega0: Vec<f64>,
+    /// `a0` of `a(C) = a0 + C a1`.
+    pub a0: Vec<f64>,
+    /// `a1`.
+    pub a1: Vec<f64>,
+}
+
+/// The exact trajectory.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Trajectory {
+    /// Scene parameters used.
+    c0: f64,
+    amp: f64,
+    w: f64,
+    /// Segments in time order, covering `[0, end]`.
+    pub segments: Vec<Segment>,
+    /// First time each contact locked (became stuck after sliding or at the start).
+    pub locks: Vec<(ContactId, f64)>,
+    /// Number of events.
+    pub events: usize,
+    /// `Err` when the exact motion stops being admissible (the trajectory ends there).
+    pub outcome: Result<(), String>,
+}
+
+impl Trajectory {
+    /// `integral_{t0}^{t} C`.
+    fn integral(&self, t0: f64, t: f64) -> f64 {
+        drive_integral(self.c0, self.amp, self.w, t0, t)
+    }
+    /// End of the computed trajectory.
+    pub fn end(&self) -> f64 {
+        self.segments.last().map_or(0.0, |s| s.t1)
+    }
+    /// `omega'(t)` (clamped to the computed range).
+    pub fn omega_at(&self, t: f64) -> Vec<f64> {
+        let k = self.segments.partition_point(|s| s.t1 < t);
+        let s = &self.segments[k.min(self.segments.len() - 1)];
+        let t = t.clamp(s.t0, s.t1);
+        let dt = t - s.t0;
+        let i = self.integral(s.t0, t);
+        s.omega0
+            .iter()
+            .zip(&s.a0)
+            .zip(&s.a1)
+            .map(|((w, a0), a1)| w + a0 * dt + a1 * i)
+            .collect()
+    }
+}
+
+fn drive_integral(c0: f64, amp: f64, w: f64, t0: f64, t: f64) -> f64 {
+    if amp == 0.0 {
+        c0 * (t - t0)
+    } else if w == 0.0 {
+        (c0 + amp) * (t - t0)
+    } else {
+        // sin(w t) - sin(w t0) = 2 cos(w (t + t0) / 2) sin(w (t - t0) / 2)
+        c0 * (t - t0) + amp / w * 2.0 * (w * (t + t0) / 2.0).cos() * (w * (t - t0) / 2.0).sin()
+    }
+}
+
+/// Contact states: sliding sign or 0 (stuck), and saturation signs.
+#[derive(Clone, Debug, PartialEq)]
+struct Modes {
+    plane: Vec<i8>,
+    plane_q: Vec<i8>,
+    contact: Vec<i8>,
+    right_q: i8,
+}
+
+/// Solution of the dense system, affine in `C`.
+struct Affine {
+    x0: Vec<f64>,
+    x1: Vec<f64>,
+}
+
+struct Layout {
+    l: usize,
+}
+
+impl Layout {
+    fn n(&self, k: usize) -> usize {
+        k
+    }
+    fn t(&self, k: usize) -> usize {
+        self.l + 1 + k
+    }
+    fn r(&self, i: usize) -> usize {
+        2 * (self.l + 1) + (i - 1)
+    }
+    fn s(&self, i: usize) -> usize {
+        2 * (self.l + 1) + self.l + (i - 1)
+    }
+    fn a(&self, i: usize) -> usize {
+        2 * (self.l + 1) + 2 * self.l + (i - 1)
+    }
+    fn size(&self) -> usize {
+        5 * self.l + 2
+    }
+}
+
+/// Gaussian elimination with partial pivoting for two right-hand sides.
+fn gauss2(mut a: Vec<Vec<f64>>, mut b: Vec<[f64; 2]>) -> Option<Vec<[f64; 2]>> {
+    let n = b.len();
+    for col in 0..n {
+        let p = (col..n).max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))?;
+        if a[p][col].abs() < 1e-13 {
+            return None;
+        }
+        a.swap(col, p);
+        b.swap(col, p);
+        let pivot_row = a[col].clone();
+        let pb = b[col];
+        for r in col + 1..n {
+            let f = a[r][col] / pivot_row[col];
+            if f != 0.0 {
+                for (x, p) in a[r][col..].iter_mut().zip(&pivot_row[col..]) {
+                    *x -= f * p;
+                }
+                b[r][0] -= f * pb[0];
+                b[r][1] -= f * pb[1];
+            }
+        }
+    }
+    let mut x = vec![[0.0; 2]; n];
+    for r in (0..n).rev() {
+        let mut s = [0.0; 2];
+        for c in r + 1..n {
+            s[0] += a[r][c] * x[c][0];
+            s[1] += a[r][c] * x[c][1];
+        }
+        x[r] = [(b[r][0] - s[0]) / a[r][r], (b[r][1] - s[1]) / a[r][r]];
+    }
+    Some(x)
+}
+
+/// The event-driven integrator of one scene.
+struct Integrator {
+    l: usize,
+    mu: f64,
+    mup: f64,
+    muw: f64,
+    control: Control,
+    c0: f64,
+    amp: f64,
+    w: f64,
+}
+
+/// Clusters and grounds of a set of states (left to right, as the kernel).
+struct Structure {
+    /// First cylinder (0-based) of each cylinder's cluster.
+    cluster: Vec<usize>,
+    /// Plane contact `j` is a redundant (saturated) ground.
+    sat_plane: Vec<bool>,
+    /// The right wall is a redundant ground.
+    sat_right: bool,
+}
+
+impl Integrator {
+    fn mu_k(&self, k: usize) -> f64 {
+        if k == 0 || k == self.l {
+            self.muw
+        } else {
+            self.mu
+        }
+    }
+    fn c_at(&self, t: f64) -> f64 {
+        self.c0 + self.amp * (self.w * t).cos()
+    }
+    /// Relative velocity of contact `k` from per-cylinder values (walls do not move).
+    fn u(&self, v: &[f64], k: usize) -> f64 {
+        let l = self.l;
+        if k == 0 {
+            v[0]
+        } else if k == l {
+            v[l - 1]
+        } else {
+            v[k - 1] + v[k]
+        }
+    }
+
+    fn structure(&self, m: &Modes) -> Structure {
+        let l = self.l;
+        let mut cluster = vec![0; l];
+        let mut sat_plane = vec![false; l];
+        let mut sat_right = false;
+        let mut grounded = self.muw > 0.0 && m.contact[0] == 0;
+        let mut start = 0;
+        for j in 0..l {
+            if j > 0 && !(self.mu > 0.0 && m.contact[j] == 0) {
+                start = j;
+                grounded = false;
+            }
+            cluster[j] = start;
+            if self.mup > 0.0 && m.plane[j] == 0 {
+                if grounded {
+                    sat_plane[j] = true;
+                } else {
+                    grounded = true;
+                }
+            }
+        }
+        if self.muw > 0.0 && m.contact[l] == 0 && grounded {
+            sat_right = true;
+        }
+        Structure {
+            cluster,
+            sat_plane,
+            sat_right,
+        }
+    }
+
+    /// The dense system of the states `m` at the acceleration level.
+    fn solve(&self, m: &Modes, st: &Structure) -> Option<Affine> {
+        let l = self.l;
+        let ix = Layout { l };
+        let size = ix.size();
+        let mut a = vec![vec![0.0; size]; size];
+        let mut b = vec![[0.0; 2]; size];
+        let mut row = 0;
+        for i in 1..=l {
+            a[row][ix.n(i)] = 1.0;
+            a[row][ix.n(i - 1)] = -1.0;
+            a[row][ix.s(i)] = -1.0;
+            row += 1;
+            a[row][ix.r(i)] = 1.0;
+            a[row][ix.t(i)] = 1.0;
+            a[row][ix.t(i - 1)] = -1.0;
+            b[row][0] = 1.0;
+            row += 1;
+            a[row][ix.a(i)] = 0.5;
+            a[row][ix.t(i - 1)] = -1.0;
+            a[row][ix.t(i)] = -1.0;
+            a[row][ix.s(i)] = -1.0;
+            row += 1;
+            let j = i - 1;
+            if self.mup == 0.0 {
+                a[row][ix.s(i)] = 1.0;
+            } else if m.plane[j] != 0 || st.sat_plane[j] {
+                let p = if st.sat_plane[j] {
+                    m.plane_q[j]
+                } else {
+                    m.plane[j]
+                } as f64;
+                a[row][ix.s(i)] = 1.0;
+                a[row][ix.r(i)] = -self.mup * p;
+            } else {
+                a[row][ix.a(i)] = 1.0;
+            }
+            row += 1;
+        }
+        for k in 0..=l {
+            let muk = self.mu_k(k);
+            let sat = k == l && st.sat_right;
+            if muk == 0.0 {
+                a[row][ix.t(k)] = 1.0;
+            } else if m.contact[k] != 0 || sat {
+                let s = if sat { m.right_q } else { m.contact[k] } as f64;
+                a[row][ix.t(k)] = 1.0;
+                a[row][ix.n(k)] = muk * s;
+            } else if k == 0 {
+                a[row][ix.a(1)] = 1.0;
+            } else if k == l {
+                a[row][ix.a(l)] = 1.0;
+            } else {
+                a[row][ix.a(k)] = 1.0;
+                a[row][ix.a(k + 1)] = 1.0;
+            }
+            row += 1;
+        }
+        match self.control {
+            Control::Total => {
+                a[row][ix.n(0)] = 1.0;
+                a[row][ix.n(l)] = 1.0;
+            }
+            Control::Left => a[row][ix.n(0)] = 1.0,
+        }
+        b[row][1] = 1.0;
+        let x = gauss2(a, b)?;
+        Some(Affine {
+            x0: x.iter().map(|v| v[0]).collect(),
+            x1: x.iter().map(|v| v[1]).collect(),
+        })
+    }
+
+    /// Consistent states at `(t, omega)` starting from `prev` (for the saturation memory).
+    fn states(
+        &self,
+        t: f64,
+        omega: &[f64],
+        prev: &Modes,
+    ) -> Result<(Modes, Structure, Affine), String> {
+        let l = self.l;
+        let ix = Layout { l };
+        let tz = 1e-12;
+        let c = self.c_at(t);
+        let mut m = prev.clone();
+        let mut fixed_plane = vec![false; l];
+        let mut fixed_contact = vec![false; l + 1];
+        for j in 0..l {
+            let w = 1.0 - omega[j];
+            if w.abs() > tz {
+                m.plane[j] = if w > 0.0 { 1 } else { -1 };
+                fixed_plane[j] = true;
+            } else if prev.plane[j] != 0 {
+                m.plane_q[j] = prev.plane[j];
+                m.plane[j] = 0;
+            }
+        }
+        for k in 0..=l {
+            let u = self.u(omega, k);
+            if u.abs() > tz {
+                m.contact[k] = if u > 0.0 { 1 } else { -1 };
+                fixed_contact[k] = true;
+            } else if prev.contact[k] != 0 {
+                if k == l {
+                    m.right_q = prev.contact[k];
+                }
+                m.contact[k] = 0;
+            }
+        }
+        let mut flipped = vec![false; l];
+        for _ in 0..(20 + 6 * l) {
+            let st = self.structure(&m);
+            let x = self
+                .solve(&m, &st)
+                .ok_or_else(|| format!("singular contact states at t' = {t}"))?;
+            let v = |i: usize| x.x0[i] + c * x.x1[i];
+            let acc: Vec<f64> = (1..=l).map(|i| v(ix.a(i))).collect();
+            let amax = acc.iter().fold(1.0f64, |s, a| s.max(a.abs()));
+            let tol_a = 1e-10 * amax;
+            let mut next = m.clone();
+            let mut changed = false;
+            let mut violated = vec![false; l];
+            let mut release: Vec<ContactId> = Vec::new();
+            for j in 0..l {
+                if self.mup == 0.0 || fixed_plane[j] {
+                    continue;
+                }
+                let dw = -acc[j];
+                if m.plane[j] != 0 {
+                    if (m.plane[j] as f64) * dw < -tol_a {
+                        next.plane[j] = 0;
+                        next.plane_q[j] = m.plane[j];
+                        changed = true;
+                    }
+                } else if st.sat_plane[j] {
+                    if dw.abs() > tol_a {
+                        next.plane[j] = if dw > 0.0 { 1 } else { -1 };
+                        changed = true;
+                    }
+                } else {
+                    let s = v(ix.s(i1(j)));
+                    let r = v(ix.r(i1(j)));
+                    if s.abs() > self.mup * r + 1e-10 * (1.0 + r.abs()) {
+                        violated[st.cluster[j]] = true;
+                        release.push(ContactId::Plane(j + 1));
+                    }
+                }
+            }
+            for k in 0..=l {
+                let muk = self.mu_k(k);
+                if muk == 0.0 || fixed_contact[k] {
+                    continue;
+                }
+                let du = self.u(&acc, k);
+                let sat = k == l && st.sat_right;
+                if m.contact[k] != 0 {
+                    if (m.contact[k] as f64) * du < -tol_a {
+                        next.contact[k] = 0;
+                        if k == l {
+                            next.right_q = m.contact[k];
+                        }
+                        changed = true;
+                    }
+                } else if sat {
+                    if du.abs() > tol_a {
+                        next.contact[k] = if du > 0.0 { 1 } else { -1 };
+                        changed = true;
+                    }
+                } else {
+                    let tk = v(ix.t(k));
+                    let nk = v(ix.n(k));
+                    if tk.abs() > muk * nk + 1e-10 * (1.0 + nk.abs()) {
+                        let j = if k == 0 { 0 } else { k - 1 };
+                        violated[st.cluster[j]] = true;
+                        release.push(ContactId::Contact(k));
+                    }
+                }
+            }
+            // Flip the saturation signs of a violated hyperstatic cluster once, else release.
+            let has_sat = |a0: usize| {
+                (a0..l)
+                    .take_while(|&j| st.cluster[j] == a0)
+                    .any(|j| st.sat_plane[j] || (j == l - 1 && st.sat_right))
+            };
+            let mut flip_now = vec![false; l];
+            for a0 in 0..l {
+                if violated[a0] && has_sat(a0) && !flipped[a0] {
+                    flip_now[a0] = true;
+                }
+            }
+            for id in release {
+                let j = match id {
+                    ContactId::Plane(i) => i - 1,
+                    ContactId::Contact(k) => k.saturating_sub(1),
+                };
+                if flip_now[st.cluster[j]] {
+                    continue;
+                }
+                changed = true;
+                match id {
+                    ContactId::Plane(i) => {
+                        let s = v(ix.s(i));
+                        next.plane[i - 1] = if s > 0.0 { 1 } else { -1 };
+                    }
+                    ContactId::Contact(k) => {
+                        let tk = v(ix.t(k));
+                        next.contact[k] = if tk > 0.0 { -1 } else { 1 };
+                    }
+                }
+            }
+            for a0 in 0..l {
+                if flip_now[a0] {
+                    flipped[a0] = true;
+                    changed = true;
+                    for j in (a0..l).take_while(|&j| st.cluster[j] == a0) {
+                        if st.sat_plane[j] {
+                            next.plane_q[j] = -next.plane_q[j];
+                        }
+                        if j == l - 1 && st.sat_right {
+                            next.right_q = -next.right_q;
+                        }
+                    }
+                }
+            }
+            if !changed {
+                return Ok((m, st, x));
+            }
+            m = next;
+        }
+        Err(format!("no consistent contact states at t' = {t}"))
+    }
+
+    /// Exact velocities on locked clusters (+-1 from a stuck plane contact, 0 from a stuck
+    /// wall, alternating along the cluster).
+    fn snap(&self, omega: &mut [f64], m: &Modes, st: &Structure) {
+        let l = self.l;
+        let mut j = 0;
+        while j < l {
+            let a0 = j;
+            let mut b = j;
+            while b + 1 < l && st.cluster[b + 1] == a0 {
+                b += 1;
+            }
+            let mut v0 = None;
+            if a0 == 0 && self.muw > 0.0 && m.contact[0] == 0 {
+                v0 = Some(0.0);
+            }
+            if v0.is_none() {
+                for k in a0..=b {
+                    if self.mup > 0.0 && m.plane[k] == 0 && !st.sat_plane[k] {
+                        v0 = Some(if (k - a0) % 2 == 0 { 1.0 } else { -1.0 });
+                        break;
+                    }
+                }
+            }
+            if v0.is_none() && b == l - 1 && self.muw > 0.0 && m.contact[l] == 0 && !st.sat_right
+            {
+                v0 = Some(0.0);
+            }
+            let mut v = v0.unwrap_or(omega[a0]);
+            for w in omega.iter_mut().take(b + 1).skip(a0) {
+                *w = v;
+                v = -v;
+            }
+            j = b + 1;
+        }
+    }
+}
+
+fn i1(j: usize) -> usize {
+    j + 1
+}
+
+/// Integrates `scene` exactly from `t' = 0` to `t_end` (the scene's `dt` and step count
+/// are not used).
+pub fn integrate(scene: &Scene, t_end: f64) -> Trajectory {
+    let l = scene.cylinders;
+    let g = Integrator {
+        l,
+        mu: scene.mu,
+        mup: scene.mu_plane,
+        muw: scene.mu_wall,
+        control: scene.control,
+        c0: scene.compression,
+        amp: scene.amplitude,
+        w: scene.angular_frequency,
+    };
+    let ix = Layout { l };
+    let mut traj = Trajectory {
+        c0: g.c0,
+        amp: g.amp,
+        w: g.w,
+        segments: Vec::new(),
+        locks: Vec::new(),
+        events: 0,
+        outcome: Ok(()),
+    };
+    let mut omega = if scene.omega0.is_empty() {
+        vec![0.0; l]
+    } else {
+        scene.omega0.clone()
+    };
+    let mut modes = Modes {
+        plane: vec![1; l],
+        plane_q: vec![1; l],
+        contact: vec![1; l + 1],
+        right_q: if omega[l - 1] < 0.0 { -1 } else { 1 },
+    };
+    let mut locked: std::collections::BTreeSet<ContactId> = Default::default();
+    let mut t = 0.0;
+    let varying = g.amp != 0.0 && g.w != 0.0;
+    let period = if varying {
+        std::f64::consts::TAU / g.w
+    } else {
+        f64::INFINITY
+    };
+    let max_events = 200_000usize;
+    while t < t_end {
+        let (m, st, x) = match g.states(t, &omega, &modes) {
+            Ok(v) => v,
+            Err(e) => {
+                traj.outcome = Err(e);
+                break;
+            }
+        };
+        g.snap(&mut omega, &m, &st);
+        let c = g.c_at(t);
+        let v = |i: usize| x.x0[i] + c * x.x1[i];
+        // Admissibility of the exact forces.
+        let mut bad = None;
+        for k in 0..=l {
+            if v(ix.n(k)) < -1e-10 {
+                bad = Some(format!(
+                    "exact motion inadmissible at t' = {t}: N_{k} = {} < 0",
+                    v(ix.n(k))
+                ));
+            }
+        }
+        for i in 1..=l {
+            if v(ix.r(i)) < -1e-10 {
+                bad = Some(format!(
+                    "exact motion inadmissible at t' = {t}: R_{i} = {} < 0",
+                    v(ix.r(i))
+                ));
+            }
+        }
+        if let Some(e) = bad {
+            traj.outcome = Err(e);
+            break;
+        }
+        for j in 0..l {
+            if g.mup > 0.0 && m.plane[j] == 0 && locked.insert(ContactId::Plane(j + 1)) {
+                traj.locks.push((ContactId::Plane(j + 1), t));
+            }
+        }
+        for k in 0..=l {
+            if g.mu_k(k) > 0.0 && m.contact[k] == 0 && locked.insert(ContactId::Contact(k)) {
+                traj.locks.push((ContactId::Contact(k), t));
+            }
+        }
+        let a0: Vec<f64> = (1..=l).map(|i| x.x0[ix.a(i)]).collect();
+        let a1: Vec<f64> = (1..=l).map(|i| x.x1[ix.a(i)]).collect();
+        // Monitored functions, each positive now and an event where it reaches zero:
+        // (kind, index, value at t'). Velocity functions: sigma * u(t') of sliding contacts.
+        let omega_at = |tt: f64| -> Vec<f64> {
+            let i = drive_integral(g.c0, g.amp, g.w, t, tt);
+            (0..l)
+                .map(|j| omega[j] + a0[j] * (tt - t) + a1[j] * i)
+                .collect()
+        };
+        let c_of = |tt: f64| g.c_at(tt);
+        let margins = |tt: f64| -> f64 {
+            // Smallest signed margin of all monitored conditions at tt (negative: event passed).
+            let w = omega_at(tt);
+            let mut worst = f64::INFINITY;
+            // Contacts that start this segment at zero velocity (just released) get a slack
+            // of 1e-11 so that the start itself is not an event.
+            for j in 0..l {
+                if g.mup > 0.0 && m.plane[j] != 0 {
+                    let slack = if (1.0 - omega[j]).abs() <= 1e-12 { 1e-11 } else { 0.0 };
+                    worst = worst.min(m.plane[j] as f64 * (1.0 - w[j]) + slack);
+                }
+            }
+            for k in 0..=l {
+                if g.mu_k(k) > 0.0 && m.contact[k] != 0 {
+                    let slack = if g.u(&omega, k).abs() <= 1e-12 { 1e-11 } else { 0.0 };
+                    worst = worst.min(m.contact[k] as f64 * g.u(&w, k) + slack);
+                }
+            }
+            if varying {
+                let cc = c_of(tt);
+                let f = |i: usize| x.x0[i] + cc * x.x1[i];
+                for k in 0..=l {
+                    worst = worst.min(f(ix.n(k)) + 1e-10);
+                    let muk = g.mu_k(k);
+                    if muk > 0.0 && m.contact[k] == 0 && !(k == l && st.sat_right) {
+                        worst = worst.min(muk * f(ix.n(k)) - f(ix.t(k)).abs() + 1e-10);
+                    }
+                }
+                for i in 1..=l {
+                    worst = worst.min(f(ix.r(i)) + 1e-10);
+                    if g.mup > 0.0 && m.plane[i - 1] == 0 && !st.sat_plane[i - 1] {
+                        worst = worst.min(g.mup * f(ix.r(i)) - f(ix.s(i)).abs() + 1e-10);
+                    }
+                }
+            }
+            worst
+        };
+        let mut t_next = t_end;
+        if !varying {
+            // Linear velocities: exact roots.
+            let cc = c;
+            let acc: Vec<f64> = (0..l).map(|j| a0[j] + cc * a1[j]).collect();
+            for j in 0..l {
+                if g.mup > 0.0 && m.plane[j] != 0 {
+                    let w0 = 1.0 - omega[j];
+                    let dw = -acc[j];
+                    if w0 * (m.plane[j] as f64) > 0.0 && dw * (m.plane[j] as f64) < 0.0 {
+                        t_next = t_next.min(t - w0 / dw);
+                    }
+                }
+            }
+            for k in 0..=l {
+                if g.mu_k(k) > 0.0 && m.contact[k] != 0 {
+                    let u0 = g.u(&omega, k);
+                    let du = g.u(&acc, k);
+                    let s = m.contact[k] as f64;
+                    if u0 * s > 0.0 && du * s < 0.0 {
+                        t_next = t_next.min(t - u0 / du);
+                    }
+                }
+            }
+        } else {
+            // Sample, then bisect the first sign change of the smallest margin.
+            let h = (period / 200.0).min(t_end - t).max(1e-12);
+            let start = t + 1e-12 * (1.0 + t.abs());
+            let mut lo = start;
+            let mut found = false;
+            let mut hi = lo;
+            while hi < t_end {
+                hi = (lo + h).min(t_end);
+                if margins(hi) < 0.0 {
+                    found = true;
+                    break;
+                }
+                lo = hi;
+            }
+            if found {
+                let (mut a, mut b) = (lo, hi);
+                for _ in 0..200 {
+                    let mid = 0.5 * (a + b);
+                    if mid <= a || mid >= b {
+                        break;
+                    }
+                    if margins(mid) < 0.0 {
+                        b = mid;
+                    } else {
+                        a = mid;
+                    }
+                }
+                t_next = b;
+            }
+        }
+        let t_next = t_next.max(t).min(t_end);
+        let new_omega = omega_at(t_next);
+        traj.segments.push(Segment {
+            t0: t,
+            t1: t_next,
+            omega0: omega.clone(),
+            a0,
+            a1,
+        });
+        omega = new_omega;
+        modes = m;
+        if t_next >= t_end {
+            break;
+        }
+        // Contacts whose velocity crossed zero by round-off are set to zero exactly.
+        for j in 0..l {
+            if modes.plane[j] != 0 && (modes.plane[j] as f64) * (1.0 - omega[j]) <= 1e-12 {
+                omega[j] = 1.0;
+            }
+        }
+        t = t_next;
+        traj.events += 1;
+        if traj.events > max_events {
+            traj.outcome = Err(format!("more than {max_events} events by t' = {t}"));
+            break;
+        }
+    }
+    if traj.segments.is_empty() {
+        traj.segments.push(Segment {
+            t0: 0.0,
+            t1: 0.0,
+            omega0: omega.clone(),
+            a0: vec![0.0; l],
+            a1: vec![0.0; l],
+        });
+    }
+    traj
+}
