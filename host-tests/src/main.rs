@@ -29,6 +29,32 @@ enum Command {
     Scene(SceneArgs),
     /// Evaluate the closed forms of Sec. III B / III C.
     Oracle(OracleArgs),
+    /// Error against run time of every stepper on a fixed scene set, against the exact
+    /// event-driven reference: CSV, markdown table and log-log SVG in --out.
+    Precision(PrecisionArgs),
+}
+
+#[derive(Args, Debug)]
+struct PrecisionArgs {
+    /// Output directory.
+    #[arg(long)]
+    out: PathBuf,
+    /// Five time steps (0.3 .. 0.003) instead of nine (1 .. 1e-4), one repeat budget of 0.2 s.
+    #[arg(long)]
+    quick: bool,
+    /// Regularisation velocity of the regularised steppers (units of v_p).
+    #[arg(long, default_value_t = 1e-3)]
+    epsilon: f64,
+}
+
+fn precision(a: PrecisionArgs) -> Result<(), String> {
+    if !(a.epsilon > 0.0 && a.epsilon.is_finite()) {
+        return Err(format!("--epsilon {} must be positive and finite", a.epsilon));
+    }
+    let ms = rollchain_host::precision::report(a.quick, a.epsilon, |line| eprintln!("{line}"));
+    let md = rollchain_host::precision::write(&a.out, &ms, a.epsilon)?;
+    println!("{md}");
+    Ok(())
 }
 
 #[derive(Args, Debug)]
@@ -308,6 +334,7 @@ fn main() -> ExitCode {
         Command::Simulate(a) => simulate(a),
         Command::Scene(a) => scenes::run_named(&a.name, &a.out),
         Command::Oracle(a) => oracle(a),
+        Command::Precision(a) => precision(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -146,3 +146,74 @@ pub fn polar(
     }
     write_atomic(path, &svg)
 }
+
+/// A work-precision diagram: one log-log panel per scene (title, curves), error against run
+/// time. Values at or below `floor` are drawn at `floor` (an exact result).
+pub fn work_precision(
+    path: &Path,
+    panels: &[(String, Vec<Series>)],
+    floor: f64,
+) -> Result<(), String> {
+    let mut svg = String::new();
+    {
+        let cols = 2usize;
+        let rows = panels.len().div_ceil(cols).max(1);
+        let root =
+            SVGBackend::with_string(&mut svg, (1100, 380 * rows as u32)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let areas = root.split_evenly((rows, cols));
+        for (area, (title, series)) in areas.iter().zip(panels) {
+            let clamp = |y: f64| y.max(floor);
+            let mut b = (f64::INFINITY, 0.0f64, f64::INFINITY, 0.0f64);
+            for (_, pts) in series {
+                for &(x, y) in pts {
+                    b.0 = b.0.min(x);
+                    b.1 = b.1.max(x);
+                    b.2 = b.2.min(clamp(y));
+                    b.3 = b.3.max(clamp(y));
+                }
+            }
+            if !(b.0.is_finite() && b.1 > 0.0) {
+                b = (1e-6, 1.0, floor, 1.0);
+            }
+            let (x0, x1) = (b.0 / 2.0, b.1 * 2.0);
+            let (y0, y1) = (b.2 / 10.0, b.3 * 10.0);
+            let mut chart = ChartBuilder::on(area)
+                .caption(title, ("sans-serif", 15))
+                .margin(10)
+                .x_label_area_size(35)
+                .y_label_area_size(60)
+                .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
+                .map_err(|e| e.to_string())?;
+            chart
+                .configure_mesh()
+                .x_desc("run time (s)")
+                .y_desc("time-averaged |omega' - exact|")
+                .x_label_formatter(&|x| format!("{x:.0e}"))
+                .y_label_formatter(&|y| format!("{y:.0e}"))
+                .draw()
+                .map_err(|e| e.to_string())?;
+            for (k, (label, pts)) in series.iter().enumerate() {
+                let color = Palette99::pick(k).to_rgba();
+                let pts: Vec<(f64, f64)> = pts.iter().map(|&(x, y)| (x, clamp(y))).collect();
+                chart
+                    .draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))
+                    .map_err(|e| e.to_string())?
+                    .label(label.clone())
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color));
+                chart
+                    .draw_series(pts.iter().map(|&p| Circle::new(p, 3, color.filled())))
+                    .map_err(|e| e.to_string())?;
+            }
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperRight)
+                .background_style(WHITE.mix(0.8))
+                .border_style(BLACK)
+                .draw()
+                .map_err(|e| e.to_string())?;
+        }
+        root.present().map_err(|e| e.to_string())?;
+    }
+    write_atomic(path, &svg)
+}

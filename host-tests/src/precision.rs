@@ -342,3 +342,101 @@ pub fn equal_time_ratio(ms: &[Measurement], scene: &str) -> Option<f64> {
     ratios.sort_by(f64::total_cmp);
     Some(ratios[ratios.len() / 2])
 }
+
+fn fmt(x: f64) -> String {
+    if x.is_nan() {
+        "-".into()
+    } else if x.is_infinite() {
+        "never".into()
+    } else if x == 0.0 {
+        "0".into()
+    } else {
+        format!("{x:.2e}")
+    }
+}
+
+/// The markdown table of all measurements, and the equal-run-time summary.
+pub fn markdown(ms: &[Measurement], eps: f64) -> String {
+    let mut s = String::new();
+    s.push_str(&format!(
+        "Errors against the exact event-driven reference; run time of the stepping loop \
+         (median of repeats). Regularised steppers: ramp law, eps = {eps:e}.\n\n"
+    ));
+    s.push_str("| scene | stepper | dt | steps | run time (s) | max err | mean err | lock-time err | end err | status |\n");
+    s.push_str("|---|---|---|---|---|---|---|---|---|---|\n");
+    for m in ms {
+        let status = if m.status == "ok" {
+            "ok".to_string()
+        } else {
+            m.status.split(':').next().unwrap_or("").to_string()
+        };
+        s.push_str(&format!(
+            "| {} | {} | {:e} | {} | {} | {} | {} | {} | {} | {} |\n",
+            m.scene,
+            m.stepper,
+            m.dt,
+            m.steps,
+            fmt(m.run_time),
+            fmt(m.err_max),
+            fmt(m.err_mean),
+            fmt(m.lock_err),
+            fmt(m.end_err),
+            status
+        ));
+    }
+    s.push('\n');
+    s.push_str(&summary(ms));
+    s
+}
+
+/// Equal-run-time ratios (sign / implicit) of the time-averaged error, per scene.
+pub fn summary(ms: &[Measurement]) -> String {
+    let mut s = String::new();
+    s.push_str("| scene | sign / implicit mean error at equal run time (median) |\n|---|---|\n");
+    let mut names: Vec<&str> = Vec::new();
+    for m in ms {
+        if !names.contains(&m.scene.as_str()) {
+            names.push(&m.scene);
+        }
+    }
+    for n in names {
+        let r = equal_time_ratio(ms, n).map_or("no overlap".to_string(), |r| format!("{r:.2e}"));
+        s.push_str(&format!("| {n} | {r} |\n"));
+    }
+    s
+}
+
+/// Writes `precision.csv`, `precision.md` and `precision.svg` into `out`.
+pub fn write(out: &std::path::Path, ms: &[Measurement], eps: f64) -> Result<String, String> {
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let csv_path = out.join("precision.csv");
+    let tmp = csv_path.with_extension("csv.partial");
+    {
+        let mut w = csv::Writer::from_path(&tmp).map_err(|e| format!("{}: {e}", tmp.display()))?;
+        for m in ms {
+            w.serialize(m).map_err(|e| e.to_string())?;
+        }
+        w.flush().map_err(|e| e.to_string())?;
+    }
+    std::fs::rename(&tmp, &csv_path).map_err(|e| e.to_string())?;
+    let md = markdown(ms, eps);
+    std::fs::write(out.join("precision.md"), &md).map_err(|e| e.to_string())?;
+    let mut panels = Vec::new();
+    for ps in scenes() {
+        let mut series = Vec::new();
+        for st in steppers(eps) {
+            let pts: Vec<(f64, f64)> = ms
+                .iter()
+                .filter(|m| m.scene == ps.name && m.stepper == st.name() && m.status == "ok")
+                .map(|m| (m.run_time, m.err_mean))
+                .filter(|(t, _)| *t > 0.0)
+                .collect();
+            if !pts.is_empty() {
+                series.push((st.name().to_string(), pts));
+            }
+        }
+        panels.push((format!("{}: {}", ps.name, ps.title), series));
+    }
+    crate::plot::work_precision(&out.join("precision.svg"), &panels, 1e-17)?;
+    Ok(md)
+}
