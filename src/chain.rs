@@ -38,18 +38,47 @@ impl<F: Float, const L: usize> Rotation<F, L> for NoAngles {
 ///
 /// The step holds the acceleration constant over `[t'_n, t'_n + dt]`, so `omega'` is linear in
 /// time there and the trapezoid `theta' += dt (omega'_n + omega'_{n+1}) / 2` is its exact
-/// integral.
+/// integral (for the implicit stepper, exact except in a step that it splits at a change of
+/// contact state). The sum is compensated (Neumaier): the rounding error of every addition
+/// is carried in a second array, so `10^7` steps lose no more than a few ulps instead of
+/// `10^7` roundings.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Angles<F, const L: usize>(pub [F; L]);
+pub struct Angles<F, const L: usize> {
+    theta: [F; L],
+    carry: [F; L],
+}
+
+impl<F: Float, const L: usize> Angles<F, L> {
+    /// The angles `theta'_i` (index `i - 1`), compensation included.
+    pub fn values(&self) -> [F; L] {
+        let mut v = self.theta;
+        for (x, c) in v.iter_mut().zip(&self.carry) {
+            *x += *c;
+        }
+        v
+    }
+}
 
 impl<F: Float, const L: usize> Rotation<F, L> for Angles<F, L> {
     fn start() -> Self {
-        Angles([F::ZERO; L])
+        Angles {
+            theta: [F::ZERO; L],
+            carry: [F::ZERO; L],
+        }
     }
     #[inline(always)]
     fn advance(&mut self, old: &[F; L], new: &[F; L], half_dt: F) {
-        for ((theta, &w0), &w1) in self.0.iter_mut().zip(old).zip(new) {
-            *theta += half_dt * (w0 + w1);
+        for j in 0..L {
+            let inc = half_dt * (old[j] + new[j]);
+            let s = self.theta[j] + inc;
+            // Neumaier: the exact rounding error of s = theta + inc.
+            let err = if self.theta[j].abs() >= inc.abs() {
+                (self.theta[j] - s) + inc
+            } else {
+                (inc - s) + self.theta[j]
+            };
+            self.theta[j] = s;
+            self.carry[j] += err;
         }
     }
 }
@@ -170,9 +199,9 @@ impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>, A: Rotation<F, L>
 impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>, M: Stepper<F, L>>
     Chain<F, L, S, W, Angles<F, L>, M>
 {
-    /// Reduced rotation angles `theta'_i` (index `i - 1`).
-    pub fn angles(&self) -> &[F; L] {
-        &self.angles.0
+    /// Reduced rotation angles `theta'_i` (index `i - 1`), compensated sum.
+    pub fn angles(&self) -> [F; L] {
+        self.angles.values()
     }
 }
 

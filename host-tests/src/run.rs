@@ -114,7 +114,7 @@ pub fn run(
     let sample = |chain: &dyn crate::sim::DynChain, f: Option<DynForces>| Sample {
         t: chain.time(),
         omega: chain.omega().to_vec(),
-        theta: chain.theta().to_vec(),
+        theta: chain.theta(),
         forces: f,
     };
     let initial_forces = if forces { Some(chain.forces()?) } else { None };
@@ -148,7 +148,7 @@ pub fn run(
         steps: scene.steps,
         omega: chain.omega().to_vec(),
         omega_mean,
-        theta: chain.theta().to_vec(),
+        theta: chain.theta(),
         pattern,
         phase1_length,
         n_left_mean: if scene.steps == 0 {

@@ -258,7 +258,7 @@ pub trait DynChain {
     /// `omega'_1..omega'_L`.
     fn omega(&self) -> &[f64];
     /// `theta'_1..theta'_L`.
-    fn theta(&self) -> &[f64];
+    fn theta(&self) -> Vec<f64>;
     /// `t'`.
     fn time(&self) -> f64;
 }
@@ -287,8 +287,8 @@ impl<const L: usize> DynChain for HostChain<L> {
     fn omega(&self) -> &[f64] {
         Chain::omega(self)
     }
-    fn theta(&self) -> &[f64] {
-        self.angles()
+    fn theta(&self) -> Vec<f64> {
+        self.angles().to_vec()
     }
     fn time(&self) -> f64 {
         Chain::time(self)

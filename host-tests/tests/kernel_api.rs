@@ -317,7 +317,7 @@ fn trajectory_matches_the_dense_reference() {
 
 /// Long chains update the state in place (short ones in a local array): a failed step must
 /// leave it as it was there too. L = 16, mu = mu' = 0.2, C = 3.6 from rest: the chatter lifts a
-/// cylinder off within the first steps.
+/// cylinder off within the first steps (a `ChatterLiftOff`: the sticking forces are admissible).
 #[test]
 fn failed_step_leaves_a_long_chain_untouched() {
     let p = Params::new(0.2, 0.2).unwrap();
@@ -327,7 +327,7 @@ fn failed_step_leaves_a_long_chain_untouched() {
     for _ in 0..1000 {
         let before = chain.clone();
         if let Err(e) = chain.step() {
-            assert!(matches!(e, StepError::LiftsOff { .. }), "{e}");
+            assert!(matches!(e, StepError::ChatterLiftOff { .. }), "{e}");
             for i in 0..16 {
                 assert_eq!(chain.omega()[i].to_bits(), before.omega()[i].to_bits());
                 assert_eq!(chain.angles()[i].to_bits(), before.angles()[i].to_bits());

@@ -33,7 +33,7 @@ fn run<F: Float, const L: usize, S: rollchain::Compression<F>>(
             return 0;
         }
     }
-    fold(chain.omega(), chain.angles())
+    fold(chain.omega(), &chain.angles())
 }
 
 /// Digest of case `case` (0..CASES), or 0 for an unknown case or a failed run.
