@@ -133,6 +133,58 @@ impl<const L: usize> Implicit<L> {
     }
 }
 
+/// Contacts whose state is fixed by their velocity at the start of a (sub-)step.
+struct Frozen<const L: usize> {
+    plane: [bool; L],
+    contact: [bool; L],
+    right: bool,
+}
+
+impl<const L: usize> Implicit<L> {
+    /// Sets every contact that moves at `w` (beyond round-off) to slide with the sign of its
+    /// velocity, and returns which ones these are.
+    fn freeze<F: Float, W: Walls<F>>(&mut self, p: &Params<F, W>, w: &[F; L]) -> Frozen<L> {
+        let eps = F::EPSILON * F::from_f64(64.0);
+        let mut f = Frozen {
+            plane: [false; L],
+            contact: [false; L],
+            right: false,
+        };
+        let moving = |u: F, scale: F| u.abs() > eps * scale;
+        for j in 0..L {
+            let u = F::ONE - w[j];
+            if moving(u, F::ONE + w[j].abs()) {
+                if self.plane[j] == STUCK {
+                    self.plane_q[j] = u.sgn();
+                }
+                self.plane[j] = u.sgn();
+                f.plane[j] = true;
+            }
+        }
+        for k in 0..L {
+            let (u, scale) = if k == 0 {
+                (w[0], F::ONE + w[0].abs())
+            } else {
+                (w[k - 1] + w[k], F::ONE + w[k - 1].abs() + w[k].abs())
+            };
+            if moving(u, scale) {
+                self.contact[k] = u.sgn();
+                f.contact[k] = true;
+            }
+        }
+        let u = w[L - 1];
+        if moving(u, F::ONE + u.abs()) {
+            if self.right == STUCK {
+                self.right_q = u.sgn();
+            }
+            self.right = u.sgn();
+            f.right = true;
+        }
+        let _ = p;
+        f
+    }
+}
+
 /// A degenerate pivot of the per-step solve (cylinder, 1-based).
 struct Degenerate(usize);
 
@@ -490,25 +542,43 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
                     time: start.to_f64(),
                 });
             }
+            let last = split >= max_split;
+            // Contacts that move at the start slide with the sign of their velocity; the
+            // states of those at rest come from the iteration.
+            let frozen = m.freeze(p, &w);
             if let Err(Degenerate(i)) = solve_states(p, ctx.control, c, h, &w, &m, &mut x) {
                 return Err(StepError::Degenerate {
                     cylinder: i,
                     time: t.to_f64(),
                 });
             }
-            if split < max_split && stuck_admissible(p, &m, &x, c) {
-                if let Some(theta) = first_crossing(p, &m, &w, &x.omega) {
-                    // Advance to the change of state with the current states, then go on.
+            let mut trial = m;
+            x = implicit_solve(
+                p,
+                ctx.control,
+                c,
+                h,
+                &w,
+                &mut trial,
+                start,
+                x,
+                if last { None } else { Some(&frozen) },
+            )?;
+            if !last {
+                if let Some(theta) = first_crossing(p, &trial, &w, &x.omega) {
+                    // A moving contact comes to rest inside the step: advance to that instant
+                    // with the current states, then go on from there.
                     let h1 = h * theta;
                     let c1 = schedule.mean_over(t, t + h1);
                     if let Err(Degenerate(i)) =
-                        solve_states(p, ctx.control, c1, h1, &w, &m, &mut x)
+                        solve_states(p, ctx.control, c1, h1, &w, &trial, &mut x)
                     {
                         return Err(StepError::Degenerate {
                             cylinder: i,
                             time: t.to_f64(),
                         });
                     }
+                    m = trial;
                     w = x.omega;
                     t += h1;
                     h = end - t;
@@ -519,7 +589,7 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
                     break;
                 }
             }
-            x = implicit_solve(p, ctx.control, c, h, &w, &mut m, start, x)?;
+            m = trial;
             w = x.omega;
             break;
         }
@@ -532,41 +602,6 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
         *self = m;
         Ok(())
     }
-}
-
-/// Whether every stuck (non-saturated) contact of `x` is inside its friction cone.
-fn stuck_admissible<F: Float, W: Walls<F>, const L: usize>(
-    p: &Params<F, W>,
-    m: &Implicit<L>,
-    x: &Solution<F, L>,
-    c: F,
-) -> bool {
-    let eps = F::EPSILON * F::from_f64(64.0);
-    let tol = |n: F, t: F| eps * (F::ONE + n.abs() + t.abs() + c.abs());
-    let mup = p.mu_plane();
-    for j in 0..L {
-        if mup != F::ZERO
-            && m.plane[j] == STUCK
-            && !x.sat_plane[j]
-            && x.s[j].abs() > mup * x.r[j] + tol(x.r[j], x.s[j])
-        {
-            return false;
-        }
-    }
-    for k in 0..=L {
-        let (mode, muk, nk, tk) = if k == 0 {
-            (m.contact[0], p.mu_wall(), x.n0, x.t0)
-        } else if k == L {
-            (m.right, p.mu_wall(), x.n[L - 1], x.t[L - 1])
-        } else {
-            (m.contact[k], p.mu(), x.n[k - 1], x.t[k - 1])
-        };
-        let sat = k == L && x.sat_right;
-        if muk != F::ZERO && mode == STUCK && !sat && tk.abs() > muk * nk + tol(nk, tk) {
-            return false;
-        }
-    }
-    true
 }
 
 /// The earliest fraction `theta` in (0, 1) of the step at which a sliding contact's relative
@@ -658,6 +693,7 @@ fn implicit_solve<F: Float, W: Walls<F>, const L: usize>(
     m: &mut Implicit<L>,
     t: F,
     first: Solution<F, L>,
+    frozen: Option<&Frozen<L>>,
 ) -> Result<Solution<F, L>, StepError> {
     let z = F::ZERO;
     // `first` is the solve of the states in `m`.
@@ -710,7 +746,7 @@ fn implicit_solve<F: Float, W: Walls<F>, const L: usize>(
             let tu = tol_u(j);
             if m.plane[j] != STUCK {
                 let s = F::from_f64(m.plane[j] as f64);
-                if s * w < -tu {
+                if s * w < -tu && !frozen.is_some_and(|f| f.plane[j]) {
                     next.plane[j] = STUCK;
                     next.plane_q[j] = m.plane[j];
                     changed = true;
@@ -743,9 +779,10 @@ fn implicit_solve<F: Float, W: Walls<F>, const L: usize>(
             } else {
                 tol_u(k - 1) + tol_u(k)
             };
+            let is_frozen = frozen.is_some_and(|f| if k == L { f.right } else { f.contact[k] });
             if mode != STUCK {
                 let sgn = F::from_f64(mode as f64);
-                if sgn * u < -tu {
+                if sgn * u < -tu && !is_frozen {
                     if k == L {
                         next.right = STUCK;
                         next.right_q = mode;

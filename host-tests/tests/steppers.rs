@@ -1,0 +1,323 @@
+//! The steppers against the closed forms, the exact event-driven reference and each other.
+//!
+//! Tolerances: a step adds a few roundings of size `eps (1 + |omega'| + dt |a|)` per cylinder,
+//! so `n` steps of `L` cylinders stay within `roundoff(n, L) = 64 (n + 1) L eps`. The exact
+//! reference treats velocities within `1e-12` as zero and locates events to round-off, so a
+//! run against it may differ by `1e-12 (1 + t_end a_max)` on top.
+
+mod common;
+
+use proptest::prelude::*;
+use rollchain::{
+    Chain, Constant, Control, Implicit, Params, Ramp, Regularized, StepError, Tanh,
+};
+use rollchain_host::exact;
+use rollchain_host::oracle;
+use rollchain_host::sim::{build, DynForces, LawChoice, Scene, StepperChoice};
+
+fn roundoff(n: u64, l: usize) -> f64 {
+    64.0 * (n as f64 + 1.0) * l as f64 * f64::EPSILON
+}
+
+fn omega_series(scene: &Scene) -> Vec<Vec<f64>> {
+    let mut chain = build(scene).expect("valid scene");
+    let mut out = vec![chain.omega().to_vec()];
+    for _ in 0..scene.steps {
+        chain.step(None).expect("step");
+        out.push(chain.omega().to_vec());
+    }
+    out
+}
+
+/// Steady states of the implicit step are exact (+-1 with frictionless walls) even at
+/// dt = 0.1: Figs. 6 and 7.
+#[test]
+fn implicit_steady_states_are_exact_at_dt_0_1() {
+    for (scene, pattern) in [
+        (Scene::new(2, 0.4, 0.3, 4.0, 0.1, 300), vec![1.0, -1.0]),
+        (
+            Scene::new(4, 0.4, 0.3, 1.4, 0.1, 600),
+            vec![1.0, 1.0, -1.0, 1.0],
+        ),
+        (
+            Scene::new(4, 0.4, 0.3, 1.6, 0.1, 600),
+            vec![1.0, -1.0, 1.0, -1.0],
+        ),
+    ] {
+        let w = omega_series(&scene.with_stepper(StepperChoice::Implicit));
+        assert_eq!(w.last().unwrap(), &pattern);
+    }
+}
+
+/// Fig. 6 at dt = 0.1: while the counter-rotating pair accelerates (contact 1 stuck from the
+/// start, plane contacts sliding), every step's slope is Eq. (17)'s `2 mu'^2`; the difference
+/// quotient of values near 1 carries `4 eps / dt` of round-off.
+#[test]
+fn implicit_two_cylinder_slope_at_dt_0_1() {
+    let dt = 0.1;
+    let scene = Scene::new(2, 0.4, 0.3, 4.0, dt, 80).with_stepper(StepperChoice::Implicit);
+    let w = omega_series(&scene);
+    let slope = oracle::two_cylinder_accel(0.3);
+    // omega'_1 climbs from rest to 1 at that slope.
+    let t_lock = 1.0 / slope;
+    let mut checked = 0;
+    for n in 0..w.len() - 1 {
+        if (n as f64 + 1.0) * dt < t_lock - 1e-9 {
+            let s = (w[n + 1][0] - w[n][0]) / dt;
+            assert!(
+                (s - slope).abs() <= 4.0 * f64::EPSILON * 2.0 / dt,
+                "step {n}: {s} vs {slope}"
+            );
+            assert_eq!(w[n + 1][1], -w[n + 1][0]);
+            checked += 1;
+        }
+    }
+    assert!(checked >= 50);
+    assert_eq!(w.last().unwrap(), &vec![1.0, -1.0]);
+}
+
+/// Fig. 7 at total 1.4, dt = 0.1: once cylinder 1 rolls, cylinders 2-4 form a counter-rotating
+/// array whose acceleration is Eq. (17) with `T_{i0} = T_1` (sliding contact) and
+/// `T_{i0+L3} = 0` (frictionless wall), to round-off in every step without a change of state.
+#[test]
+fn implicit_counter_rotating_accel_matches_eq17() {
+    let dt = 0.1;
+    let scene = Scene::new(4, 0.4, 0.3, 1.4, dt, 300).with_stepper(StepperChoice::Implicit);
+    let reference = exact::integrate(&scene, 30.0);
+    let lock = |id| {
+        reference
+            .locks
+            .iter()
+            .find(|(c, _)| *c == id)
+            .map(|(_, t)| *t)
+            .expect("lock")
+    };
+    let t1 = lock(exact::ContactId::Plane(1));
+    let t2 = lock(exact::ContactId::Plane(2));
+    let mut chain = build(&scene).unwrap();
+    let mut f = DynForces::default();
+    let mut checked = 0;
+    for n in 0..scene.steps {
+        let before = chain.omega().to_vec();
+        chain.step(Some(&mut f)).unwrap();
+        let (ta, tb) = (n as f64 * dt, (n + 1) as f64 * dt);
+        if ta > t1 && tb < t2 {
+            let a = (chain.omega()[1] - before[1]) / dt;
+            let eq17 = oracle::counter_rotating_accel(0.3, 3, f.tangential[1], 0.0).unwrap();
+            assert!(
+                (a - eq17).abs() <= 8.0 * f64::EPSILON / dt,
+                "t' = {tb}: {a} vs Eq. (17) {eq17}"
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked > 100, "{checked}");
+}
+
+/// A stuck contact has exactly zero relative velocity: the kernel's own contact states after
+/// every step of Fig. 7 at 1.6 (dt = 0.05) against the velocities.
+#[test]
+fn stuck_contacts_do_not_move() {
+    let p = Params::new(0.4, 0.3).unwrap();
+    let mut chain = Chain::<f64, 4>::new(p, Control::Total, Constant::new(1.6).unwrap(), 0.05)
+        .unwrap()
+        .with_stepper(Implicit::default());
+    let mut stuck_seen = 0;
+    for _ in 0..1200 {
+        chain.step().unwrap();
+        let w = *chain.omega();
+        let (plane, contact, _) = chain.stepper().states();
+        for j in 0..4 {
+            if plane[j] == 0 {
+                assert_eq!(w[j], 1.0);
+                stuck_seen += 1;
+            }
+        }
+        for k in 1..4 {
+            if contact[k] == 0 {
+                assert_eq!(w[k - 1] + w[k], 0.0);
+                stuck_seen += 1;
+            }
+        }
+    }
+    assert!(stuck_seen > 1000);
+}
+
+/// Before any contact can stick (Fig. 5, spin-up from -1), the sign ansatz and the implicit
+/// step are both the exact linear motion.
+#[test]
+fn all_steppers_are_exact_while_everything_slides() {
+    let mut scene = Scene::new(1, 0.4, 0.3, 4.0, 0.01, 300);
+    scene.omega0 = vec![-1.0];
+    let reference = exact::integrate(&scene, 3.0);
+    for st in [StepperChoice::Sign, StepperChoice::Implicit] {
+        let w = omega_series(&scene.clone().with_stepper(st));
+        for (n, wn) in w.iter().enumerate() {
+            let e = reference.omega_at(n as f64 * 0.01)[0];
+            assert!(
+                (wn[0] - e).abs() <= roundoff(n as u64, 1),
+                "{st:?} step {n}"
+            );
+        }
+    }
+}
+
+fn stepper_error(scene: &Scene, reference: &exact::Trajectory) -> Result<f64, StepError> {
+    let mut chain = build(scene).expect("valid scene");
+    let mut worst = 0.0f64;
+    for n in 1..=scene.steps {
+        chain.step(None)?;
+        let e = reference.omega_at(n as f64 * scene.dt);
+        for (a, b) in chain.omega().iter().zip(&e) {
+            worst = worst.max((a - b).abs());
+        }
+    }
+    Ok(worst)
+}
+
+proptest! {
+    #![proptest_config(common::config(48))]
+
+    /// Random scenes at constant compression: where the exact motion is admissible, the
+    /// implicit stepper follows it to round-off at any dt (events are located inside the step).
+    #[test]
+    fn implicit_follows_the_exact_reference(
+        l in 1usize..=8,
+        mu in 0.0f64..0.6,
+        mu_plane in 0.05f64..0.5,
+        extra in 0.1f64..3.0,
+        dt in prop::sample::select(vec![0.2, 0.1, 0.03]),
+        left in any::<bool>(),
+    ) {
+        let c = l as f64 * mu_plane + extra;
+        let t_end = 30.0;
+        let mut scene = Scene::new(l, mu, mu_plane, c, dt, (t_end / dt) as u64);
+        if left {
+            scene.control = Control::Left;
+            scene.compression = extra;
+        }
+        let scene = scene.with_stepper(StepperChoice::Implicit);
+        let reference = exact::integrate(&scene, t_end);
+        prop_assume!(reference.outcome.is_ok());
+        let a_max = common::accel_bound(&scene, c + l as f64 * mu_plane);
+        let tol = roundoff(scene.steps, l) + 1e-12 * (1.0 + t_end * a_max) * l as f64;
+        match stepper_error(&scene, &reference) {
+            Ok(e) => prop_assert!(e <= tol, "error {e} > {tol}"),
+            Err(err) => prop_assert!(false, "implicit failed where the exact motion is admissible: {err}"),
+        }
+    }
+}
+
+/// Oscillating drive (Fig. 8's 1.58 + 0.2 cos(0.2 t')): a release (a stuck force leaving its
+/// cone as the compression changes) is taken at the start of the step in which the step-mean
+/// force leaves the cone, so each of the reference's events may cost `dt |Delta a|` with
+/// `|Delta a| <= 2 a_max` once; the implicit stepper stays within that.
+#[test]
+fn implicit_follows_the_exact_reference_under_an_oscillating_drive() {
+    let mut scene = Scene::new(4, 0.4, 0.3, 1.58, 0.05, 1200);
+    scene.amplitude = 0.2;
+    scene.angular_frequency = 0.2;
+    let scene = scene.with_stepper(StepperChoice::Implicit);
+    let reference = exact::integrate(&scene, 60.0);
+    assert!(reference.outcome.is_ok());
+    let a_max = common::accel_bound(&scene, 1.78 + 4.0 * 0.3);
+    let e = stepper_error(&scene, &reference).unwrap();
+    let tol = reference.events as f64 * scene.dt * 2.0 * a_max * scene.dt;
+    assert!(e <= tol, "error {e} > {tol}");
+}
+
+/// The explicit regularised step refuses a time step above its stability bound with a typed
+/// error and leaves the chain untouched; below it, it runs.
+#[test]
+fn explicit_regularized_refuses_unstable_steps() {
+    let p = Params::new(0.4, 0.3).unwrap();
+    let eps = 1e-3;
+    let chain = Chain::<f64, 4>::new(p, Control::Total, Constant::new(1.6).unwrap(), 1e-2)
+        .unwrap()
+        .with_stepper(Regularized::<f64, Ramp>::explicit(eps).unwrap());
+    let mut c = chain.clone();
+    match c.step() {
+        Err(StepError::Unstable { dt, limit, .. }) => {
+            assert_eq!(dt, 1e-2);
+            // bound eps / max(2 mu N_{i-1} + 2 mu N_i + mu' R_i) with N <= C, R <= 1 + 2 mu C
+            let worst = 4.0 * 0.4 * 1.6 + 0.3 * (1.0 + 2.0 * 0.4 * 1.6);
+            assert!(limit >= eps / worst && limit < 1e-2, "{limit}");
+            assert_eq!(c.omega(), chain.omega());
+            assert_eq!(c.steps(), 0);
+            let mut ok = Chain::<f64, 4>::new(
+                p,
+                Control::Total,
+                Constant::new(1.6).unwrap(),
+                0.9 * limit,
+            )
+            .unwrap()
+            .with_stepper(Regularized::<f64, Ramp>::explicit(eps).unwrap());
+            ok.run(100).unwrap();
+        }
+        other => panic!("expected Unstable, got {other:?}"),
+    }
+}
+
+/// The regularised law's steady state creeps within its band: each stuck contact's relative
+/// velocity stays within `eps`, so a cylinder `k` contacts away from its ground is within
+/// `k eps` of the exact `+-1`; both laws, both variants, on Figs. 6 and 7.
+#[test]
+fn regularized_steady_states_are_within_the_band() {
+    for scene in [
+        Scene::new(2, 0.4, 0.3, 4.0, 1e-4, 150_000),
+        Scene::new(4, 0.4, 0.3, 1.6, 1e-4, 600_000),
+    ] {
+        let l = scene.cylinders;
+        let reference = exact::integrate(&scene, scene.steps as f64 * scene.dt);
+        let exact_end = reference.omega_at(scene.steps as f64 * scene.dt);
+        for law in [LawChoice::Ramp, LawChoice::Tanh] {
+            for st in [
+                StepperChoice::Regularized { law, epsilon: 1e-2 },
+                StepperChoice::RegularizedImplicit { law, epsilon: 1e-2 },
+            ] {
+                let mut s = scene.clone().with_stepper(st);
+                if matches!(st, StepperChoice::RegularizedImplicit { .. }) {
+                    s.dt = 1e-2;
+                    s.steps /= 100;
+                }
+                let w = omega_series(&s);
+                let end = w.last().unwrap();
+                for (a, b) in end.iter().zip(&exact_end) {
+                    assert!(
+                        (a - b).abs() <= l as f64 * 1e-2,
+                        "{st:?} L = {l}: {end:?} vs {exact_end:?}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// Explicit and implicit regularised steps solve the same ODE: at a stable dt they agree to
+/// first order, `|difference| <= t a' dt` with `a'` the accelerations' rate of change bound
+/// `a_max / eps` (the Lipschitz constant of the law) times `a_max`.
+#[test]
+fn regularized_explicit_and_implicit_agree() {
+    let eps = 1e-2;
+    let p = Params::new(0.4, 0.3).unwrap();
+    let dt = 1e-4;
+    let n = 20_000;
+    let mk = |implicit: bool| {
+        let st = if implicit {
+            Regularized::<f64, Tanh>::implicit(eps).unwrap()
+        } else {
+            Regularized::<f64, Tanh>::explicit(eps).unwrap()
+        };
+        let mut c = Chain::<f64, 2>::new(p, Control::Total, Constant::new(4.0).unwrap(), dt)
+            .unwrap()
+            .with_stepper(st);
+        c.run(n).unwrap();
+        *c.omega()
+    };
+    let (a, b) = (mk(false), mk(true));
+    let a_max = 2.0 * (2.0 * 0.4 * 4.0 + 0.3 * (1.0 + 2.0 * 0.4 * 4.0));
+    let tol = n as f64 * dt * dt * a_max * a_max / eps;
+    for j in 0..2 {
+        assert!((a[j] - b[j]).abs() <= tol, "{a:?} vs {b:?} (tol {tol})");
+    }
+}
