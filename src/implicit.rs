@@ -64,10 +64,35 @@ fn sub<F: Float>(a: Aff<F>, b: Aff<F>) -> Aff<F> {
 fn mul<F: Float>(k: F, a: Aff<F>) -> Aff<F> {
     [k * a[0], k * a[1], k * a[2]]
 }
-/// Substitutes `lambda = e0 + e1 N_0`.
+/// Substitutes `lambda = e0 + e1 N_0 + e2 lambda'` (`lambda'` the next generation).
 #[inline(always)]
-fn subst<F: Float>(a: Aff<F>, e: [F; 2]) -> Aff<F> {
-    [a[0] + a[2] * e[0], a[1] + a[2] * e[1], F::ZERO]
+fn subst<F: Float>(a: Aff<F>, e: [F; 3]) -> Aff<F> {
+    [a[0] + a[2] * e[0], a[1] + a[2] * e[1], a[2] * e[2]]
+}
+
+/// No generation.
+const NONE: usize = usize::MAX;
+
+/// Eliminates the current `lambda` with the equation `r = 0` (`r` affine in `lambda`), and
+/// substitutes it in `carried`.
+fn eliminate<F: Float, const L: usize>(
+    r: Aff<F>,
+    lam: &mut Option<usize>,
+    carried: &mut [&mut Aff<F>],
+    cyl: usize,
+    elim: &mut [[F; 3]; L],
+) -> Result<(), Degenerate> {
+    let g = lam.ok_or(Degenerate(cyl))?;
+    let e = [-r[0] / r[2], -r[1] / r[2], F::ZERO];
+    if r[2] == F::ZERO || !e[0].is_finite() || !e[1].is_finite() {
+        return Err(Degenerate(cyl));
+    }
+    elim[g] = e;
+    for v in carried.iter_mut() {
+        **v = subst(**v, e);
+    }
+    *lam = None;
+    Ok(())
 }
 
 /// Stick-capturing implicit stepper (Moreau-Jean), holding the contact states of the last step
@@ -231,27 +256,16 @@ fn solve_states<F: Float, W: Walls<F>, const L: usize>(
     let mut tt = [[z; 3]; L];
     let mut aa = [[z; 3]; L];
     let mut gen = [usize::MAX; L];
-    // Elimination of each lambda generation (indexed by its contact): lambda = e0 + e1 N_0.
-    let mut elim = [[z; 2]; L];
+    // Each lambda generation (indexed by its contact k, lambda_k = T_k) is resolved as
+    // lambda_k = e0 + e1 N_0 + e2 lambda_next: eliminated by an equation (e2 = 0) or, inside a
+    // cluster, replaced by the next stuck contact's force. That re-parametrisation keeps the
+    // sweep stable: forwards, T grows like ((1 + mu')/(1 - mu'))^k along a counter-rotating
+    // cluster (the paper's Eq. (16)); the back-substitution runs the decaying way.
+    let mut elim = [[z; 3]; L];
+    let mut next = [NONE; L];
+    let mut used = [false; L];
 
     let mut lam: Option<usize> = None;
-    let mut eliminate = |r: Aff<F>,
-                         lam: &mut Option<usize>,
-                         carried: &mut [&mut Aff<F>],
-                         cyl: usize|
-     -> Result<(), Degenerate> {
-        let g = lam.ok_or(Degenerate(cyl))?;
-        let e = [-r[0] / r[2], -r[1] / r[2]];
-        if r[2] == F::ZERO || !e[0].is_finite() || !e[1].is_finite() {
-            return Err(Degenerate(cyl));
-        }
-        elim[g] = e;
-        for v in carried.iter_mut() {
-            **v = subst(**v, e);
-        }
-        *lam = None;
-        Ok(())
-    };
 
     // Left wall: N_0 = nu.
     let mut nl: Aff<F> = [z, F::ONE, z];
@@ -265,6 +279,7 @@ fn solve_states<F: Float, W: Walls<F>, const L: usize>(
     } else {
         tl = [z, z, F::ONE];
         lam = Some(0);
+        used[0] = true;
         pend = Some(cst(-omega[0] * inv_dt));
         grounded = true;
     }
@@ -300,7 +315,7 @@ fn solve_states<F: Float, W: Walls<F>, const L: usize>(
                 Some(pa) if !grounded_now => {
                     let r = sub(pa, target);
                     let mut carried = [&mut nl, &mut tl];
-                    eliminate(r, &mut lam, &mut carried, j + 1)?;
+                    eliminate(r, &mut lam, &mut carried, j + 1, &mut elim)?;
                     a_known = Some(target);
                     grounded_now = true;
                 }
@@ -332,7 +347,7 @@ fn solve_states<F: Float, W: Walls<F>, const L: usize>(
                 Some(pa) if !grounded_now => {
                     let r = sub(pa, target);
                     let mut carried = [&mut nl, &mut tl];
-                    eliminate(r, &mut lam, &mut carried, j + 1)?;
+                    eliminate(r, &mut lam, &mut carried, j + 1, &mut elim)?;
                     a_known = Some(target);
                     grounded_now = true;
                 }
@@ -356,7 +371,7 @@ fn solve_states<F: Float, W: Walls<F>, const L: usize>(
                 let r = sub(mul(F::TWO, add(add(tl, t1), s1)), ak);
                 let mut a1 = ak;
                 let mut carried = [&mut s1, &mut n1, &mut t1, &mut a1, &mut nl, &mut tl];
-                eliminate(r, &mut lam, &mut carried, j + 1)?;
+                eliminate(r, &mut lam, &mut carried, j + 1, &mut elim)?;
                 s = s1;
                 n = n1;
                 t = t1;
@@ -367,10 +382,29 @@ fn solve_states<F: Float, W: Walls<F>, const L: usize>(
                 if !(piv.abs() > tiny) {
                     return Err(Degenerate(j + 1));
                 }
-                t = mul(
+                let t1 = mul(
                     F::ONE / piv,
                     sub(sub(mul(F::HALF, ak), mul(F::ONE + pl, tl)), cst(pl)),
                 );
+                let mut ak = ak;
+                match lam {
+                    Some(g) if t1[2] != F::ZERO && !last => {
+                        // lambda_g = (T_k - t0 - t1 N_0) / t2, T_k the next generation.
+                        let e = [-t1[0] / t1[2], -t1[1] / t1[2], F::ONE / t1[2]];
+                        if !(e[0].is_finite() && e[1].is_finite() && e[2].is_finite()) {
+                            return Err(Degenerate(j + 1));
+                        }
+                        elim[g] = e;
+                        next[g] = j + 1;
+                        used[j + 1] = true;
+                        lam = Some(j + 1);
+                        tl = subst(tl, e);
+                        nl = subst(nl, e);
+                        ak = subst(ak, e);
+                        t = [z, z, F::ONE];
+                    }
+                    _ => t = t1,
+                }
                 s = mul(pl, add(sub(cst(F::ONE), t), tl));
                 n = add(nl, s);
                 a = ak;
@@ -393,6 +427,7 @@ fn solve_states<F: Float, W: Walls<F>, const L: usize>(
                     return Err(Degenerate(j + 1));
                 }
                 lam = Some(j + 1);
+                used[j + 1] = true;
                 t = [z, z, F::ONE];
                 s = sub(sub(mul(F::HALF, ak), tl), t);
                 n = add(nl, s);
@@ -412,6 +447,7 @@ fn solve_states<F: Float, W: Walls<F>, const L: usize>(
                     return Err(Degenerate(j + 1));
                 }
                 lam = Some(j + 1);
+                used[j + 1] = true;
                 t = [z, z, F::ONE];
                 s = mul(pl, add(sub(cst(F::ONE), t), tl));
                 n = add(nl, s);
@@ -451,11 +487,24 @@ fn solve_states<F: Float, W: Walls<F>, const L: usize>(
         }
         Control::Left => c,
     };
+    // Back-substitution of the generations, last first.
+    let mut lam_val = [z; L];
+    for g in (0..L).rev() {
+        if used[g] {
+            let e = elim[g];
+            let tail = if next[g] == NONE {
+                z
+            } else {
+                e[2] * lam_val[next[g]]
+            };
+            lam_val[g] = e[0] + e[1] * nu + tail;
+        }
+    }
     let val = |f: Aff<F>, g: usize| -> F {
-        let l = if g == usize::MAX || f[2] == F::ZERO {
+        let l = if g == NONE || f[2] == F::ZERO {
             F::ZERO
         } else {
-            elim[g][0] + elim[g][1] * nu
+            lam_val[g]
         };
         f[0] + f[1] * nu + f[2] * l
     };

@@ -67,7 +67,10 @@ impl<F: Float, const L: usize> Stepper<F, L> for Sign {
 }
 
 /// The sign stepper's failure: the first violation, and [`StepError::ChatterLiftOff`] when a
-/// lift-off comes from the ansatz's chatter (the stick-capturing step is admissible there).
+/// lift-off comes from the ansatz's chatter: either the stick-capturing step is admissible at
+/// this state, or a contact of the lifting cylinder is within one step of rest,
+/// `|v_rel| <= 2 dt max_i |a_i|` (its sign, and so its force `+-mu N`, is the ansatz's
+/// artefact; this also covers states the chatter has already led astray).
 #[cold]
 #[inline(never)]
 fn sign_failure<F: Float, W: Walls<F>, S: Compression<F>, const L: usize>(
@@ -83,10 +86,24 @@ fn sign_failure<F: Float, W: Walls<F>, S: Compression<F>, const L: usize>(
         time,
     } = e
     {
+        let mut forces = crate::Forces::<F, L>::default();
+        let mut scratch = *old;
+        let _ = solve(ctx.params, ctx.control, c, old, ctx.update, &mut forces, &mut scratch);
+        let mut a_max = F::ZERO;
+        for a in forces.accel {
+            if a.abs() > a_max {
+                a_max = a.abs();
+            }
+        }
+        let band = F::TWO * ctx.dt * a_max;
+        let j = cylinder - 1;
+        let near_rest = |u: F| u.abs() <= band;
+        let left = if j == 0 { old[0] } else { old[j - 1] + old[j] };
+        let right = if j + 1 == L { old[j] } else { old[j] + old[j + 1] };
+        let chatter = near_rest(left) || near_rest(right) || near_rest(F::ONE - old[j]);
         let mut implicit = crate::Implicit::<L>::default();
         let mut new = *old;
-        let exact = implicit.advance(ctx, schedule, old, &mut new, &mut ());
-        if exact.is_ok() {
+        if chatter || implicit.advance(ctx, schedule, old, &mut new, &mut ()).is_ok() {
             return StepError::ChatterLiftOff {
                 cylinder,
                 reaction,
