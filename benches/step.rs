@@ -9,7 +9,10 @@
 
 use core::hint::black_box;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use rollchain::{Chain, Constant, Control, Float, Forces, Oscillating, Params, WallFriction};
+use rollchain::{
+    Chain, Constant, Control, Float, Forces, Implicit, Oscillating, Params, Ramp, Regularized,
+    Stepper, WallFriction,
+};
 use std::time::Duration;
 
 fn compression<F: Float>(l: usize) -> F {
@@ -123,7 +126,68 @@ fn bench_variants(cr: &mut Criterion) {
     g.finish();
 }
 
+/// One stepper on a chain already run for `warm` steps.
+fn bench_stepper<M: Stepper<f64, L>, const L: usize>(
+    g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    name: &str,
+    p: Params<f64>,
+    c: f64,
+    dt: f64,
+    m: M,
+    warm: u64,
+) {
+    let mut chain = Chain::<f64, L>::new(p, Control::Total, Constant::new(c).unwrap(), dt)
+        .unwrap()
+        .with_stepper(m);
+    chain.run(warm).unwrap();
+    g.bench_function(name, |bn| bn.iter(|| black_box(&mut chain).step().unwrap()));
+}
+
+/// Per-step cost of the steppers: Fig. 7's chain (L = 4, total 1.6, dt = 0.1) in its steady
+/// hyperstatic +-+- state, and the L = 64 scene of the other groups.
+fn bench_steppers(cr: &mut Criterion) {
+    let fig7 = Params::new(0.4, 0.3).unwrap();
+    let mut g = cr.benchmark_group("steppers/f64/4");
+    bench_stepper::<_, 4>(&mut g, "sign", fig7, 1.6, 0.01, rollchain::Sign, 4000);
+    bench_stepper::<_, 4>(&mut g, "implicit", fig7, 1.6, 0.1, Implicit::<4>::default(), 400);
+    bench_stepper::<_, 4>(
+        &mut g,
+        "regularized_implicit",
+        fig7,
+        1.6,
+        0.1,
+        Regularized::<f64, Ramp>::implicit(1e-3).unwrap(),
+        400,
+    );
+    bench_stepper::<_, 4>(
+        &mut g,
+        "regularized",
+        fig7,
+        1.6,
+        2e-4,
+        Regularized::<f64, Ramp>::explicit(1e-3).unwrap(),
+        1000,
+    );
+    g.finish();
+    let p = Params::new(0.05, 0.02).unwrap();
+    let c = compression::<f64>(64);
+    let mut g = cr.benchmark_group("steppers/f64/64");
+    bench_stepper::<_, 64>(&mut g, "sign", p, c, 0.01, rollchain::Sign, 2000);
+    bench_stepper::<_, 64>(&mut g, "implicit", p, c, 0.01, Implicit::<64>::default(), 2000);
+    bench_stepper::<_, 64>(
+        &mut g,
+        "regularized_implicit",
+        p,
+        c,
+        0.01,
+        Regularized::<f64, Ramp>::implicit(1e-3).unwrap(),
+        2000,
+    );
+    g.finish();
+}
+
 fn benches(c: &mut Criterion) {
+    bench_steppers(c);
     bench_size::<f64, 1>(c, "f64");
     bench_size::<f64, 4>(c, "f64");
     bench_size::<f64, 16>(c, "f64");

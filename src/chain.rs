@@ -153,7 +153,6 @@ impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>> Chain<F, L, S, W,
             stepper: Sign,
         })
     }
-
 }
 
 impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>, M: Stepper<F, L>>

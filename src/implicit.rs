@@ -35,6 +35,10 @@
 //! force leaves the cone slides against it. The iteration stops when nothing changes, after at
 //! most `max_iterations` solves; otherwise the step fails with [`StepError::NoConvergence`].
 
+// Index loops over the chain read like the equations (i-1, i, i+1); NaN-catching
+// negated comparisons are deliberate.
+#![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
+
 use crate::drives::Compression;
 use crate::error::StepError;
 use crate::float::Float;
@@ -272,7 +276,6 @@ fn solve_states<F: Float, W: Walls<F>, const L: usize>(
     let mut tl: Aff<F>;
     let mut pend: Option<Aff<F>> = None;
     let mut grounded = false;
-    let t0_form: Aff<F>;
     let left_free = muw == z;
     if left_free || m.contact[0] != STUCK {
         tl = [z, -muw * F::from_f64(m.contact[0] as f64), z];
@@ -283,7 +286,7 @@ fn solve_states<F: Float, W: Walls<F>, const L: usize>(
         pend = Some(cst(-omega[0] * inv_dt));
         grounded = true;
     }
-    t0_form = tl;
+    let t0_form: Aff<F> = tl;
 
     let mut start = 0usize;
     for j in 0..L {
@@ -414,10 +417,7 @@ fn solve_states<F: Float, W: Walls<F>, const L: usize>(
                 if !(piv.abs() > tiny) {
                     return Err(Degenerate(j + 1));
                 }
-                s = mul(
-                    F::ONE / piv,
-                    add(sub(mul(F::HALF, ak), tl), mul(mc, nl)),
-                );
+                s = mul(F::ONE / piv, add(sub(mul(F::HALF, ak), tl), mul(mc, nl)));
                 n = add(nl, s);
                 t = mul(-mc, n);
                 a = ak;
@@ -672,7 +672,7 @@ fn first_crossing<F: Float, W: Walls<F>, const L: usize>(
         let tol = eps * scale;
         if a > tol && b < -tol {
             let theta = a / (a - b);
-            if theta < F::ONE && best.is_none_or(|x| theta < x) {
+            if theta < F::ONE && best.map_or(true, |x| theta < x) {
                 best = Some(theta);
             }
         }
@@ -700,12 +700,7 @@ fn first_crossing<F: Float, W: Walls<F>, const L: usize>(
     }
     if p.mu() != F::ZERO {
         for k in 1..L {
-            consider(
-                m.contact[k],
-                w0[k - 1] + w0[k],
-                w1[k - 1] + w1[k],
-                scale(k),
-            );
+            consider(m.contact[k], w0[k - 1] + w0[k], w1[k - 1] + w1[k], scale(k));
         }
     }
     best
@@ -816,7 +811,13 @@ fn implicit_solve<F: Float, W: Walls<F>, const L: usize>(
             } else if k == L {
                 (m.right, muw, x.n[L - 1], x.t[L - 1], x.omega[L - 1])
             } else {
-                (m.contact[k], mu, x.n[k - 1], x.t[k - 1], x.omega[k - 1] + x.omega[k])
+                (
+                    m.contact[k],
+                    mu,
+                    x.n[k - 1],
+                    x.t[k - 1],
+                    x.omega[k - 1] + x.omega[k],
+                )
             };
             if muk == z {
                 continue;

@@ -20,7 +20,7 @@ pub use error::{ParamError, ParamProblem, StepError};
 pub use float::Float;
 pub use forces::{ForceSink, Forces};
 pub use implicit::Implicit;
+pub use params::{Control, Frictionless, Params, WallFriction, Walls};
 pub use regularized::{Law, Ramp, Regularized, Tanh};
 pub use steppers::{Sign, StepContext, Stepper};
-pub use params::{Control, Frictionless, Params, WallFriction, Walls};
 pub use units::SiScales;

@@ -17,6 +17,10 @@
 //!   the fixed point is the exact backward-Euler solution. Unconditionally stable; gives up
 //!   with [`StepError::NewtonFails`] after `max_iterations`.
 
+// Index loops over the chain read like the equations (i-1, i, i+1); NaN-catching
+// negated comparisons are deliberate.
+#![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
+
 use crate::drives::Compression;
 use crate::error::StepError;
 use crate::float::Float;
@@ -315,7 +319,11 @@ fn reg_forces<F: Float, W: Walls<F>, G: Law<F>, const L: usize>(
 }
 
 /// Admissibility and finiteness of regularised forces.
-fn check<F: Float, const L: usize>(x: &RegForces<F, L>, omega: &[F; L], t: F) -> Result<(), StepError> {
+fn check<F: Float, const L: usize>(
+    x: &RegForces<F, L>,
+    omega: &[F; L],
+    t: F,
+) -> Result<(), StepError> {
     let time = t.to_f64();
     if !(x.n0.is_finite()) {
         return Err(StepError::NotFinite {

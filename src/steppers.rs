@@ -88,7 +88,15 @@ fn sign_failure<F: Float, W: Walls<F>, S: Compression<F>, const L: usize>(
     {
         let mut forces = crate::Forces::<F, L>::default();
         let mut scratch = *old;
-        let _ = solve(ctx.params, ctx.control, c, old, ctx.update, &mut forces, &mut scratch);
+        let _ = solve(
+            ctx.params,
+            ctx.control,
+            c,
+            old,
+            ctx.update,
+            &mut forces,
+            &mut scratch,
+        );
         let mut a_max = F::ZERO;
         for a in forces.accel {
             if a.abs() > a_max {
@@ -99,11 +107,19 @@ fn sign_failure<F: Float, W: Walls<F>, S: Compression<F>, const L: usize>(
         let j = cylinder - 1;
         let near_rest = |u: F| u.abs() <= band;
         let left = if j == 0 { old[0] } else { old[j - 1] + old[j] };
-        let right = if j + 1 == L { old[j] } else { old[j] + old[j + 1] };
+        let right = if j + 1 == L {
+            old[j]
+        } else {
+            old[j] + old[j + 1]
+        };
         let chatter = near_rest(left) || near_rest(right) || near_rest(F::ONE - old[j]);
         let mut implicit = crate::Implicit::<L>::default();
         let mut new = *old;
-        if chatter || implicit.advance(ctx, schedule, old, &mut new, &mut ()).is_ok() {
+        if chatter
+            || implicit
+                .advance(ctx, schedule, old, &mut new, &mut ())
+                .is_ok()
+        {
             return StepError::ChatterLiftOff {
                 cylinder,
                 reaction,

@@ -21,6 +21,10 @@
 //! acceleration-level states, events) is independent of the kernel. The per-state problem is
 //! the dense `5 L + 2` system solved by Gaussian elimination with partial pivoting.
 
+// Index loops over the chain read like the equations (i-1, i, i+1); NaN-catching
+// negated comparisons are deliberate.
+#![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
+
 use crate::sim::Scene;
 use rollchain::Control;
 
@@ -516,8 +520,7 @@ impl Integrator {
                     }
                 }
             }
-            if v0.is_none() && b == l - 1 && self.muw > 0.0 && m.contact[l] == 0 && !st.sat_right
-            {
+            if v0.is_none() && b == l - 1 && self.muw > 0.0 && m.contact[l] == 0 && !st.sat_right {
                 v0 = Some(0.0);
             }
             let mut v = v0.unwrap_or(omega[a0]);
@@ -640,13 +643,21 @@ pub fn integrate(scene: &Scene, t_end: f64) -> Trajectory {
             // of 1e-11 so that the start itself is not an event.
             for j in 0..l {
                 if g.mup > 0.0 && m.plane[j] != 0 {
-                    let slack = if (1.0 - omega[j]).abs() <= 1e-12 { 1e-11 } else { 0.0 };
+                    let slack = if (1.0 - omega[j]).abs() <= 1e-12 {
+                        1e-11
+                    } else {
+                        0.0
+                    };
                     worst = worst.min(m.plane[j] as f64 * (1.0 - w[j]) + slack);
                 }
             }
             for k in 0..=l {
                 if g.mu_k(k) > 0.0 && m.contact[k] != 0 {
-                    let slack = if g.u(&omega, k).abs() <= 1e-12 { 1e-11 } else { 0.0 };
+                    let slack = if g.u(&omega, k).abs() <= 1e-12 {
+                        1e-11
+                    } else {
+                        0.0
+                    };
                     worst = worst.min(m.contact[k] as f64 * g.u(&w, k) + slack);
                 }
             }

@@ -49,7 +49,10 @@ struct PrecisionArgs {
 
 fn precision(a: PrecisionArgs) -> Result<(), String> {
     if !(a.epsilon > 0.0 && a.epsilon.is_finite()) {
-        return Err(format!("--epsilon {} must be positive and finite", a.epsilon));
+        return Err(format!(
+            "--epsilon {} must be positive and finite",
+            a.epsilon
+        ));
     }
     let ms = rollchain_host::precision::report(a.quick, a.epsilon, |line| eprintln!("{line}"));
     let md = rollchain_host::precision::write(&a.out, &ms, a.epsilon)?;

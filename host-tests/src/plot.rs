@@ -158,8 +158,7 @@ pub fn work_precision(
     {
         let cols = 2usize;
         let rows = panels.len().div_ceil(cols).max(1);
-        let root =
-            SVGBackend::with_string(&mut svg, (1100, 380 * rows as u32)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, (1100, 380 * rows as u32)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| e.to_string())?;
         let areas = root.split_evenly((rows, cols));
         for (area, (title, series)) in areas.iter().zip(panels) {

@@ -8,6 +8,10 @@
 //! of the run (steady state), and the run time of the stepping loop alone (median of repeats,
 //! measured in this process).
 
+// Index loops over the chain read like the equations (i-1, i, i+1); NaN-catching
+// negated comparisons are deliberate.
+#![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
+
 use crate::exact::{self, ContactId, Trajectory};
 use crate::sim::{build, LawChoice, Scene, StepperChoice};
 use std::time::Instant;
@@ -261,7 +265,7 @@ pub fn measure(
         }
         times.push(start.elapsed().as_secs_f64());
         let spent: f64 = times.iter().sum();
-        if times.len() >= 5 || (times.len() >= 1 && spent > time_budget) {
+        if times.len() >= 5 || spent > time_budget {
             break;
         }
     }

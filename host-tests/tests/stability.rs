@@ -67,7 +67,10 @@ fn mu_mu_plane_towards_one() {
         let s = Scene::new(4, mu, 0.5, 3.0, 0.01, 3000);
         assert_eq!(run(&implicit(s.clone())).unwrap(), PLUS_MINUS, "mu = {mu}");
         let (n, e) = first_error(&s).expect("sign ansatz fails");
-        assert!(n <= 2 && matches!(e, StepError::ChatterLiftOff { .. }), "{e}");
+        assert!(
+            n <= 2 && matches!(e, StepError::ChatterLiftOff { .. }),
+            "{e}"
+        );
     }
     for mu in [2.0, 2.5] {
         let e = Params::new(mu, 0.5).unwrap_err();
@@ -82,7 +85,11 @@ fn mu_mu_plane_towards_one() {
 fn mu_plane_towards_one() {
     for mup in [0.9, 0.99, 0.999] {
         let s = Scene::new(4, 0.3, mup, 8.0, 0.01, 3000);
-        assert_eq!(run(&implicit(s.clone())).unwrap(), PLUS_MINUS, "mu' = {mup}");
+        assert_eq!(
+            run(&implicit(s.clone())).unwrap(),
+            PLUS_MINUS,
+            "mu' = {mup}"
+        );
         assert!(matches!(
             first_error(&s),
             Some((_, StepError::ChatterLiftOff { .. }))
@@ -193,7 +200,10 @@ fn long_chain_force_balance() {
     let (r64, n64) = balance_residual::<f64>(f64::EPSILON);
     assert!(r64 <= 256.0 * f64::EPSILON * n64, "f64 residual {r64}");
     let (r32, n32) = balance_residual::<f32>(f32::EPSILON as f64);
-    assert!(r32 <= 256.0 * f32::EPSILON as f64 * n32, "f32 residual {r32}");
+    assert!(
+        r32 <= 256.0 * f32::EPSILON as f64 * n32,
+        "f32 residual {r32}"
+    );
     println!("L = 256 balance residual: f64 {r64:.3e}, f32 {r32:.3e} (N_max {n64:.1})");
 }
 
@@ -287,11 +297,17 @@ fn threshold_between_patterns() {
 fn high_load_chatter() {
     let s = Scene::new(4, 0.6, 0.25, 3.5, 0.001, 40_000);
     let (n, e) = first_error(&s).expect("sign ansatz fails");
-    assert!(n <= 2 && matches!(e, StepError::ChatterLiftOff { .. }), "{n}: {e}");
+    assert!(
+        n <= 2 && matches!(e, StepError::ChatterLiftOff { .. }),
+        "{n}: {e}"
+    );
     let (err, reference) = error_vs_exact(&implicit(s.clone()));
     assert!(reference.outcome.is_ok());
     assert_eq!(reference.omega_at(40.0), PLUS_MINUS);
-    assert!(err <= roundoff(40_000, 4, f64::EPSILON) + 4e-12 * 40.0, "{err}");
+    assert!(
+        err <= roundoff(40_000, 4, f64::EPSILON) + 4e-12 * 40.0,
+        "{err}"
+    );
     assert_eq!(run(&implicit(s)).unwrap(), PLUS_MINUS);
 }
 
@@ -301,7 +317,10 @@ fn high_load_chatter() {
 /// `dt 2 a_max` once.
 #[test]
 fn slow_and_transition_time_drives() {
-    for (w, dt, steps) in [(std::f64::consts::TAU / 30.0, 0.05, 2400), (1e-4, 0.1, 200_000)] {
+    for (w, dt, steps) in [
+        (std::f64::consts::TAU / 30.0, 0.05, 2400),
+        (1e-4, 0.1, 200_000),
+    ] {
         let mut s = implicit(Scene::new(4, 0.4, 0.3, 1.5, dt, steps));
         s.amplitude = 0.1;
         s.angular_frequency = w;
@@ -392,14 +411,10 @@ fn regularized_eps_range() {
             Err(StepError::Unstable { limit, .. }) => limit,
             other => panic!("eps = {eps}: {other:?}"),
         };
-        let mut ok = Chain::<f64, 2>::new(
-            p,
-            Control::Total,
-            Constant::new(4.0).unwrap(),
-            0.5 * limit,
-        )
-        .unwrap()
-        .with_stepper(Regularized::<f64, Ramp>::explicit(eps).unwrap());
+        let mut ok =
+            Chain::<f64, 2>::new(p, Control::Total, Constant::new(4.0).unwrap(), 0.5 * limit)
+                .unwrap()
+                .with_stepper(Regularized::<f64, Ramp>::explicit(eps).unwrap());
         ok.run(200).unwrap();
         for law in [LawChoice::Ramp, LawChoice::Tanh] {
             let s = Scene::new(2, 0.4, 0.3, 4.0, 0.01, 1000)
@@ -490,15 +505,18 @@ fn non_finite_inputs() {
         check(WallFriction::new(x).map(|_| ()), "mu_wall");
         check(Constant::new(x).map(|_| ()), "compression");
         check(Oscillating::new(1.0, x, 0.1).map(|_| ()), "amplitude");
-        check(Oscillating::new(1.0, 0.1, x).map(|_| ()), "angular_frequency");
+        check(
+            Oscillating::new(1.0, 0.1, x).map(|_| ()),
+            "angular_frequency",
+        );
         check(Regularized::<f64, Ramp>::explicit(x).map(|_| ()), "epsilon");
         let p = Params::new(0.4, 0.3).unwrap();
         check(
             Chain::<f64, 2>::new(p, Control::Total, Constant::new(1.0).unwrap(), x).map(|_| ()),
             "dt",
         );
-        let mut c = Chain::<f64, 2>::new(p, Control::Total, Constant::new(1.0).unwrap(), 0.1)
-            .unwrap();
+        let mut c =
+            Chain::<f64, 2>::new(p, Control::Total, Constant::new(1.0).unwrap(), 0.1).unwrap();
         let e = c.set_omega([0.0, x]).unwrap_err();
         assert_eq!((e.name, e.index), ("omega", Some(2)));
         assert_eq!(c.omega(), &[0.0, 0.0]);
@@ -563,7 +581,11 @@ fn compare<const L: usize>(ps: &precision::PrecisionScene) {
         }
     }
     let tol = roundoff(steps, L, f32::EPSILON as f64);
-    assert!(worst <= tol, "{}: implicit f32 vs f64 {worst} > {tol}", ps.name);
+    assert!(
+        worst <= tol,
+        "{}: implicit f32 vs f64 {worst} > {tol}",
+        ps.name
+    );
     println!("{}: implicit f32 - f64 max {worst:.2e}", ps.name);
     let mut a = chain::<f32, _, L>(s, dt, rollchain::Sign);
     let mut b = chain::<f64, _, L>(s, dt, rollchain::Sign);
@@ -577,7 +599,11 @@ fn compare<const L: usize>(ps: &precision::PrecisionScene) {
             worst = worst.max((a.omega()[j] as f64 - b.omega()[j]).abs());
         }
     }
-    assert!(worst <= tol + 2.0 * band, "{}: sign f32 vs f64 {worst}", ps.name);
+    assert!(
+        worst <= tol + 2.0 * band,
+        "{}: sign f32 vs f64 {worst}",
+        ps.name
+    );
     println!("{}: sign f32 - f64 max {worst:.2e}", ps.name);
 }
 

@@ -8,9 +8,7 @@
 mod common;
 
 use proptest::prelude::*;
-use rollchain::{
-    Chain, Constant, Control, Implicit, Params, Ramp, Regularized, StepError, Tanh,
-};
+use rollchain::{Chain, Constant, Control, Implicit, Params, Ramp, Regularized, StepError, Tanh};
 use rollchain_host::exact;
 use rollchain_host::oracle;
 use rollchain_host::sim::{build, DynForces, LawChoice, Scene, StepperChoice};
@@ -244,14 +242,10 @@ fn explicit_regularized_refuses_unstable_steps() {
             assert!(limit >= eps / worst && limit < 1e-2, "{limit}");
             assert_eq!(c.omega(), chain.omega());
             assert_eq!(c.steps(), 0);
-            let mut ok = Chain::<f64, 4>::new(
-                p,
-                Control::Total,
-                Constant::new(1.6).unwrap(),
-                0.9 * limit,
-            )
-            .unwrap()
-            .with_stepper(Regularized::<f64, Ramp>::explicit(eps).unwrap());
+            let mut ok =
+                Chain::<f64, 4>::new(p, Control::Total, Constant::new(1.6).unwrap(), 0.9 * limit)
+                    .unwrap()
+                    .with_stepper(Regularized::<f64, Ramp>::explicit(eps).unwrap());
             ok.run(100).unwrap();
         }
         other => panic!("expected Unstable, got {other:?}"),
