@@ -149,7 +149,15 @@ fn bench_steppers(cr: &mut Criterion) {
     let fig7 = Params::new(0.4, 0.3).unwrap();
     let mut g = cr.benchmark_group("steppers/f64/4");
     bench_stepper::<_, 4>(&mut g, "sign", fig7, 1.6, 0.01, rollchain::Sign, 4000);
-    bench_stepper::<_, 4>(&mut g, "implicit", fig7, 1.6, 0.1, Implicit::<4>::default(), 400);
+    bench_stepper::<_, 4>(
+        &mut g,
+        "implicit",
+        fig7,
+        1.6,
+        0.1,
+        Implicit::<4>::default(),
+        400,
+    );
     bench_stepper::<_, 4>(
         &mut g,
         "regularized_implicit",
@@ -173,7 +181,15 @@ fn bench_steppers(cr: &mut Criterion) {
     let c = compression::<f64>(64);
     let mut g = cr.benchmark_group("steppers/f64/64");
     bench_stepper::<_, 64>(&mut g, "sign", p, c, 0.01, rollchain::Sign, 2000);
-    bench_stepper::<_, 64>(&mut g, "implicit", p, c, 0.01, Implicit::<64>::default(), 2000);
+    bench_stepper::<_, 64>(
+        &mut g,
+        "implicit",
+        p,
+        c,
+        0.01,
+        Implicit::<64>::default(),
+        2000,
+    );
     bench_stepper::<_, 64>(
         &mut g,
         "regularized_implicit",

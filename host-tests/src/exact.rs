@@ -59,6 +59,11 @@ pub struct Segment {
     pub a0: Vec<f64>,
     /// `a1`.
     pub a1: Vec<f64>,
+    /// Tangential forces `T_0..T_L` as `tan0 + C tan1` (in a hyperstatic cluster: the
+    /// selection rule's).
+    pub tan0: Vec<f64>,
+    /// `tan1`.
+    pub tan1: Vec<f64>,
 }
 
 /// The exact trajectory.
@@ -743,6 +748,8 @@ pub fn integrate(scene: &Scene, t_end: f64) -> Trajectory {
             omega0: omega.clone(),
             a0,
             a1,
+            tan0: (0..=l).map(|k| x.x0[ix.t(k)]).collect(),
+            tan1: (0..=l).map(|k| x.x1[ix.t(k)]).collect(),
         });
         omega = new_omega;
         modes = m;
@@ -769,6 +776,8 @@ pub fn integrate(scene: &Scene, t_end: f64) -> Trajectory {
             omega0: omega.clone(),
             a0: vec![0.0; l],
             a1: vec![0.0; l],
+            tan0: vec![0.0; l + 1],
+            tan1: vec![0.0; l + 1],
         });
     }
     traj

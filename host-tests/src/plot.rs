@@ -176,7 +176,8 @@ pub fn work_precision(
                 b = (1e-6, 1.0, floor, 1.0);
             }
             let (x0, x1) = (b.0 / 2.0, b.1 * 2.0);
-            let (y0, y1) = (b.2 / 10.0, b.3 * 10.0);
+            // headroom above the curves for the legend
+            let (y0, y1) = (b.2 / 10.0, b.3 * 1e4);
             let mut chart = ChartBuilder::on(area)
                 .caption(title, ("sans-serif", 15))
                 .margin(10)

@@ -156,8 +156,10 @@ pub fn measure(
     dt: f64,
     time_budget: f64,
 ) -> Measurement {
-    let t_end = ps.t_end.min(exact.end());
-    let steps = (t_end / dt).round() as u64;
+    // The run covers round(t_end / dt) steps, which may end up to dt / 2 past t_end: the
+    // reference is integrated beyond t_end by the largest step (see `report`).
+    let steps = (ps.t_end / dt).round() as u64;
+    let t_end = steps as f64 * dt;
     let mut scene = ps.scene.clone().with_stepper(stepper);
     scene.dt = dt;
     scene.steps = steps;
@@ -250,7 +252,7 @@ pub fn measure(
     m.lock_err = locks
         .iter()
         .zip(&first_lock)
-        .filter(|((_, te), _)| *te > 0.0 && *te <= t_end)
+        .filter(|((_, te), _)| *te > 0.0 && *te <= t_end.min(exact.end()))
         .map(|((_, te), ts)| ts.map_or(f64::INFINITY, |ts| (ts - te).abs()))
         .fold(0.0, f64::max);
     // Run time of the stepping loop alone: median of repeats within the budget.
@@ -279,8 +281,9 @@ pub fn measure(
 pub fn report(quick: bool, eps: f64, mut progress: impl FnMut(&str)) -> Vec<Measurement> {
     let mut out = Vec::new();
     let budget = if quick { 0.2 } else { 2.0 };
+    let dt_max = time_steps(quick).into_iter().fold(0.0, f64::max);
     for ps in scenes() {
-        let exact = exact::integrate(&ps.scene, ps.t_end);
+        let exact = exact::integrate(&ps.scene, ps.t_end + dt_max);
         progress(&format!(
             "{}: exact reference, {} events, {}",
             ps.name,
@@ -347,6 +350,25 @@ pub fn equal_time_ratio(ms: &[Measurement], scene: &str) -> Option<f64> {
     Some(ratios[ratios.len() / 2])
 }
 
+/// A short word for a failed run's status.
+fn short_status(status: &str) -> String {
+    if status == "ok" {
+        "ok".into()
+    } else if status.contains("stability bound") {
+        "refused: dt above stability bound".into()
+    } else if status.contains("chatter") {
+        "ChatterLiftOff".into()
+    } else if status.contains("Newton") {
+        "NewtonFails".into()
+    } else if status.contains("lifts off") {
+        "LiftsOff".into()
+    } else if status.contains("opens") {
+        "ChainOpens".into()
+    } else {
+        status.chars().take(40).collect()
+    }
+}
+
 fn fmt(x: f64) -> String {
     if x.is_nan() {
         "-".into()
@@ -359,9 +381,58 @@ fn fmt(x: f64) -> String {
     }
 }
 
+/// The short table: per scene and stepper, the time-averaged error and run time at dt = 0.1
+/// and 1e-3, the lock-time error at 1e-3 and the end error at 0.1.
+pub fn condensed(ms: &[Measurement]) -> String {
+    let find = |scene: &str, st: &str, dt: f64| {
+        ms.iter()
+            .find(|m| m.scene == scene && m.stepper == st && (m.dt - dt).abs() < 1e-12 * dt)
+    };
+    let cell = |m: Option<&Measurement>, f: &dyn Fn(&Measurement) -> String| match m {
+        Some(m) if m.status == "ok" => f(m),
+        Some(m) => short_status(&m.status),
+        None => "-".into(),
+    };
+    let mut s = String::from(
+        "| scene | stepper | mean err, dt 0.1 | run time (s), dt 0.1 | mean err, dt 1e-3 | run time (s), dt 1e-3 | lock-time err, dt 1e-3 | end err, dt 0.1 |\n|---|---|---|---|---|---|---|---|\n",
+    );
+    let mut names: Vec<&str> = Vec::new();
+    for m in ms {
+        if !names.contains(&m.scene.as_str()) {
+            names.push(&m.scene);
+        }
+    }
+    for scene in names {
+        let mut steppers: Vec<&str> = Vec::new();
+        for m in ms.iter().filter(|m| m.scene == scene) {
+            if !steppers.contains(&m.stepper.as_str()) {
+                steppers.push(&m.stepper);
+            }
+        }
+        for st in steppers {
+            let a = find(scene, st, 0.1);
+            let b = find(scene, st, 1e-3);
+            s.push_str(&format!(
+                "| {scene} | {st} | {} | {} | {} | {} | {} | {} |\n",
+                cell(a, &|m| fmt(m.err_mean)),
+                cell(a, &|m| fmt(m.run_time)),
+                cell(b, &|m| fmt(m.err_mean)),
+                cell(b, &|m| fmt(m.run_time)),
+                cell(b, &|m| fmt(m.lock_err)),
+                cell(a, &|m| fmt(m.end_err)),
+            ));
+        }
+    }
+    s
+}
+
 /// The markdown table of all measurements, and the equal-run-time summary.
 pub fn markdown(ms: &[Measurement], eps: f64) -> String {
     let mut s = String::new();
+    s.push_str(&condensed(ms));
+    s.push('\n');
+    s.push_str(&summary(ms));
+    s.push('\n');
     s.push_str(&format!(
         "Errors against the exact event-driven reference; run time of the stepping loop \
          (median of repeats). Regularised steppers: ramp law, eps = {eps:e}.\n\n"
@@ -369,11 +440,7 @@ pub fn markdown(ms: &[Measurement], eps: f64) -> String {
     s.push_str("| scene | stepper | dt | steps | run time (s) | max err | mean err | lock-time err | end err | status |\n");
     s.push_str("|---|---|---|---|---|---|---|---|---|---|\n");
     for m in ms {
-        let status = if m.status == "ok" {
-            "ok".to_string()
-        } else {
-            m.status.split(':').next().unwrap_or("").to_string()
-        };
+        let status = short_status(&m.status);
         s.push_str(&format!(
             "| {} | {} | {:e} | {} | {} | {} | {} | {} | {} | {} |\n",
             m.scene,
@@ -388,8 +455,6 @@ pub fn markdown(ms: &[Measurement], eps: f64) -> String {
             status
         ));
     }
-    s.push('\n');
-    s.push_str(&summary(ms));
     s
 }
 

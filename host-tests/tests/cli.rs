@@ -333,3 +333,90 @@ fn scene_writes_csv_svg_and_table() {
         .unwrap()
         .starts_with("<svg"));
 }
+
+/// `--stepper implicit` reaches Fig. 7's steady state exactly at dt = 0.1 (JSON at full
+/// precision, so `1.0` and `-1.0` bit for bit), the regularised steppers take `--law` and
+/// `--epsilon`, and stepper errors are one-line failures.
+#[test]
+fn simulate_with_each_stepper() {
+    let base = [
+        "simulate",
+        "--cylinders",
+        "4",
+        "--mu",
+        "0.4",
+        "--mu-plane",
+        "0.3",
+        "--total",
+        "1.6",
+        "--json",
+    ];
+    let run = |extra: &[&str]| {
+        let mut args: Vec<&str> = base.to_vec();
+        args.extend_from_slice(extra);
+        rollchain(&args)
+    };
+    let out = run(&["--dt", "0.1", "--steps", "600", "--stepper", "implicit"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let omega: Vec<f64> = serde_json::from_value(v["omega"].clone()).unwrap();
+    assert_eq!(omega, vec![1.0, -1.0, 1.0, -1.0]);
+    assert_eq!(v["stepper"]["kind"], "implicit");
+
+    for law in ["ramp", "tanh"] {
+        let out = run(&[
+            "--dt",
+            "0.01",
+            "--steps",
+            "500",
+            "--stepper",
+            "regularized-implicit",
+            "--law",
+            law,
+            "--epsilon",
+            "1e-3",
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(v["stepper"]["law"], law);
+        assert_eq!(v["stepper"]["epsilon"], 1e-3);
+    }
+    // Explicit regularised at a dt above its stability bound: a physics error, exit 1.
+    let out = run(&[
+        "--dt",
+        "0.01",
+        "--steps",
+        "10",
+        "--stepper",
+        "regularized",
+        "--epsilon",
+        "1e-3",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("stability bound"), "{err}");
+    // A bad epsilon names the parameter; an unknown stepper is an argument error (exit 2).
+    let out = run(&[
+        "--dt",
+        "0.01",
+        "--steps",
+        "10",
+        "--stepper",
+        "regularized-implicit",
+        "--epsilon",
+        "-1",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("epsilon"));
+    let out = run(&["--dt", "0.01", "--steps", "10", "--stepper", "euler"]);
+    assert_eq!(out.status.code(), Some(2));
+}

@@ -3,6 +3,6 @@
 import { readFileSync } from "node:fs";
 const bytes = readFileSync(process.argv[2]);
 const { instance } = await WebAssembly.instantiate(bytes, {});
-for (let c = 0; c < 4; c++) {
+for (let c = 0; c < instance.exports.cases(); c++) {
   console.log(BigInt.asUintN(64, instance.exports.digest(c)).toString());
 }
