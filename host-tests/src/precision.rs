@@ -355,7 +355,7 @@ fn short_status(status: &str) -> String {
     if status == "ok" {
         "ok".into()
     } else if status.contains("stability bound") {
-        "refused: dt above stability bound".into()
+        "refused: dt > bound".into()
     } else if status.contains("chatter") {
         "ChatterLiftOff".into()
     } else if status.contains("Newton") {
