@@ -14,8 +14,10 @@
 //!
 //! For given contact states the problem is linear. It is solved in one sweep along the chain,
 //! each quantity carried as an affine function of `N_0` and at most one further unknown `lambda`
-//! (the tangential force of the first stuck contact of the current cluster of cylinders
-//! locked together by stuck contacts), followed by one back-substitution pass: O(L).
+//! (the tangential force of the latest stuck contact of the current cluster of cylinders
+//! locked together by stuck contacts; re-parametrising at every stuck contact keeps the sweep
+//! stable where the forces of Eq. (16) grow like `((1 + mu')/(1 - mu'))^k`), followed by one
+//! back-substitution pass: O(L), no division but one per stuck contact and cluster end.
 //!
 //! # Hyperstatic clusters (Sec. III B 2)
 //!
@@ -30,10 +32,20 @@
 //!
 //! # Iteration
 //!
-//! The states start from the previous step's (warm start; the common step is one solve). A
-//! sliding contact whose new relative velocity has the wrong sign sticks; a stuck contact whose
-//! force leaves the cone slides against it. The iteration stops when nothing changes, after at
-//! most `max_iterations` solves; otherwise the step fails with [`StepError::NoConvergence`].
+//! The states start from the previous step's (warm start; the common step is one solve).
+//! Contacts that move at the start of the step slide with the sign of their velocity; for those
+//! at rest, a sliding contact whose new relative velocity has the wrong sign sticks and a stuck
+//! contact whose force leaves the cone slides against it, until nothing changes (at most
+//! `max_iterations` solves, otherwise [`StepError::NoConvergence`]).
+//!
+//! # Events inside the step
+//!
+//! If a moving contact's velocity, linear in time for fixed states, reaches zero inside the step,
+//! the step is split there: the states hold up to that instant (one more solve over the
+//! fraction, with the schedule's mean over it), and the rest of the step starts again from the
+//! new state (at most `2 L + 2` splits, then one unsplit implicit step). At constant compression
+//! the step is therefore exact to round-off whatever `dt`; with a drive, releases (a stuck force
+//! leaving its cone as `C` changes) are taken at the start of the step.
 
 // Index loops over the chain read like the equations (i-1, i, i+1); NaN-catching
 // negated comparisons are deliberate.
@@ -172,7 +184,7 @@ struct Frozen<const L: usize> {
 impl<const L: usize> Implicit<L> {
     /// Sets every contact that moves at `w` (beyond round-off) to slide with the sign of its
     /// velocity, and returns which ones these are.
-    fn freeze<F: Float, W: Walls<F>>(&mut self, p: &Params<F, W>, w: &[F; L]) -> Frozen<L> {
+    fn freeze<F: Float>(&mut self, w: &[F; L]) -> Frozen<L> {
         let eps = F::EPSILON * F::from_f64(64.0);
         let mut f = Frozen {
             plane: [false; L],
@@ -209,7 +221,6 @@ impl<const L: usize> Implicit<L> {
             self.right = u.sgn();
             f.right = true;
         }
-        let _ = p;
         f
     }
 }
@@ -594,7 +605,7 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
             let last = split >= max_split;
             // Contacts that move at the start slide with the sign of their velocity; the
             // states of those at rest come from the iteration.
-            let frozen = m.freeze(p, &w);
+            let frozen = m.freeze(&w);
             if let Err(Degenerate(i)) = solve_states(p, ctx.control, c, h, &w, &m, &mut x) {
                 return Err(StepError::Degenerate {
                     cylinder: i,

@@ -1,4 +1,4 @@
-//! The regularised Coulomb law (the paper's Ref. [4]): `T_k = -mu_k N_k reg(v_k / eps)` at
+//! The regularised Coulomb law (the paper's Ref. 4): `T_k = -mu_k N_k reg(v_k / eps)` at
 //! every contact and `S_i = mu' R_i reg((1 - omega'_i) / eps)` on the plane, with `reg` a
 //! [`Ramp`] (`clamp(x, -1, 1)`) or [`Tanh`] and `eps` a reduced velocity (units of `v_p`).
 //!
