@@ -27,8 +27,9 @@
 //! `v_rel^+ = 0` (it holds automatically) but carries the force at the edge of its friction
 //! cone, `S_i = mu' q_i R_i` (or `T_L = -mu'' q N_L` at the right wall), with the saturation sign
 //! `q` of the sliding motion it had before it stuck (continuity of the force at the sticking
-//! event). If that leaves a stuck contact of the cluster outside its cone, the cluster's
-//! saturation signs are flipped once in that step before any contact is released.
+//! event). If that leaves a stuck contact of the cluster outside its cone, or one of its
+//! reactions negative, the saturation sign of the redundant ground nearest to the violation is
+//! flipped (each ground at most once per step) before any contact is released.
 //!
 //! # Iteration
 //!
@@ -154,6 +155,12 @@ impl<const L: usize> Implicit<L> {
     /// of the sliding velocity or 0 when stuck.
     pub fn states(&self) -> ([i8; L], [i8; L], i8) {
         (self.plane, self.contact, self.right)
+    }
+
+    /// Saturation signs `(plane, right wall)`: the sign a stuck contact's force takes when it is
+    /// a redundant ground of a hyperstatic cluster (see the module docs).
+    pub fn saturation(&self) -> ([i8; L], i8) {
+        (self.plane_q, self.right_q)
     }
 
     /// Guesses the states from the velocities: sliding with the sign of the relative velocity,
@@ -625,7 +632,8 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
                 if last { None } else { Some(&frozen) },
             )?;
             if !last {
-                if let Some(theta) = first_crossing(p, &trial, &w, &x.omega) {
+                if let Some((theta, which)) = first_crossing(p, &trial, &w, &x.omega) {
+                    let full = x.omega;
                     // A moving contact comes to rest inside the step: advance to that instant
                     // with the current states, then go on from there.
                     let h1 = h * theta;
@@ -639,7 +647,14 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
                         });
                     }
                     m = trial;
+                    let before = w;
                     w = x.omega;
+                    // Every moving contact that reaches rest at the same instant (to round-off
+                    // of theta) is set to rest exactly.
+                    which.snap(&mut w);
+                    for other in simultaneous(p, &m, &before, &full, theta) {
+                        other.snap(&mut w);
+                    }
                     t += h1;
                     h = end - t;
                     split += 1;
@@ -649,6 +664,7 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
                     break;
                 }
             }
+            x.admissible(c, start)?;
             m = trial;
             w = x.omega;
             break;
@@ -664,6 +680,73 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
     }
 }
 
+/// A contact that comes to rest: plane contact of cylinder `j` (0-based) or contact `k`.
+#[derive(Clone, Copy)]
+enum Rest {
+    Plane(usize),
+    Contact(usize),
+}
+
+impl Rest {
+    /// Sets the contact's relative velocity to exactly zero (the split's linear estimate of the
+    /// instant leaves a residue of the drive's curvature, which a stick target `u / h` over a
+    /// short remainder `h` would amplify).
+    fn snap<F: Float, const L: usize>(self, w: &mut [F; L]) {
+        match self {
+            Rest::Plane(j) => w[j] = F::ONE,
+            Rest::Contact(0) => w[0] = F::ZERO,
+            Rest::Contact(k) if k == L => w[L - 1] = F::ZERO,
+            Rest::Contact(k) => {
+                let d = F::HALF * (w[k - 1] + w[k]);
+                w[k - 1] -= d;
+                w[k] = -w[k - 1];
+            }
+        }
+    }
+}
+
+/// The moving contacts whose velocity, linear from `w0` to `w1`, reaches zero at `theta`
+/// (within `1e-9` of it, relative).
+fn simultaneous<F: Float, W: Walls<F>, const L: usize>(
+    p: &Params<F, W>,
+    m: &Implicit<L>,
+    w0: &[F; L],
+    w1: &[F; L],
+    theta: F,
+) -> impl Iterator<Item = Rest> {
+    let near = F::from_f64(1e-9) * (F::ONE + theta);
+    let hit = |sigma: i8, u0: F, u1: F| {
+        if sigma == STUCK {
+            return false;
+        }
+        let s = F::from_f64(sigma as f64);
+        let (a, b) = (s * u0, s * u1);
+        a > F::ZERO && b < F::ZERO && (a / (a - b) - theta).abs() <= near
+    };
+    let mut planes = [false; L];
+    let mut contacts = [false; L];
+    let mut right = false;
+    for j in 0..L {
+        planes[j] = p.mu_plane() != F::ZERO && hit(m.plane[j], F::ONE - w0[j], F::ONE - w1[j]);
+    }
+    for k in 0..L {
+        let (mu, u0, u1) = if k == 0 {
+            (p.mu_wall(), w0[0], w1[0])
+        } else {
+            (p.mu(), w0[k - 1] + w0[k], w1[k - 1] + w1[k])
+        };
+        contacts[k] = mu != F::ZERO && hit(m.contact[k], u0, u1);
+    }
+    if p.mu_wall() != F::ZERO {
+        right = hit(m.right, w0[L - 1], w1[L - 1]);
+    }
+    (0..L)
+        .filter(move |&j| planes[j])
+        .map(Rest::Plane)
+        .chain((0..L).filter(move |&k| contacts[k]).map(Rest::Contact))
+        .chain(right.then_some(Rest::Contact(L)))
+}
+
 /// The earliest fraction `theta` in (0, 1) of the step at which a sliding contact's relative
 /// velocity, linear in time from `w0` to `w1`, reaches zero.
 fn first_crossing<F: Float, W: Walls<F>, const L: usize>(
@@ -671,10 +754,10 @@ fn first_crossing<F: Float, W: Walls<F>, const L: usize>(
     m: &Implicit<L>,
     w0: &[F; L],
     w1: &[F; L],
-) -> Option<F> {
+) -> Option<(F, Rest)> {
     let eps = F::EPSILON * F::from_f64(64.0);
-    let mut best: Option<F> = None;
-    let mut consider = |sigma: i8, u0: F, u1: F, scale: F| {
+    let mut best: Option<(F, Rest)> = None;
+    let mut consider = |which: Rest, sigma: i8, u0: F, u1: F, scale: F| {
         if sigma == STUCK {
             return;
         }
@@ -683,14 +766,15 @@ fn first_crossing<F: Float, W: Walls<F>, const L: usize>(
         let tol = eps * scale;
         if a > tol && b < -tol {
             let theta = a / (a - b);
-            if theta < F::ONE && best.map_or(true, |x| theta < x) {
-                best = Some(theta);
+            if theta < F::ONE && best.map_or(true, |(x, _)| theta < x) {
+                best = Some((theta, which));
             }
         }
     };
     if p.mu_plane() != F::ZERO {
         for j in 0..L {
             consider(
+                Rest::Plane(j),
                 m.plane[j],
                 F::ONE - w0[j],
                 F::ONE - w1[j],
@@ -706,18 +790,57 @@ fn first_crossing<F: Float, W: Walls<F>, const L: usize>(
         s
     };
     if p.mu_wall() != F::ZERO {
-        consider(m.contact[0], w0[0], w1[0], scale(0));
-        consider(m.right, w0[L - 1], w1[L - 1], scale(L));
+        consider(Rest::Contact(0), m.contact[0], w0[0], w1[0], scale(0));
+        consider(Rest::Contact(L), m.right, w0[L - 1], w1[L - 1], scale(L));
     }
     if p.mu() != F::ZERO {
         for k in 1..L {
-            consider(m.contact[k], w0[k - 1] + w0[k], w1[k - 1] + w1[k], scale(k));
+            consider(
+                Rest::Contact(k),
+                m.contact[k],
+                w0[k - 1] + w0[k],
+                w1[k - 1] + w1[k],
+                scale(k),
+            );
         }
     }
     best
 }
 
 impl<F: Float, const L: usize> Solution<F, L> {
+    /// Admissibility of an accepted solve: every normal force and plane reaction `>= 0` (to
+    /// round-off).
+    fn admissible(&self, c: F, t: F) -> Result<(), StepError> {
+        let eps = F::EPSILON * F::from_f64(64.0);
+        let tol = |v: F| eps * (F::ONE + v.abs() + c.abs());
+        if self.n0 < -tol(self.n0) {
+            return Err(StepError::ChainOpens {
+                contact: 0,
+                normal: self.n0.to_f64(),
+                time: t.to_f64(),
+            });
+        }
+        for j in 0..L {
+            if self.n[j] < -tol(self.n[j]) {
+                return Err(StepError::ChainOpens {
+                    contact: j + 1,
+                    normal: self.n[j].to_f64(),
+                    time: t.to_f64(),
+                });
+            }
+        }
+        for j in 0..L {
+            if self.r[j] < -tol(self.r[j]) {
+                return Err(StepError::LiftsOff {
+                    cylinder: j + 1,
+                    reaction: self.r[j].to_f64(),
+                    time: t.to_f64(),
+                });
+            }
+        }
+        Ok(())
+    }
+
     fn zero() -> Self {
         let z = F::ZERO;
         Solution {
@@ -759,6 +882,7 @@ fn implicit_solve<F: Float, W: Walls<F>, const L: usize>(
     let muw = p.mu_wall();
     let eps = F::EPSILON * F::from_f64(64.0);
     let mut flipped = [false; L];
+    let mut flipped_right = false;
     for _ in 0..m.max_iterations {
         if !solved {
             if let Err(Degenerate(i)) = solve_states(p, control, c, dt, omega, m, &mut x) {
@@ -783,8 +907,7 @@ fn implicit_solve<F: Float, W: Walls<F>, const L: usize>(
             }
         }
         let mut changed = false;
-        // Clusters whose saturation signs are flipped in this iteration.
-        let mut flip = [false; L];
+        let mut sticking = false;
         let mut release = [false; L]; // plane j
         let mut release_c = [false; L]; // contact j (0..L-1)
         let mut release_r = false;
@@ -805,6 +928,7 @@ fn implicit_solve<F: Float, W: Walls<F>, const L: usize>(
                     next.plane[j] = STUCK;
                     next.plane_q[j] = m.plane[j];
                     changed = true;
+                    sticking = true;
                 }
             } else if x.sat_plane[j] {
                 if w.abs() > tu {
@@ -851,6 +975,7 @@ fn implicit_solve<F: Float, W: Walls<F>, const L: usize>(
                         next.contact[k] = STUCK;
                     }
                     changed = true;
+                    sticking = true;
                 }
             } else if k == L && x.sat_right {
                 if u.abs() > tu {
@@ -865,85 +990,118 @@ fn implicit_solve<F: Float, W: Walls<F>, const L: usize>(
                 }
             }
         }
-        // Cone violations: flip the cluster's saturation signs once, else release.
-        let has_sat = |a0: usize, x: &Solution<F, L>| {
-            (a0..L)
-                .take_while(|&k| x.cluster[k] == a0)
-                .any(|k| x.sat_plane[k] || (k == L - 1 && x.sat_right))
-        };
-        let cyl_of_contact = |k: usize| if k == 0 { 0 } else { k - 1 };
-        for j in 0..L {
-            if release[j] {
-                let a0 = x.cluster[j];
-                if has_sat(a0, &x) && !flipped[a0] {
-                    flip[a0] = true;
-                } else {
-                    next.plane[j] = x.s[j].sgn();
-                    changed = true;
+        // Contacts that stick are settled before any contact is released: a release decided on
+        // forces computed with a contact still sliding past rest would be spurious.
+        if sticking {
+            *m = next;
+            continue;
+        }
+        // Violations in a hyperstatic cluster (a stuck force outside its cone, a negative
+        // reaction) first flip the saturation sign of the cluster's redundant ground nearest to
+        // them, each ground at most once per step; otherwise a violating contact is released.
+        let mut chosen = [false; L]; // saturated plane grounds to flip now
+        let mut chosen_right = false;
+        let try_flip = |j: usize,
+                        x: &Solution<F, L>,
+                        flipped: &[bool; L],
+                        flipped_right: bool,
+                        chosen: &mut [bool; L],
+                        chosen_right: &mut bool|
+         -> bool {
+            let a0 = x.cluster[j];
+            let mut best: Option<(usize, usize)> = None; // (distance, position)
+            for k in (a0..L).take_while(|&k| x.cluster[k] == a0) {
+                let plane = x.sat_plane[k] && !flipped[k];
+                let right = k == L - 1 && x.sat_right && !flipped_right;
+                if plane || right {
+                    let d = k.abs_diff(j);
+                    if best.map_or(true, |(bd, _)| d < bd) {
+                        best = Some((d, k));
+                    }
                 }
+            }
+            match best {
+                Some((_, k)) => {
+                    if x.sat_plane[k] && !flipped[k] {
+                        chosen[k] = true;
+                    } else {
+                        *chosen_right = true;
+                    }
+                    true
+                }
+                None => false,
+            }
+        };
+        for j in 0..L {
+            if x.r[j] < -tol_f(x.r[j], z) {
+                try_flip(
+                    j,
+                    &x,
+                    &flipped,
+                    flipped_right,
+                    &mut chosen,
+                    &mut chosen_right,
+                );
+            }
+        }
+        for j in 0..L {
+            if release[j]
+                && !try_flip(
+                    j,
+                    &x,
+                    &flipped,
+                    flipped_right,
+                    &mut chosen,
+                    &mut chosen_right,
+                )
+            {
+                next.plane[j] = x.s[j].sgn();
+                changed = true;
             }
         }
         for k in 0..L {
-            if release_c[k] {
-                let a0 = x.cluster[cyl_of_contact(k)];
-                if has_sat(a0, &x) && !flipped[a0] {
-                    flip[a0] = true;
-                } else {
-                    next.contact[k] = -x.t_at(k).sgn();
-                    changed = true;
-                }
-            }
-        }
-        if release_r {
-            let a0 = x.cluster[L - 1];
-            if has_sat(a0, &x) && !flipped[a0] {
-                flip[a0] = true;
-            } else {
-                next.right = -x.t[L - 1].sgn();
+            let j = if k == 0 { 0 } else { k - 1 };
+            if release_c[k]
+                && !try_flip(
+                    j,
+                    &x,
+                    &flipped,
+                    flipped_right,
+                    &mut chosen,
+                    &mut chosen_right,
+                )
+            {
+                next.contact[k] = -x.t_at(k).sgn();
                 changed = true;
             }
         }
-        for a0 in 0..L {
-            if flip[a0] {
-                flipped[a0] = true;
+        if release_r
+            && !try_flip(
+                L - 1,
+                &x,
+                &flipped,
+                flipped_right,
+                &mut chosen,
+                &mut chosen_right,
+            )
+        {
+            next.right = -x.t[L - 1].sgn();
+            changed = true;
+        }
+        for k in 0..L {
+            if chosen[k] {
+                flipped[k] = true;
+                next.plane_q[k] = -next.plane_q[k];
                 changed = true;
-                for k in (a0..L).take_while(|&k| x.cluster[k] == a0) {
-                    if x.sat_plane[k] {
-                        next.plane_q[k] = -next.plane_q[k];
-                    }
-                    if k == L - 1 && x.sat_right {
-                        next.right_q = -next.right_q;
-                    }
-                }
             }
+        }
+        if chosen_right {
+            flipped_right = true;
+            next.right_q = -next.right_q;
+            changed = true;
         }
         if !changed {
-            // Consistent: admissibility of the normal forces and reactions.
-            if x.n0 < -tol_f(x.n0, z) {
-                return Err(StepError::ChainOpens {
-                    contact: 0,
-                    normal: x.n0.to_f64(),
-                    time: t.to_f64(),
-                });
-            }
-            for j in 0..L {
-                if x.n[j] < -tol_f(x.n[j], z) {
-                    return Err(StepError::ChainOpens {
-                        contact: j + 1,
-                        normal: x.n[j].to_f64(),
-                        time: t.to_f64(),
-                    });
-                }
-            }
-            for j in 0..L {
-                if x.r[j] < -tol_f(x.r[j], z) {
-                    return Err(StepError::LiftsOff {
-                        cylinder: j + 1,
-                        reaction: x.r[j].to_f64(),
-                        time: t.to_f64(),
-                    });
-                }
-            }
+            // Consistent (admissibility is checked by the caller on the accepted solve).
             return Ok(x);
         }
         *m = next;

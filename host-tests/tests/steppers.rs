@@ -176,29 +176,69 @@ fn stepper_error(scene: &Scene, reference: &exact::Trajectory) -> Result<f64, St
 proptest! {
     #![proptest_config(common::config(48))]
 
-    /// Random scenes at constant compression: where the exact motion is admissible, the
-    /// implicit stepper follows it to round-off at any dt (events are located inside the step).
+    /// Random scenes at constant compression (wall friction, left control and initial spins
+    /// included): where the exact motion is admissible, the implicit stepper follows it to
+    /// round-off at any dt (events are located inside the step).
     #[test]
     fn implicit_follows_the_exact_reference(
         l in 1usize..=8,
         mu in 0.0f64..0.6,
         mu_plane in 0.05f64..0.5,
+        mu_wall in prop::sample::select(vec![0.0, 0.0, 0.1, 0.4]),
         extra in 0.1f64..3.0,
         dt in prop::sample::select(vec![0.2, 0.1, 0.03]),
         left in any::<bool>(),
+        spin in prop::option::of(prop::collection::vec(-2.0f64..2.0, 8)),
     ) {
         let c = l as f64 * mu_plane + extra;
         let t_end = 30.0;
         let mut scene = Scene::new(l, mu, mu_plane, c, dt, (t_end / dt) as u64);
+        scene.mu_wall = mu_wall;
         if left {
             scene.control = Control::Left;
             scene.compression = extra;
+        }
+        if let Some(w) = spin {
+            scene.omega0 = w[..l].to_vec();
         }
         let scene = scene.with_stepper(StepperChoice::Implicit);
         let reference = exact::integrate(&scene, t_end);
         prop_assume!(reference.outcome.is_ok());
         let a_max = common::accel_bound(&scene, c + l as f64 * mu_plane);
         let tol = roundoff(scene.steps, l) + 1e-12 * (1.0 + t_end * a_max) * l as f64;
+        match stepper_error(&scene, &reference) {
+            Ok(e) => prop_assert!(e <= tol, "error {e} > {tol}"),
+            Err(err) => prop_assert!(false, "implicit failed where the exact motion is admissible: {err}"),
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(common::config(24))]
+
+    /// Random scenes under `C + A cos(w t')`: within the release allowance of the test below.
+    #[test]
+    fn implicit_follows_the_exact_reference_under_random_drives(
+        l in 1usize..=6,
+        mu in 0.0f64..0.6,
+        mu_plane in 0.05f64..0.5,
+        extra in 0.3f64..3.0,
+        amp in 0.0f64..0.3,
+        w in 0.01f64..1.0,
+        dt in prop::sample::select(vec![0.1, 0.03]),
+    ) {
+        let c = l as f64 * mu_plane + extra;
+        let t_end = 30.0;
+        let mut scene = Scene::new(l, mu, mu_plane, c, dt, (t_end / dt) as u64);
+        scene.amplitude = amp;
+        scene.angular_frequency = w;
+        let scene = scene.with_stepper(StepperChoice::Implicit);
+        let reference = exact::integrate(&scene, t_end);
+        prop_assume!(reference.outcome.is_ok());
+        let a_max = common::accel_bound(&scene, c + amp + l as f64 * mu_plane);
+        let tol = (reference.events as f64 + 1.0) * dt * 2.0 * a_max * dt
+            + roundoff(scene.steps, l)
+            + 1e-12 * (1.0 + t_end * a_max) * l as f64;
         match stepper_error(&scene, &reference) {
             Ok(e) => prop_assert!(e <= tol, "error {e} > {tol}"),
             Err(err) => prop_assert!(false, "implicit failed where the exact motion is admissible: {err}"),
