@@ -651,9 +651,9 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
                     w = x.omega;
                     // Every moving contact that reaches rest at the same instant (to round-off
                     // of theta) is set to rest exactly.
-                    which.snap(&mut w);
+                    which.snap(p, &m, &mut w);
                     for other in simultaneous(p, &m, &before, &full, theta) {
-                        other.snap(&mut w);
+                        other.snap(p, &m, &mut w);
                     }
                     t += h1;
                     h = end - t;
@@ -690,16 +690,56 @@ enum Rest {
 impl Rest {
     /// Sets the contact's relative velocity to exactly zero (the split's linear estimate of the
     /// instant leaves a residue of the drive's curvature, which a stick target `u / h` over a
-    /// short remainder `h` would amplify).
-    fn snap<F: Float, const L: usize>(self, w: &mut [F; L]) {
+    /// short remainder `h` would amplify). The correction moves whole clusters of cylinders
+    /// locked by stuck contacts (their internal velocities stay exact), and never a cluster held
+    /// by a stuck plane or wall contact when the other side can move instead.
+    fn snap<F: Float, W: Walls<F>, const L: usize>(
+        self,
+        p: &Params<F, W>,
+        m: &Implicit<L>,
+        w: &mut [F; L],
+    ) {
+        // Cluster [a, b] of cylinder j, and whether a stuck ground holds it.
+        let span = |j: usize| {
+            let stuck = |k: usize| p.mu() != F::ZERO && m.contact[k] == STUCK;
+            let (mut a, mut b) = (j, j);
+            while a > 0 && stuck(a) {
+                a -= 1;
+            }
+            while b + 1 < L && stuck(b + 1) {
+                b += 1;
+            }
+            let mut held = (a..=b).any(|k| p.mu_plane() != F::ZERO && m.plane[k] == STUCK);
+            held |= a == 0 && p.mu_wall() != F::ZERO && m.contact[0] == STUCK;
+            held |= b == L - 1 && p.mu_wall() != F::ZERO && m.right == STUCK;
+            (a, b, held)
+        };
+        // Sets cylinder j to v and its cluster alternately around it.
+        let set = |w: &mut [F; L], j: usize, v: F| {
+            let (a, b, _) = span(j);
+            for k in a..=b {
+                w[k] = if (k + j) % 2 == 0 { v } else { -v };
+            }
+        };
         match self {
-            Rest::Plane(j) => w[j] = F::ONE,
-            Rest::Contact(0) => w[0] = F::ZERO,
-            Rest::Contact(k) if k == L => w[L - 1] = F::ZERO,
+            Rest::Plane(j) => set(w, j, F::ONE),
+            Rest::Contact(0) => set(w, 0, F::ZERO),
+            Rest::Contact(k) if k == L => set(w, L - 1, F::ZERO),
             Rest::Contact(k) => {
-                let d = F::HALF * (w[k - 1] + w[k]);
-                w[k - 1] -= d;
-                w[k] = -w[k - 1];
+                let (_, _, left_held) = span(k - 1);
+                let (_, _, right_held) = span(k);
+                if left_held {
+                    let v = -w[k - 1];
+                    set(w, k, v);
+                } else if right_held {
+                    let v = -w[k];
+                    set(w, k - 1, v);
+                } else {
+                    let d = F::HALF * (w[k - 1] + w[k]);
+                    let v = w[k - 1] - d;
+                    set(w, k - 1, v);
+                    set(w, k, -v);
+                }
             }
         }
     }
