@@ -408,3 +408,44 @@ pub(crate) fn diagnose<F: Float, W: Walls<F>, const L: usize>(
         time,
     }
 }
+
+/// Admissibility of a force solution: the first `N_k < -slack (1 + |N_k| + |C|)` (the chain
+/// opens), else the first `R_i < -slack (1 + |R_i| + |C|)` (a cylinder lifts off). `slack` is
+/// the round-off allowance relative to the forces (0 for a strict check). Shared by the
+/// implicit and regularised steppers.
+pub(crate) fn admissibility<F: Float, const L: usize>(
+    n_left: F,
+    normal: &[F; L],
+    reaction: &[F; L],
+    compression: F,
+    slack: F,
+    time: F,
+) -> Result<(), StepError> {
+    let tol = |v: F| slack * (F::ONE + v.abs() + compression.abs());
+    if n_left < -tol(n_left) {
+        return Err(StepError::ChainOpens {
+            contact: 0,
+            normal: n_left.to_f64(),
+            time: time.to_f64(),
+        });
+    }
+    for (j, &n) in normal.iter().enumerate() {
+        if n < -tol(n) {
+            return Err(StepError::ChainOpens {
+                contact: j + 1,
+                normal: n.to_f64(),
+                time: time.to_f64(),
+            });
+        }
+    }
+    for (j, &r) in reaction.iter().enumerate() {
+        if r < -tol(r) {
+            return Err(StepError::LiftsOff {
+                cylinder: j + 1,
+                reaction: r.to_f64(),
+                time: time.to_f64(),
+            });
+        }
+    }
+    Ok(())
+}

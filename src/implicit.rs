@@ -55,7 +55,7 @@
 use crate::drives::Compression;
 use crate::error::StepError;
 use crate::float::Float;
-use crate::forces::ForceSink;
+use crate::forces::{admissibility, ForceSink};
 use crate::params::{Control, Params, Walls};
 use crate::steppers::{StepContext, Stepper};
 
@@ -851,34 +851,8 @@ impl<F: Float, const L: usize> Solution<F, L> {
     /// Admissibility of an accepted solve: every normal force and plane reaction `>= 0` (to
     /// round-off).
     fn admissible(&self, c: F, t: F) -> Result<(), StepError> {
-        let eps = F::EPSILON * F::from_f64(64.0);
-        let tol = |v: F| eps * (F::ONE + v.abs() + c.abs());
-        if self.n0 < -tol(self.n0) {
-            return Err(StepError::ChainOpens {
-                contact: 0,
-                normal: self.n0.to_f64(),
-                time: t.to_f64(),
-            });
-        }
-        for j in 0..L {
-            if self.n[j] < -tol(self.n[j]) {
-                return Err(StepError::ChainOpens {
-                    contact: j + 1,
-                    normal: self.n[j].to_f64(),
-                    time: t.to_f64(),
-                });
-            }
-        }
-        for j in 0..L {
-            if self.r[j] < -tol(self.r[j]) {
-                return Err(StepError::LiftsOff {
-                    cylinder: j + 1,
-                    reaction: self.r[j].to_f64(),
-                    time: t.to_f64(),
-                });
-            }
-        }
-        Ok(())
+        let slack = F::EPSILON * F::from_f64(64.0);
+        admissibility(self.n0, &self.n, &self.r, c, slack, t)
     }
 
     fn zero() -> Self {

@@ -24,7 +24,7 @@
 use crate::drives::Compression;
 use crate::error::StepError;
 use crate::float::Float;
-use crate::forces::ForceSink;
+use crate::forces::{admissibility, ForceSink};
 use crate::params::{Control, Params, Walls};
 use crate::steppers::{StepContext, Stepper};
 
@@ -325,17 +325,10 @@ fn check<F: Float, const L: usize>(
     t: F,
 ) -> Result<(), StepError> {
     let time = t.to_f64();
-    if !(x.n0.is_finite()) {
+    if !x.n0.is_finite() {
         return Err(StepError::NotFinite {
             quantity: "N",
             index: 0,
-            time,
-        });
-    }
-    if x.n0 < F::ZERO {
-        return Err(StepError::ChainOpens {
-            contact: 0,
-            normal: x.n0.to_f64(),
             time,
         });
     }
@@ -354,22 +347,9 @@ fn check<F: Float, const L: usize>(
                 time,
             });
         }
-        if x.n[j] < F::ZERO {
-            return Err(StepError::ChainOpens {
-                contact: j + 1,
-                normal: x.n[j].to_f64(),
-                time,
-            });
-        }
-        if x.r[j] < F::ZERO {
-            return Err(StepError::LiftsOff {
-                cylinder: j + 1,
-                reaction: x.r[j].to_f64(),
-                time,
-            });
-        }
     }
-    Ok(())
+    // The compression does not enter a strict check.
+    admissibility(x.n0, &x.n, &x.r, F::ZERO, F::ZERO, t)
 }
 
 impl<F: Float, G: Law<F>, const L: usize> Stepper<F, L> for Regularized<F, G> {
