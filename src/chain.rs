@@ -18,6 +18,9 @@ pub trait Rotation<F: Float, const L: usize>: Clone + core::fmt::Debug {
     fn start() -> Self;
     /// Advances over one step from `old` to `new` angular velocities.
     fn advance(&mut self, old: &[F; L], new: &[F; L], half_dt: F);
+    /// The first cylinder (1-based) whose angle [`Rotation::advance`] would make NaN or
+    /// infinite, if any; the step is refused then and nothing changes.
+    fn first_non_finite(&self, old: &[F; L], new: &[F; L], half_dt: F) -> Option<usize>;
 }
 
 /// Angles are not kept (zero-sized, no cost). Default.
@@ -31,6 +34,10 @@ impl<F: Float, const L: usize> Rotation<F, L> for NoAngles {
     }
     #[inline(always)]
     fn advance(&mut self, _: &[F; L], _: &[F; L], _: F) {}
+    #[inline(always)]
+    fn first_non_finite(&self, _: &[F; L], _: &[F; L], _: F) -> Option<usize> {
+        None
+    }
 }
 
 /// Reduced rotation angles `theta'_i = integral of omega'_i dt'` (multiply by
@@ -79,6 +86,21 @@ impl<F: Float, const L: usize> Rotation<F, L> for Angles<F, L> {
             };
             self.theta[j] = s;
             self.carry[j] += err;
+        }
+    }
+    #[inline(always)]
+    fn first_non_finite(&self, old: &[F; L], new: &[F; L], half_dt: F) -> Option<usize> {
+        // `advance` is finite iff every `theta + inc` is (the compensation is a difference of
+        // finite numbers of that size).
+        let ok = (0..L).fold(true, |ok, j| {
+            ok & (self.theta[j] + half_dt * (old[j] + new[j])).is_finite()
+        });
+        if ok {
+            None
+        } else {
+            (0..L)
+                .position(|j| !(self.theta[j] + half_dt * (old[j] + new[j])).is_finite())
+                .map(|j| j + 1)
         }
     }
 }
@@ -333,14 +355,16 @@ impl<
             let mut next = self.omega;
             self.stepper
                 .advance(&ctx, &self.schedule, &self.omega, &mut next, sink)?;
+            self.check_finite(&self.omega, &next, ctx.time)?;
             self.angles.advance(&self.omega, &next, self.half_dt);
             self.omega = next;
         } else {
             let old = self.omega;
-            if let Err(e) = self
+            let checked = self
                 .stepper
                 .advance(&ctx, &self.schedule, &old, &mut self.omega, sink)
-            {
+                .and_then(|()| self.check_finite(&old, &self.omega, ctx.time));
+            if let Err(e) = checked {
                 self.omega = old;
                 return Err(e);
             }
@@ -348,5 +372,21 @@ impl<
         }
         self.steps += 1;
         Ok(())
+    }
+
+    /// The step's new angles and end time must be finite (the steppers check `omega'` and the
+    /// forces); otherwise the step is refused.
+    #[inline(always)]
+    fn check_finite(&self, old: &[F; L], new: &[F; L], time: F) -> Result<(), StepError> {
+        let time_next = F::from_u64(self.steps.wrapping_add(1)) * self.dt;
+        let cylinder = self.angles.first_non_finite(old, new, self.half_dt);
+        if time_next.is_finite() && self.steps < u64::MAX && cylinder.is_none() {
+            return Ok(());
+        }
+        Err(StepError::NotFinite {
+            quantity: if cylinder.is_some() { "theta" } else { "time" },
+            index: cylinder.unwrap_or(0),
+            time: time.to_f64(),
+        })
     }
 }

@@ -47,13 +47,30 @@ impl ParamError {
     }
 }
 
+/// A value as a message shows it: plain decimals between `1e-4` and `1e15`, scientific
+/// notation outside (so `1e300` is not printed as a 301-digit integer); both are shortest
+/// round-trip forms.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Num(pub f64);
+
+impl fmt::Display for Num {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let a = self.0.abs();
+        if a == 0.0 || !a.is_finite() || (1e-4..1e15).contains(&a) {
+            write!(f, "{}", self.0)
+        } else {
+            write!(f, "{:e}", self.0)
+        }
+    }
+}
+
 impl fmt::Display for ParamError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "parameter `{}`", self.name)?;
         if let Some(i) = self.index {
             write!(f, "[{i}]")?;
         }
-        write!(f, " = {} ", self.value)?;
+        write!(f, " = {} ", Num(self.value))?;
         f.write_str(match self.problem {
             ParamProblem::NotFinite => "is not finite",
             ParamProblem::Negative => "is negative",
@@ -135,11 +152,14 @@ pub enum StepError {
         /// Reduced time `t'` at the start of the step.
         time: f64,
     },
-    /// A force, the compression or the new angular velocity is NaN or infinite.
+    /// A force, the compression, the new angular velocity, a new angle or the new time is NaN
+    /// or infinite.
     NotFinite {
-        /// Which quantity: `"compression"`, `"N"`, `"R"`, `"omega"`.
+        /// Which quantity: `"compression"`, `"N"` (index: contact `k = 0..=L`), `"R"`,
+        /// `"omega"`, `"theta"` (index: cylinder `i = 1..=L`), `"time"` (index 0).
         quantity: &'static str,
-        /// Contact or cylinder index, where it applies (cylinders 1-based).
+        /// Contact `k = 0..=L` for `"N"`, cylinder `i = 1..=L` (1-based, as in the paper) for
+        /// the others, 0 where no index applies.
         index: usize,
         /// Reduced time `t'` at the start of the step.
         time: f64,
@@ -155,7 +175,9 @@ impl fmt::Display for StepError {
                 time,
             } => write!(
                 f,
-                "inadmissible at t' = {time}: normal force N_{contact} = {normal} < 0 (the chain opens)"
+                "inadmissible at t' = {}: normal force N_{contact} = {} < 0 (the chain opens)",
+                Num(time),
+                Num(normal)
             ),
             StepError::LiftsOff {
                 cylinder,
@@ -163,7 +185,9 @@ impl fmt::Display for StepError {
                 time,
             } => write!(
                 f,
-                "inadmissible at t' = {time}: plane reaction R_{cylinder} = {reaction} < 0 (cylinder {cylinder} lifts off)"
+                "inadmissible at t' = {}: plane reaction R_{cylinder} = {} < 0 (cylinder {cylinder} lifts off)",
+                Num(time),
+                Num(reaction)
             ),
             StepError::ChatterLiftOff {
                 cylinder,
@@ -171,29 +195,47 @@ impl fmt::Display for StepError {
                 time,
             } => write!(
                 f,
-                "sign-ansatz chatter at t' = {time}: plane reaction R_{cylinder} = {reaction} < 0, although the sticking forces are admissible (use the implicit stepper)"
+                "sign-ansatz chatter at t' = {}: plane reaction R_{cylinder} = {} < 0, although the sticking forces are admissible (use the implicit stepper)",
+                Num(time),
+                Num(reaction)
             ),
             StepError::NoConvergence { iterations, time } => write!(
                 f,
-                "implicit step at t' = {time}: contact states did not settle in {iterations} solves"
+                "implicit step at t' = {}: contact states did not settle in {iterations} solves",
+                Num(time)
             ),
             StepError::Degenerate { cylinder, time } => write!(
                 f,
-                "implicit step at t' = {time}: zero pivot at cylinder {cylinder}"
+                "implicit step at t' = {}: the stuck-contact solve is singular at cylinder {cylinder} (zero pivot 1 - mu_k mu': mu' = 1, or mu = 1 beside a stuck plane contact)",
+                Num(time)
             ),
             StepError::Unstable { dt, limit, time } => write!(
                 f,
-                "explicit regularised step at t' = {time}: dt = {dt} exceeds the stability bound {limit}"
+                "explicit regularised step at t' = {}: dt = {} exceeds the stability bound {}",
+                Num(time),
+                Num(dt),
+                Num(limit)
             ),
             StepError::NewtonFails { iterations, time } => write!(
                 f,
-                "implicit regularised step at t' = {time}: Newton did not converge in {iterations} iterations"
+                "implicit regularised step at t' = {}: Newton did not converge in {iterations} iterations",
+                Num(time)
             ),
             StepError::NotFinite {
                 quantity,
                 index,
                 time,
-            } => write!(f, "non-finite {quantity} (index {index}) at t' = {time}"),
+            } => {
+                write!(f, "non-finite ")?;
+                match quantity {
+                    "N" => write!(f, "normal force N_{index} (contact {index})")?,
+                    "compression" | "time" => write!(f, "{quantity}")?,
+                    "omega" => write!(f, "omega' of cylinder {index}")?,
+                    "theta" => write!(f, "angle theta' of cylinder {index}")?,
+                    q => write!(f, "{q} of cylinder {index}")?,
+                }
+                write!(f, " in the step from t' = {}", Num(time))
+            }
         }
     }
 }

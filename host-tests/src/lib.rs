@@ -37,7 +37,7 @@ pub fn oracle_report(
         json!(oracle::t_star_star(c.mu, c.mu_plane)),
     );
     put(&mut m, "alpha", oracle::alpha(c.mu_plane));
-    if c.mu_wall == 0.0 {
+    if c.mu_wall == 0.0 && matches!(cylinders, None | Some(2)) {
         m.insert(
             "two_cylinder_accel".into(),
             json!(oracle::two_cylinder_accel(c.mu_plane)),
@@ -75,7 +75,10 @@ pub fn oracle_report(
             if let Ok(Some(p)) = oracle::steady_pattern(l, c, control, value) {
                 m.insert("steady_pattern".into(), json!(p.pattern));
                 m.insert("transient_phase1_length".into(), json!(p.transient.l1));
-                m.insert("counter_rotating_accel".into(), json!(p.transient.accel));
+                // Eq. (17) needs an array beside phase I (none when phase I is the chain)
+                if p.transient.l1 < l {
+                    m.insert("counter_rotating_accel".into(), json!(p.transient.accel));
+                }
                 m.insert("transient_n_left".into(), json!(p.transient.normal[0]));
                 put(
                     &mut m,

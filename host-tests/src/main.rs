@@ -1,20 +1,109 @@
 //! `rollchain`: simulate the chain, reproduce the paper's figures, evaluate the oracle.
+//!
+//! Exit status: 0 on success; 2 for a rejected argument (out of range, not finite, an option
+//! that does nothing in this combination, an unknown name); 1 when the run fails (the physics,
+//! e.g. an inadmissible compression, or I/O); 128 + signal when interrupted (no partial file is
+//! left). Errors are one line on standard error.
 
 use clap::{Args, Parser, Subcommand};
 use rollchain::Control;
 use rollchain_host::oracle::Coefficients;
 use rollchain_host::predictions;
-use rollchain_host::run::{csv_header, csv_row, run, AtomicCsv, RunError};
-use rollchain_host::scenes;
-use rollchain_host::sim::{LawChoice, Scene, StepperChoice, MAX_CYLINDERS};
-use std::path::PathBuf;
+use rollchain_host::run::{
+    csv_header, csv_row, remove_partial_files_on_signal, run_with_progress, AtomicCsv, RunError,
+};
+use rollchain_host::scenes::{self, SceneName};
+use rollchain_host::sim::{BuildError, LawChoice, Scene, StepperChoice, MAX_CYLINDERS};
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+
+/// Why a command failed, which sets the exit status.
+#[derive(Debug)]
+enum Failure {
+    /// A rejected argument: exit status 2.
+    Usage(String),
+    /// The run failed (physics or I/O): exit status 1.
+    Run(String),
+}
+
+impl From<RunError> for Failure {
+    fn from(e: RunError) -> Self {
+        match e {
+            RunError::Build(b) => Failure::Usage(b.to_string()),
+            other => Failure::Run(other.to_string()),
+        }
+    }
+}
+
+impl From<BuildError> for Failure {
+    fn from(e: BuildError) -> Self {
+        Failure::Usage(e.to_string())
+    }
+}
+
+const EXIT_CODES: &str = "Exit status: 0 success; 2 a rejected argument; 1 the run failed (physics, \
+e.g. an inadmissible compression, or I/O); 128 + signal when interrupted (no partial file is left).";
+
+/// `--cylinders`: an integer in 1..=256 (negative numbers are parsed, then refused).
+fn cylinders_arg(s: &str) -> Result<usize, String> {
+    let l: i64 = s.parse().map_err(|_| "not an integer".to_string())?;
+    if (1..=MAX_CYLINDERS as i64).contains(&l) {
+        Ok(l as usize)
+    } else {
+        Err(format!("{l} is out of range 1..={MAX_CYLINDERS}"))
+    }
+}
+
+fn number(s: &str) -> Result<f64, String> {
+    let x: f64 = s.parse().map_err(|_| "not a number".to_string())?;
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(format!("{x} is not finite"))
+    }
+}
+
+/// A finite number.
+fn finite_arg(s: &str) -> Result<f64, String> {
+    number(s)
+}
+
+/// A finite number `>= 0` (friction coefficients, a drive frequency or amplitude).
+fn non_negative_arg(s: &str) -> Result<f64, String> {
+    let x = number(s)?;
+    if x >= 0.0 {
+        Ok(x)
+    } else {
+        Err(format!("{x} is negative"))
+    }
+}
+
+/// A finite number `> 0` (time step, regularisation velocity).
+fn positive_arg(s: &str) -> Result<f64, String> {
+    let x = number(s)?;
+    if x > 0.0 {
+        Ok(x)
+    } else {
+        Err(format!("{x} must be positive"))
+    }
+}
+
+/// An integer `>= 1`.
+fn at_least_one_arg(s: &str) -> Result<u64, String> {
+    let n: i128 = s.parse().map_err(|_| "not an integer".to_string())?;
+    if (1..=u64::MAX as i128).contains(&n) {
+        Ok(n as u64)
+    } else {
+        Err(format!("{n} must be at least 1"))
+    }
+}
 
 #[derive(Parser, Debug)]
 #[command(
     name = "rollchain",
     version,
-    about = "A confined row of cylinders on a moving plane with Coulomb friction (Schliecker et al. 2000), in reduced units"
+    about = "A confined row of cylinders on a moving plane with Coulomb friction (Schliecker et al. 2000), in reduced units",
+    after_help = EXIT_CODES
 )]
 struct Cli {
     #[command(subcommand)]
@@ -24,13 +113,18 @@ struct Cli {
 #[derive(Subcommand, Debug)]
 enum Command {
     /// Integrate one chain (sign-ansatz, implicit or regularised stepper).
+    #[command(after_help = EXIT_CODES)]
     Simulate(SimulateArgs),
-    /// Reproduce one of the paper's numerical figures (fig5 ... fig11, or all): CSV, SVG, table.
+    /// Reproduce one of the paper's numerical figures (fig5 ... fig11, checks, or all): CSV,
+    /// SVG, table.
+    #[command(after_help = EXIT_CODES)]
     Scene(SceneArgs),
     /// Evaluate the closed forms of Sec. III B / III C.
+    #[command(after_help = EXIT_CODES)]
     Oracle(OracleArgs),
     /// Error against run time of every stepper on a fixed scene set, against the exact
     /// event-driven reference: CSV, markdown table and log-log SVG in --out.
+    #[command(after_help = EXIT_CODES)]
     Precision(PrecisionArgs),
 }
 
@@ -42,20 +136,35 @@ struct PrecisionArgs {
     /// Five time steps (0.3 .. 0.003) instead of nine (1 .. 1e-4), one repeat budget of 0.2 s.
     #[arg(long)]
     quick: bool,
-    /// Regularisation velocity of the regularised steppers (units of v_p).
-    #[arg(long, default_value_t = 1e-3)]
+    /// Regularisation velocity of the regularised steppers (units of v_p, > 0).
+    #[arg(long, default_value_t = 1e-3, allow_negative_numbers = true, value_parser = positive_arg)]
     epsilon: f64,
 }
 
-fn precision(a: PrecisionArgs) -> Result<(), String> {
-    if !(a.epsilon > 0.0 && a.epsilon.is_finite()) {
-        return Err(format!(
-            "--epsilon {} must be positive and finite",
-            a.epsilon
-        ));
+/// A progress bar on standard error, drawn only when it is a terminal.
+fn progress_bar(len: u64, unit: &str) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::with_draw_target(
+        Some(len),
+        indicatif::ProgressDrawTarget::stderr(),
+    );
+    let template = format!("{{msg}} [{{bar:40}}] {{pos}}/{{len}} {unit} ({{eta}} left)");
+    if let Ok(style) = indicatif::ProgressStyle::with_template(&template) {
+        bar.set_style(style.progress_chars("=> "));
     }
-    let ms = rollchain_host::precision::report(a.quick, a.epsilon, |line| eprintln!("{line}"));
-    let md = rollchain_host::precision::write(&a.out, &ms, a.epsilon)?;
+    bar
+}
+
+fn precision(a: PrecisionArgs) -> Result<(), Failure> {
+    let total = rollchain_host::precision::run_count(a.quick, a.epsilon);
+    let bar = progress_bar(total as u64, "runs");
+    let ms = rollchain_host::precision::report(a.quick, a.epsilon, |line| {
+        bar.set_message(line.to_string());
+        if line.starts_with("  ") {
+            bar.inc(1);
+        }
+    });
+    bar.finish_and_clear();
+    let md = rollchain_host::precision::write(&a.out, &ms, a.epsilon).map_err(Failure::Run)?;
     println!("{md}");
     Ok(())
 }
@@ -64,10 +173,10 @@ fn precision(a: PrecisionArgs) -> Result<(), String> {
 #[group(required = true, multiple = false, id = "confinement")]
 struct Confinement {
     /// Total confinement N_0 + N_L (units of m g).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_negative_numbers = true, value_parser = finite_arg)]
     total: Option<f64>,
     /// Left confinement N_0 alone (units of m g).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_negative_numbers = true, value_parser = finite_arg)]
     left: Option<f64>,
 }
 
@@ -84,14 +193,14 @@ impl Confinement {
 /// Friction coefficients (dimensionless).
 #[derive(Args, Debug)]
 struct Friction {
-    /// Cylinder-cylinder friction mu.
-    #[arg(long, allow_negative_numbers = true)]
+    /// Cylinder-cylinder friction mu (>= 0, mu mu' < 1).
+    #[arg(long, allow_negative_numbers = true, value_parser = non_negative_arg)]
     mu: f64,
-    /// Cylinder-plane friction mu'.
-    #[arg(long, allow_negative_numbers = true)]
+    /// Cylinder-plane friction mu' (>= 0).
+    #[arg(long, allow_negative_numbers = true, value_parser = non_negative_arg)]
     mu_plane: f64,
-    /// Cylinder-wall friction mu''.
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    /// Cylinder-wall friction mu'' (>= 0, mu'' mu' < 1).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_parser = non_negative_arg)]
     mu_wall: f64,
 }
 
@@ -108,31 +217,33 @@ impl Friction {
 #[derive(Args, Debug)]
 struct SimulateArgs {
     /// Number of cylinders L (1..=256).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = cylinders_arg)]
     cylinders: usize,
     #[command(flatten)]
     friction: Friction,
     #[command(flatten)]
     confinement: Confinement,
-    /// Drive amplitude A: compression C + A cos(W t').
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
-    amplitude: f64,
-    /// Drive angular frequency W = 2 pi nu (units of g / v_p).
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
-    angular_frequency: f64,
-    /// Reduced time step dt'.
-    #[arg(long, allow_negative_numbers = true)]
+    /// Drive amplitude A: compression C + A cos(W t') (units of m g; needs
+    /// --angular-frequency).
+    #[arg(long, allow_negative_numbers = true, value_parser = non_negative_arg, requires = "angular_frequency")]
+    amplitude: Option<f64>,
+    /// Drive angular frequency W = 2 pi nu (units of g / v_p; needs --amplitude).
+    #[arg(long, allow_negative_numbers = true, value_parser = non_negative_arg, requires = "amplitude")]
+    angular_frequency: Option<f64>,
+    /// Reduced time step dt' (> 0).
+    #[arg(long, allow_negative_numbers = true, value_parser = positive_arg)]
     dt: f64,
     /// Number of steps.
     #[arg(long)]
     steps: u64,
     /// Initial reduced angular velocities, comma-separated, one per cylinder (default: rest).
-    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true, value_parser = finite_arg)]
     omega0: Vec<f64>,
-    /// Record every K steps in the CSV.
-    #[arg(long, default_value_t = 1)]
-    every: u64,
-    /// Write the samples to this CSV file.
+    /// Record every K >= 1 steps in the CSV (default 1; needs --csv).
+    #[arg(long, allow_negative_numbers = true, value_parser = at_least_one_arg, requires = "csv")]
+    every: Option<u64>,
+    /// Write the samples to this CSV file (`-`: standard output; a symbolic link is written
+    /// through). The file appears only when the run succeeds.
     #[arg(long)]
     csv: Option<PathBuf>,
     /// Include the contact forces (CSV and JSON).
@@ -145,12 +256,13 @@ struct SimulateArgs {
     /// regularised law (explicit or implicit).
     #[arg(long, value_enum, default_value_t = StepperArg::Sign)]
     stepper: StepperArg,
-    /// Regularisation function of the regularised steppers.
-    #[arg(long, value_enum, default_value_t = LawArg::Ramp)]
-    law: LawArg,
-    /// Regularisation velocity eps of the regularised steppers (units of v_p, > 0).
-    #[arg(long, default_value_t = 1e-3, allow_negative_numbers = true)]
-    epsilon: f64,
+    /// Regularisation function of the regularised steppers (default ramp).
+    #[arg(long, value_enum)]
+    law: Option<LawArg>,
+    /// Regularisation velocity eps of the regularised steppers (units of v_p, > 0; default
+    /// 1e-3).
+    #[arg(long, allow_negative_numbers = true, value_parser = positive_arg)]
+    epsilon: Option<f64>,
 }
 
 /// `--stepper` values.
@@ -169,23 +281,38 @@ enum LawArg {
     Tanh,
 }
 
-fn stepper_choice(s: StepperArg, law: LawArg, epsilon: f64) -> StepperChoice {
-    let law = match law {
+/// The stepper; `--law` and `--epsilon` only with a regularised one.
+fn stepper_choice(
+    s: StepperArg,
+    law: Option<LawArg>,
+    epsilon: Option<f64>,
+) -> Result<StepperChoice, Failure> {
+    let regularised = matches!(s, StepperArg::Regularized | StepperArg::RegularizedImplicit);
+    if !regularised && (law.is_some() || epsilon.is_some()) {
+        let option = if law.is_some() { "--law" } else { "--epsilon" };
+        return Err(Failure::Usage(format!(
+            "{option} applies only to --stepper regularized or regularized-implicit (it would do nothing with --stepper {})",
+            clap::ValueEnum::to_possible_value(&s).map_or_else(String::new, |v| v.get_name().to_string())
+        )));
+    }
+    let law = match law.unwrap_or(LawArg::Ramp) {
         LawArg::Ramp => LawChoice::Ramp,
         LawArg::Tanh => LawChoice::Tanh,
     };
-    match s {
+    let epsilon = epsilon.unwrap_or(1e-3);
+    Ok(match s {
         StepperArg::Sign => StepperChoice::Sign,
         StepperArg::Implicit => StepperChoice::Implicit,
         StepperArg::Regularized => StepperChoice::Regularized { law, epsilon },
         StepperArg::RegularizedImplicit => StepperChoice::RegularizedImplicit { law, epsilon },
-    }
+    })
 }
 
 #[derive(Args, Debug)]
 struct SceneArgs {
-    /// fig5, fig6, fig7, fig8, fig9, fig10, fig11 or all.
-    name: String,
+    /// Which figure (fig9 runs fig8, whose slow drive is Fig. 9's polar plot).
+    #[arg(value_enum)]
+    name: SceneName,
     /// Output directory.
     #[arg(long)]
     out: PathBuf,
@@ -195,47 +322,71 @@ struct SceneArgs {
 struct OracleArgs {
     #[command(flatten)]
     friction: Friction,
-    /// Total confinement N_0 + N_L (needs --cylinders for the pattern prediction).
-    #[arg(long, allow_negative_numbers = true, conflicts_with = "left")]
+    /// Total confinement N_0 + N_L (units of m g; needs --cylinders).
+    #[arg(long, allow_negative_numbers = true, value_parser = finite_arg, conflicts_with = "left", requires = "cylinders")]
     total: Option<f64>,
-    /// Left confinement N_0.
-    #[arg(long, allow_negative_numbers = true)]
+    /// Left confinement N_0 (units of m g).
+    #[arg(long, allow_negative_numbers = true, value_parser = finite_arg)]
     left: Option<f64>,
     /// Number of cylinders L (1..=256), for the L-dependent predictions.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = cylinders_arg)]
     cylinders: Option<usize>,
-    /// Print JSON (the default; kept for symmetry with `simulate --json`).
+    /// Print one JSON object instead of the plain-text list.
     #[arg(long)]
     json: bool,
 }
 
-fn simulate(a: SimulateArgs) -> Result<(), String> {
+/// The scene that `simulate`'s arguments describe; refuses options that would do nothing.
+fn simulate_scene(a: &SimulateArgs) -> Result<Scene, Failure> {
     let (control, value) = a.confinement.get();
-    if a.cylinders == 0 || a.cylinders > MAX_CYLINDERS {
-        return Err(format!(
-            "--cylinders {} is out of range 1..={MAX_CYLINDERS}",
-            a.cylinders
+    if a.csv.as_deref() == Some(Path::new("-")) && a.json {
+        return Err(Failure::Usage(
+            "--csv - and --json both write to standard output: choose one".into(),
         ));
     }
-    if a.every == 0 {
-        return Err("--every 0 must be at least 1".into());
-    }
-    let scene = Scene {
+    Ok(Scene {
         cylinders: a.cylinders,
         mu: a.friction.mu,
         mu_plane: a.friction.mu_plane,
         mu_wall: a.friction.mu_wall,
         control,
         compression: value,
-        amplitude: a.amplitude,
-        angular_frequency: a.angular_frequency,
+        amplitude: a.amplitude.unwrap_or(0.0),
+        angular_frequency: a.angular_frequency.unwrap_or(0.0),
         dt: a.dt,
         steps: a.steps,
         omega0: a.omega0.clone(),
-        stepper: stepper_choice(a.stepper, a.law, a.epsilon),
-    };
+        stepper: stepper_choice(a.stepper, a.law, a.epsilon)?,
+    })
+}
+
+/// The oracle's report as `name = value` lines (arrays comma-separated).
+fn plain_text(v: &serde_json::Value, indent: &str) -> String {
+    let mut out = String::new();
+    if let Some(m) = v.as_object() {
+        for (k, x) in m {
+            let shown = match x {
+                serde_json::Value::Array(xs) => xs
+                    .iter()
+                    .map(|e| e.to_string())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                serde_json::Value::String(t) => t.clone(),
+                other => other.to_string(),
+            };
+            out.push_str(&format!("{indent}{k} = {shown}\n"));
+        }
+    }
+    out
+}
+
+fn simulate(a: SimulateArgs) -> Result<(), Failure> {
+    let scene = simulate_scene(&a)?;
+    // Checks the scene before any file is created.
+    rollchain_host::sim::build(&scene)?;
+    let csv_error =
+        |path: &Path, e: RunError| Failure::Run(format!("--csv {}: {e}", path.display()));
     // The CSV streams into a partial file, renamed only when the run succeeds.
-    let csv_error = |path: &std::path::Path, e: RunError| format!("--csv {}: {e}", path.display());
     let mut csv = match &a.csv {
         Some(path) => Some(
             AtomicCsv::create(path, &csv_header(a.cylinders, a.forces))
@@ -244,14 +395,26 @@ fn simulate(a: SimulateArgs) -> Result<(), String> {
         None => None,
     };
     let mut write_error = None;
-    let summary = run(&scene, a.every, a.forces, |s| {
-        if let Some(out) = csv.as_mut() {
-            if let Err(e) = out.row(&csv_row(s)) {
-                write_error.get_or_insert(e);
+    let bar = progress_bar(scene.steps, "steps");
+    bar.set_message("simulate");
+    let summary = run_with_progress(
+        &scene,
+        a.every.unwrap_or(1),
+        a.forces,
+        |s| {
+            if let Some(out) = csv.as_mut() {
+                if let Err(e) = out.row(&csv_row(s)) {
+                    write_error.get_or_insert(e);
+                }
             }
-        }
-    })
-    .map_err(|e| e.to_string())?;
+        },
+        |n| {
+            bar.set_position(n);
+            true
+        },
+    );
+    bar.finish_and_clear();
+    let summary = summary?;
     if let (Some(out), Some(path)) = (csv, &a.csv) {
         if let Some(e) = write_error {
             return Err(csv_error(path, e));
@@ -259,89 +422,129 @@ fn simulate(a: SimulateArgs) -> Result<(), String> {
         out.commit().map_err(|e| csv_error(path, e))?;
     }
     let oracle = predictions(&scene);
+    let json_error = |e: serde_json::Error| Failure::Run(e.to_string());
     if a.json {
-        let mut v = serde_json::to_value(&summary).map_err(|e| e.to_string())?;
+        let mut v = serde_json::to_value(&summary).map_err(json_error)?;
         v["oracle"] = oracle;
-        v["stepper"] = serde_json::to_value(scene.stepper).map_err(|e| e.to_string())?;
-        println!("{}", serde_json::to_string(&v).map_err(|e| e.to_string())?);
+        v["stepper"] = serde_json::to_value(scene.stepper).map_err(json_error)?;
+        println!("{}", serde_json::to_string(&v).map_err(json_error)?);
     } else {
-        println!(
-            "t' = {}  pattern {}  phase I length {}",
-            summary.t_end, summary.pattern, summary.phase1_length
+        let text = format!(
+            "t' = {}  pattern {}  leading rolling cylinders {}\nomega' (final) = {:?}\nomega' (mean, last 10 %) = {:?}\noracle:\n{}",
+            summary.t_end,
+            summary.pattern,
+            summary.leading_rolling,
+            summary.omega,
+            summary.omega_mean,
+            plain_text(&oracle, "  ")
         );
-        println!("omega' (final) = {:?}", summary.omega);
-        println!("omega' (mean, last 10 %) = {:?}", summary.omega_mean);
-        println!("oracle: {}", oracle);
+        // With the CSV on standard output, the summary goes to standard error.
+        if a.csv.as_deref() == Some(Path::new("-")) {
+            eprint!("{text}");
+        } else {
+            print!("{text}");
+        }
     }
     Ok(())
 }
 
-fn oracle(a: OracleArgs) -> Result<(), String> {
+fn oracle(a: OracleArgs) -> Result<(), Failure> {
     let coeffs = a.friction.coefficients();
-    rollchain::Params::with_wall_friction(coeffs.mu, coeffs.mu_plane, coeffs.mu_wall)
-        .map_err(|e| e.to_string())?;
     let (control, value) = match (a.total, a.left) {
         (Some(c), _) => (Control::Total, c),
         (None, Some(n)) => (Control::Left, n),
         (None, None) => (Control::Total, f64::NAN),
     };
-    if let Some(l) = a.cylinders {
-        if l == 0 || l > MAX_CYLINDERS {
-            return Err(format!(
-                "--cylinders {l} is out of range 1..={MAX_CYLINDERS}"
-            ));
-        }
-    }
-    if !value.is_nan() && !value.is_finite() {
-        return Err(format!("--total/--left {value} is not finite"));
+    // The same checks as `simulate`: coefficients, and the forces of the chain at rest
+    // (L = 1 stands for a chain of unknown length under left control: N_0 >= 0).
+    let mut scene = Scene::new(
+        a.cylinders.unwrap_or(1),
+        coeffs.mu,
+        coeffs.mu_plane,
+        1.0,
+        1.0,
+        0,
+    );
+    scene.mu_wall = coeffs.mu_wall;
+    rollchain_host::sim::build(&scene)?;
+    if value.is_finite() {
+        scene.control = control;
+        scene.compression = value;
+        rollchain_host::sim::build(&scene)?
+            .forces()
+            .map_err(|e| Failure::Run(e.to_string()))?;
     }
     let v = rollchain_host::oracle_report(&coeffs, control, value, a.cylinders);
-    let _ = a.json;
-    println!(
-        "{}",
-        serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?
-    );
+    if a.json {
+        let text = serde_json::to_string_pretty(&v).map_err(|e| Failure::Run(e.to_string()))?;
+        println!("{text}");
+    } else {
+        print!("{}", plain_text(&v, ""));
+    }
     Ok(())
+}
+
+fn scene(a: SceneArgs) -> Result<(), Failure> {
+    let bar = progress_bar(0, "figures");
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{spinner} scene {msg} ({elapsed})")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_spinner()),
+    );
+    bar.enable_steady_tick(std::time::Duration::from_millis(200));
+    let result = scenes::run_named(a.name, &a.out, |name| bar.set_message(name.to_string()));
+    bar.finish_and_clear();
+    result.map_err(Failure::Run)
+}
+
+/// Prints a clap error as one line (the message and its detail lines, without usage and tips).
+fn usage_error(e: clap::Error) -> ExitCode {
+    use clap::error::ErrorKind;
+    let shown = matches!(
+        e.kind(),
+        ErrorKind::DisplayHelp
+            | ErrorKind::DisplayVersion
+            | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+    );
+    if shown {
+        let _ = e.print();
+        return if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+            ExitCode::from(2)
+        } else {
+            ExitCode::SUCCESS
+        };
+    }
+    let text = e.render().to_string();
+    let line: Vec<&str> = text
+        .lines()
+        .map(str::trim)
+        .take_while(|l| !l.is_empty() && !l.starts_with("Usage:"))
+        .collect();
+    eprintln!("{}", line.join(" "));
+    ExitCode::from(2)
 }
 
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(c) => c,
-        Err(e) => {
-            use clap::error::ErrorKind;
-            if matches!(
-                e.kind(),
-                ErrorKind::DisplayHelp
-                    | ErrorKind::DisplayVersion
-                    | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
-            ) {
-                let _ = e.print();
-                return if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
-                    ExitCode::from(2)
-                } else {
-                    ExitCode::SUCCESS
-                };
-            }
-            // one line: the message and its detail lines, without usage and tips
-            let text = e.render().to_string();
-            let line: Vec<&str> = text
-                .lines()
-                .map(str::trim)
-                .take_while(|l| !l.is_empty() && !l.starts_with("Usage:"))
-                .collect();
-            eprintln!("{}", line.join(" "));
-            return ExitCode::from(2);
-        }
+        Err(e) => return usage_error(e),
     };
+    if let Err(e) = remove_partial_files_on_signal() {
+        eprintln!("error: cannot install the signal handler: {e}");
+        return ExitCode::FAILURE;
+    }
     let result = match cli.command {
         Command::Simulate(a) => simulate(a),
-        Command::Scene(a) => scenes::run_named(&a.name, &a.out),
+        Command::Scene(a) => scene(a),
         Command::Oracle(a) => oracle(a),
         Command::Precision(a) => precision(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
-        Err(msg) => {
+        Err(Failure::Usage(msg)) => {
+            eprintln!("error: {msg}");
+            ExitCode::from(2)
+        }
+        Err(Failure::Run(msg)) => {
             eprintln!("error: {msg}");
             ExitCode::FAILURE
         }

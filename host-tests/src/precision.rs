@@ -277,6 +277,11 @@ pub fn measure(
     m
 }
 
+/// How many runs [`report`] makes (for a progress bar).
+pub fn run_count(quick: bool, eps: f64) -> usize {
+    scenes().len() * steppers(eps).len() * time_steps(quick).len()
+}
+
 /// The whole report: measurements of every scene, stepper and time step.
 pub fn report(quick: bool, eps: f64, mut progress: impl FnMut(&str)) -> Vec<Measurement> {
     let mut out = Vec::new();
@@ -382,8 +387,11 @@ fn fmt(x: f64) -> String {
 }
 
 /// The short table: per scene and stepper, the time-averaged error and run time at dt = 0.1
-/// and 1e-3, the lock-time error at 1e-3 and the end error at 0.1.
+/// and at the fine step (1e-3, or the smallest of the ladder when it stops above), the
+/// lock-time error at the fine step and the end error at 0.1.
 pub fn condensed(ms: &[Measurement]) -> String {
+    let smallest = ms.iter().map(|m| m.dt).fold(f64::INFINITY, f64::min);
+    let fine = if smallest <= 1e-3 { 1e-3 } else { smallest };
     let find = |scene: &str, st: &str, dt: f64| {
         ms.iter()
             .find(|m| m.scene == scene && m.stepper == st && (m.dt - dt).abs() < 1e-12 * dt)
@@ -393,8 +401,8 @@ pub fn condensed(ms: &[Measurement]) -> String {
         Some(m) => short_status(&m.status),
         None => "-".into(),
     };
-    let mut s = String::from(
-        "| scene | stepper | mean err, dt 0.1 | run time (s), dt 0.1 | mean err, dt 1e-3 | run time (s), dt 1e-3 | lock-time err, dt 1e-3 | end err, dt 0.1 |\n|---|---|---|---|---|---|---|---|\n",
+    let mut s = format!(
+        "| scene | stepper | mean err, dt 0.1 | run time (s), dt 0.1 | mean err, dt {fine} | run time (s), dt {fine} | lock-time err, dt {fine} | end err, dt 0.1 |\n|---|---|---|---|---|---|---|---|\n",
     );
     let mut names: Vec<&str> = Vec::new();
     for m in ms {
@@ -411,7 +419,7 @@ pub fn condensed(ms: &[Measurement]) -> String {
         }
         for st in steppers {
             let a = find(scene, st, 0.1);
-            let b = find(scene, st, 1e-3);
+            let b = find(scene, st, fine);
             s.push_str(&format!(
                 "| {scene} | {st} | {} | {} | {} | {} | {} | {} |\n",
                 cell(a, &|m| fmt(m.err_mean)),

@@ -4,7 +4,7 @@ use crate::sim::{build, BuildError, DynForces, Scene};
 use rollchain::StepError;
 use serde::Serialize;
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// One recorded instant.
 #[derive(Clone, Debug, PartialEq)]
@@ -34,8 +34,11 @@ pub struct Summary {
     pub theta: Vec<f64>,
     /// `+` (mean above 0.9), `-` (below -0.9), `?` otherwise, per cylinder.
     pub pattern: String,
-    /// Leading `+` of the pattern: cylinders rolling with the plane from the left (phase I).
-    pub phase1_length: usize,
+    /// Leading `+` of the pattern: how many cylinders, counted from the left wall, roll with
+    /// the plane in the last 10 % of the run. Not the paper's phase-I length `L_1` (the
+    /// oracle's `transient_phase1_length`): a counter-rotating array next to phase I may
+    /// end with its first cylinder rolling too (Fig. 7 at 1.4: `L_1 = 1`, `++-+`, 2).
+    pub leading_rolling: usize,
     /// Mean `N_0` over the last 10 % of the steps.
     pub n_left_mean: f64,
     /// Forces at the final state (with `--forces`).
@@ -46,6 +49,10 @@ pub struct Summary {
 /// A run failed: building, stepping or writing.
 #[derive(Debug)]
 pub enum RunError {
+    /// Interrupted (the progress callback asked to stop).
+    Interrupted,
+    /// A reported summary quantity (named) is not finite.
+    NotFinite(&'static str),
     /// Bad scene.
     Build(BuildError),
     /// Inadmissible step.
@@ -57,6 +64,8 @@ pub enum RunError {
 impl core::fmt::Display for RunError {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         match self {
+            RunError::Interrupted => write!(f, "interrupted"),
+            RunError::NotFinite(q) => write!(f, "the run's {q} is not finite"),
             RunError::Build(e) => write!(f, "{e}"),
             RunError::Step(e) => write!(f, "{e}"),
             RunError::Io(e) => write!(f, "{e}"),
@@ -102,7 +111,19 @@ pub fn run(
     scene: &Scene,
     every: u64,
     forces: bool,
+    record: impl FnMut(&Sample),
+) -> Result<Summary, RunError> {
+    run_with_progress(scene, every, forces, record, |_| true)
+}
+
+/// [`run`], calling `progress(n)` after every `PROGRESS_EVERY` steps `n`; a `false` from it
+/// stops the run with [`RunError::Interrupted`].
+pub fn run_with_progress(
+    scene: &Scene,
+    every: u64,
+    forces: bool,
     mut record: impl FnMut(&Sample),
+    mut progress: impl FnMut(u64) -> bool,
 ) -> Result<Summary, RunError> {
     let mut chain = build(scene)?;
     let l = scene.cylinders;
@@ -117,8 +138,13 @@ pub fn run(
         theta: chain.theta(),
         forces: f,
     };
-    let initial_forces = if forces { Some(chain.forces()?) } else { None };
-    record(&sample(chain.as_ref(), initial_forces));
+    // The initial solve is needed for the samples and, with no steps, for the means.
+    let initial = if forces || scene.steps == 0 {
+        Some(chain.forces()?)
+    } else {
+        None
+    };
+    record(&sample(chain.as_ref(), initial.clone().filter(|_| forces)));
     for n in 1..=scene.steps {
         let in_tail = n > scene.steps - tail.min(scene.steps);
         // the tail's N_0 comes from the step's own solve; samples re-solve at the new state
@@ -133,31 +159,53 @@ pub fn run(
             let fs = if forces { Some(chain.forces()?) } else { None };
             record(&sample(chain.as_ref(), fs));
         }
+        if n % PROGRESS_EVERY == 0 && !progress(n) {
+            return Err(RunError::Interrupted);
+        }
     }
     let count = tail.min(scene.steps).max(1) as f64;
-    let omega_mean: Vec<f64> = if scene.steps == 0 {
-        chain.omega().to_vec()
-    } else {
-        sum.iter().map(|s| s / count).collect()
+    // With no steps, the "last 10 %" is the initial state itself.
+    let (omega_mean, n_left_mean) = match &initial {
+        Some(f0) if scene.steps == 0 => (chain.omega().to_vec(), f0.normal[0]),
+        _ => (sum.iter().map(|s| s / count).collect(), n_left_sum / count),
     };
     let pattern = pattern_of(&omega_mean);
-    let phase1_length = pattern.chars().take_while(|&c| c == '+').count();
+    let leading_rolling = pattern.chars().take_while(|&c| c == '+').count();
     let final_forces = if forces { Some(chain.forces()?) } else { None };
-    Ok(Summary {
+    let summary = Summary {
         t_end: chain.time(),
         steps: scene.steps,
         omega: chain.omega().to_vec(),
         omega_mean,
         theta: chain.theta(),
         pattern,
-        phase1_length,
-        n_left_mean: if scene.steps == 0 {
-            f64::NAN
-        } else {
-            n_left_sum / count
-        },
+        leading_rolling,
+        n_left_mean,
         forces: final_forces,
-    })
+    };
+    summary.check_finite()?;
+    Ok(summary)
+}
+
+/// Steps between two calls of the progress callback of [`run_with_progress`].
+pub const PROGRESS_EVERY: u64 = 4096;
+
+impl Summary {
+    /// Every reported number must be finite (the kernel refuses non-finite states, so this
+    /// only catches a mean that overflows).
+    fn check_finite(&self) -> Result<(), RunError> {
+        let bad = RunError::NotFinite;
+        if !self.t_end.is_finite() {
+            return Err(bad("final time"));
+        }
+        if !self.n_left_mean.is_finite() {
+            return Err(bad("mean N_0"));
+        }
+        if self.omega_mean.iter().any(|x| !x.is_finite()) {
+            return Err(bad("mean omega'"));
+        }
+        Ok(())
+    }
 }
 
 /// CSV header for `l` cylinders.
@@ -190,24 +238,80 @@ pub fn csv_row(s: &Sample) -> Vec<f64> {
     r
 }
 
-/// A CSV file written through `<path>.partial`, renamed to `path` by [`AtomicCsv::commit`];
-/// dropped uncommitted (a failed run), it removes the partial file, so no partial output is
+/// Partial files of this process not yet committed or removed: what the signal handler of
+/// [`remove_partial_files_on_signal`] deletes.
+static PARTIAL: std::sync::Mutex<Vec<PathBuf>> = std::sync::Mutex::new(Vec::new());
+
+fn partial_files() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
+    PARTIAL.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// On SIGINT, SIGTERM or SIGHUP: removes every partial output file and exits with status
+/// `128 + signal` (130 for SIGINT, 143 for SIGTERM), so an interrupted run leaves no file.
+pub fn remove_partial_files_on_signal() -> std::io::Result<()> {
+    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
+    let mut signals = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP])?;
+    std::thread::spawn(move || {
+        if let Some(sig) = signals.forever().next() {
+            for p in partial_files().drain(..) {
+                let _ = std::fs::remove_file(p);
+            }
+            std::process::exit(128 + sig);
+        }
+    });
+    Ok(())
+}
+
+/// The file a path names, following symbolic links (also dangling ones, whose target is
+/// created): output written "to a link" goes to its target and the link stays.
+fn follow_links(path: &Path) -> std::io::Result<PathBuf> {
+    let mut p = path.to_path_buf();
+    for _ in 0..40 {
+        match std::fs::symlink_metadata(&p) {
+            Ok(m) if m.file_type().is_symlink() => {
+                let target = std::fs::read_link(&p)?;
+                p = match p.parent() {
+                    Some(dir) if target.is_relative() => dir.join(target),
+                    _ => target,
+                };
+            }
+            _ => return Ok(p),
+        }
+    }
+    Err(std::io::Error::other(format!(
+        "{}: too many levels of symbolic links",
+        path.display()
+    )))
+}
+
+/// A CSV output, `-` for standard output. A file is written through `<file>.partial` next to
+/// its target (symbolic links are followed, so a link stays a link), renamed onto it by
+/// [`AtomicCsv::commit`]; dropped uncommitted (a failed run) or on a signal (see
+/// [`remove_partial_files_on_signal`]) the partial file is removed, so no partial output is
 /// left behind. Values are written in shortest round-trip form.
 pub struct AtomicCsv {
-    path: std::path::PathBuf,
-    tmp: std::path::PathBuf,
-    writer: Option<csv::Writer<std::io::BufWriter<std::fs::File>>>,
+    /// Target and partial file; `None` for standard output.
+    files: Option<(PathBuf, PathBuf)>,
+    writer: Option<csv::Writer<Box<dyn Write>>>,
 }
 
 impl AtomicCsv {
-    /// Creates the partial file and writes the header.
+    /// Creates the partial file (or takes standard output for `-`) and writes the header.
     pub fn create(path: &Path, header: &[String]) -> Result<Self, RunError> {
-        let tmp = path.with_extension("csv.partial");
-        let file = std::fs::File::create(&tmp)?;
+        let (files, sink): (_, Box<dyn Write>) = if path == Path::new("-") {
+            (None, Box::new(std::io::BufWriter::new(std::io::stdout())))
+        } else {
+            let target = follow_links(path)?;
+            let mut name = target.file_name().unwrap_or_default().to_os_string();
+            name.push(".partial");
+            let tmp = target.with_file_name(name);
+            let file = std::fs::File::create(&tmp)?;
+            partial_files().push(tmp.clone());
+            (Some((target, tmp)), Box::new(std::io::BufWriter::new(file)))
+        };
         let mut out = Self {
-            path: path.to_path_buf(),
-            tmp,
-            writer: Some(csv::Writer::from_writer(std::io::BufWriter::new(file))),
+            files,
+            writer: Some(csv::Writer::from_writer(sink)),
         };
         out.record(header.iter().cloned())?;
         Ok(out)
@@ -233,16 +337,24 @@ impl AtomicCsv {
                 .map_err(|e| std::io::Error::other(e.to_string()))?;
             inner.flush()?;
         }
-        std::fs::rename(&self.tmp, &self.path)?;
+        if let Some((target, tmp)) = self.files.take() {
+            let renamed = std::fs::rename(&tmp, &target);
+            partial_files().retain(|p| p != &tmp);
+            if renamed.is_err() {
+                let _ = std::fs::remove_file(&tmp);
+            }
+            renamed?;
+        }
         Ok(())
     }
 }
 
 impl Drop for AtomicCsv {
     fn drop(&mut self) {
-        if self.writer.is_some() {
-            self.writer = None;
-            let _ = std::fs::remove_file(&self.tmp);
+        self.writer = None;
+        if let Some((_, tmp)) = self.files.take() {
+            let _ = std::fs::remove_file(&tmp);
+            partial_files().retain(|p| p != &tmp);
         }
     }
 }

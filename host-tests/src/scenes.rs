@@ -492,49 +492,93 @@ fn checks(rows: &mut Vec<Row>) -> Result<(), String> {
     Ok(())
 }
 
-/// Names accepted by [`run_named`].
-pub const NAMES: [&str; 9] = [
-    "fig5", "fig6", "fig7", "fig8", "fig9", "fig10", "fig11", "checks", "all",
+/// A figure of the paper (or the `checks` rows, or everything) as `rollchain scene` names it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum SceneName {
+    /// Fig. 5: one cylinder spinning up from -1.
+    Fig5,
+    /// Fig. 6: two cylinders, the counter-rotating pair.
+    Fig6,
+    /// Fig. 7: four cylinders at total 1.4 and 1.6.
+    Fig7,
+    /// Fig. 8: four cylinders under a cosine drive, three frequencies (with Fig. 9's polar plot).
+    Fig8,
+    /// Fig. 9: the polar angle-time plot of Fig. 8's slow drive (runs fig8).
+    Fig9,
+    /// Fig. 10: eight cylinders, 1.8 + 0.1 cos(0.005 t').
+    Fig10,
+    /// Fig. 11: eight cylinders, 1.8 + 0.1 cos(0.001 t').
+    Fig11,
+    /// The closed forms off the paper's figures (table rows only, no CSV or SVG).
+    Checks,
+    /// Everything above.
+    All,
+}
+
+type Figure = fn(&Path, &mut Vec<Row>) -> Result<(), String>;
+
+/// The figures, by name: what each of `rollchain scene NAME` runs.
+const FIGURES: [(SceneName, Figure); 7] = [
+    (SceneName::Fig5, fig5),
+    (SceneName::Fig6, fig6),
+    (SceneName::Fig7, fig7),
+    (SceneName::Fig8, fig8),
+    (SceneName::Fig10, |out, rows| {
+        fig10_11(out, rows, 5e-3, "fig10")
+    }),
+    (SceneName::Fig11, |out, rows| {
+        fig10_11(out, rows, 1e-3, "fig11")
+    }),
+    (SceneName::Checks, |_, rows| checks(rows)),
 ];
 
-/// Runs one figure (or `all`) into `out`, prints the table and writes it as `table.md`.
-pub fn run_named(name: &str, out: &Path) -> Result<(), String> {
-    if !NAMES.contains(&name) {
-        return Err(format!(
-            "unknown scene `{name}`: expected one of {}",
-            NAMES.join(", ")
-        ));
+impl SceneName {
+    /// The name on the command line.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            SceneName::Fig5 => "fig5",
+            SceneName::Fig6 => "fig6",
+            SceneName::Fig7 => "fig7",
+            SceneName::Fig8 => "fig8",
+            SceneName::Fig9 => "fig9",
+            SceneName::Fig10 => "fig10",
+            SceneName::Fig11 => "fig11",
+            SceneName::Checks => "checks",
+            SceneName::All => "all",
+        }
     }
+    fn runs(self, figure: SceneName) -> bool {
+        self == SceneName::All
+            || self == figure
+            || (self == SceneName::Fig9 && figure == SceneName::Fig8)
+    }
+}
+
+/// Runs one figure (or `all`) into `out`, prints the table on standard output, writes it as
+/// `table_NAME.md`, and reports on standard error what it wrote. `progress(name)` is called
+/// before each figure.
+pub fn run_named(
+    name: SceneName,
+    out: &Path,
+    mut progress: impl FnMut(&str),
+) -> Result<(), String> {
     std::fs::create_dir_all(out).map_err(|e| format!("--out {}: {e}", out.display()))?;
     let mut rows = Vec::new();
-    let all = name == "all";
-    if all || name == "fig5" {
-        fig5(out, &mut rows)?;
-    }
-    if all || name == "fig6" {
-        fig6(out, &mut rows)?;
-    }
-    if all || name == "fig7" {
-        fig7(out, &mut rows)?;
-    }
-    if all || name == "fig8" || name == "fig9" {
-        fig8(out, &mut rows)?;
-    }
-    if all || name == "fig10" {
-        fig10_11(out, &mut rows, 5e-3, "fig10")?;
-    }
-    if all || name == "fig11" {
-        fig10_11(out, &mut rows, 1e-3, "fig11")?;
-    }
-    if all || name == "checks" {
-        checks(&mut rows)?;
+    for (figure, f) in FIGURES.iter().filter(|(fig, _)| name.runs(*fig)) {
+        progress(figure.as_str());
+        f(out, &mut rows)?;
     }
     let table = markdown(&rows);
     print!("{table}");
-    let path = out.join(format!("table_{name}.md"));
+    let path = out.join(format!("table_{}.md", name.as_str()));
     std::fs::write(&path, &table).map_err(|e| format!("{}: {e}", path.display()))?;
-    println!(
-        "wrote CSV and SVG files and {} to {}",
+    let files = if name == SceneName::Checks {
+        String::new()
+    } else {
+        "CSV and SVG files and ".into()
+    };
+    eprintln!(
+        "wrote {files}{} to {}",
         path.file_name().unwrap_or_default().to_string_lossy(),
         out.display()
     );

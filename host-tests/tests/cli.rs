@@ -1,5 +1,8 @@
-//! The `rollchain` program: JSON output at full precision, bad input as one-line errors with
-//! a non-zero exit and no partial file.
+//! The `rollchain` program keeps the README's promises: JSON output at full precision; every
+//! rejected argument is one line on stderr with exit status 2, every failed run one line with
+//! exit status 1, and neither leaves a file; an interrupted run leaves no file either; CSV
+//! goes through symbolic links or to standard output; options that would do nothing are
+//! refused.
 
 use std::process::Command;
 
@@ -46,7 +49,10 @@ fn simulate_json_matches_the_kernel_bitwise() {
     );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["pattern"], "++-+");
-    assert_eq!(v["phase1_length"], 2);
+    // two leading cylinders roll in the end, but the paper's phase I (the transient) is one
+    assert_eq!(v["leading_rolling"], 2);
+    assert_eq!(v["oracle"]["transient_phase1_length"], 1);
+    assert!(v.get("phase1_length").is_none());
     assert_eq!(v["oracle"]["steady_pattern"], "++-+");
     assert_eq!(v["t_end"], 60.0);
     let mut chain = rollchain_host::sim::build(&rollchain_host::sim::Scene::new(
@@ -125,12 +131,141 @@ fn simulate_writes_csv_with_forces_and_drive() {
     }
 }
 
+/// `args` must fail with exit status `code`, one line on stderr containing `needle`, nothing
+/// on stdout, and no output file (`csv` nor its partial file).
+fn assert_refused(args: &[&str], code: i32, needle: &str, csv: &std::path::Path) {
+    let out = rollchain(args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(code), "{args:?}: {err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+    assert!(err.contains(needle), "{args:?}: `{err}` lacks `{needle}`");
+    assert!(out.stdout.is_empty(), "{args:?} printed to stdout");
+    assert!(!csv.exists(), "{args:?} left a file");
+    let mut partial = csv.as_os_str().to_owned();
+    partial.push(".partial");
+    assert!(
+        !std::path::Path::new(&partial).exists(),
+        "{args:?} left a partial file"
+    );
+}
+
+/// `simulate` with `mu = 0.4`, `mu' = 0.3`, 100 steps of 0.01 into `csv`; `extra` may
+/// override any of these.
+fn simulate_args<'a>(csv: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
+    let mut v = vec!["simulate", "--csv", csv];
+    for (flag, value) in [
+        ("--mu", "0.4"),
+        ("--mu-plane", "0.3"),
+        ("--dt", "0.01"),
+        ("--steps", "100"),
+    ] {
+        if !extra.iter().any(|a| a.split('=').next() == Some(flag)) {
+            v.extend([flag, value]);
+        }
+    }
+    v.extend_from_slice(extra);
+    v
+}
+
+/// Every rejected argument exits 2 and names the option and the value.
 #[test]
-fn bad_input_is_one_line_with_nonzero_exit_and_no_file() {
-    let d = tmpdir("bad");
+fn rejected_arguments_exit_2() {
+    let d = tmpdir("usage");
     let csv = d.join("never.csv");
     let c = csv.to_str().unwrap();
-    let base = [
+    let good = ["--cylinders", "4", "--total", "1.4"];
+    let with = |extra: &[&'static str]| -> Vec<String> {
+        let mut v: Vec<String> = good.iter().map(|s| s.to_string()).collect();
+        v.extend(extra.iter().map(|s| s.to_string()));
+        v
+    };
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (
+            vec![
+                "--cylinders".into(),
+                "0".into(),
+                "--total".into(),
+                "1.4".into(),
+            ],
+            "'0' for '--cylinders",
+        ),
+        (
+            vec![
+                "--cylinders".into(),
+                "257".into(),
+                "--total".into(),
+                "1.4".into(),
+            ],
+            "'257' for '--cylinders",
+        ),
+        (
+            vec![
+                "--cylinders".into(),
+                "100000".into(),
+                "--total".into(),
+                "1.4".into(),
+            ],
+            "100000 is out of range 1..=256",
+        ),
+        (
+            vec![
+                "--cylinders".into(),
+                "-3".into(),
+                "--total".into(),
+                "1.4".into(),
+            ],
+            "-3 is out of range 1..=256",
+        ),
+        (
+            vec![
+                "--cylinders".into(),
+                "four".into(),
+                "--total".into(),
+                "1.4".into(),
+            ],
+            "'four' for '--cylinders",
+        ),
+        (with(&["--bogus"]), "--bogus"),
+        (with(&["--every", "0"]), "'0' for '--every"),
+        (with(&["--dt", "0"]), "'0' for '--dt"),
+        (with(&["--mu=-0.4"]), "'-0.4' for '--mu"),
+        (with(&["--mu", "NaN"]), "'NaN' for '--mu"),
+        (with(&["--mu-wall", "-1"]), "'-1' for '--mu-wall"),
+        (
+            with(&["--stepper", "regularized", "--epsilon", "0"]),
+            "'0' for '--epsilon",
+        ),
+        (
+            with(&["--stepper", "regularized-implicit", "--epsilon", "-1"]),
+            "'-1' for '--epsilon",
+        ),
+        (
+            with(&["--omega0", "1,2"]),
+            "--omega0 has 2 values, expected 4",
+        ),
+        (with(&["--omega0", "1,inf,0,0"]), "'inf' for '--omega0"),
+        (with(&["--left", "1"]), "--left"),
+        (with(&["--mu", "4"]), "mu * mu_plane"),
+        // options that would do nothing
+        (
+            with(&["--epsilon", "1e-2"]),
+            "--epsilon applies only to --stepper regularized",
+        ),
+        (
+            with(&["--stepper", "implicit", "--law", "tanh"]),
+            "--law applies only to --stepper regularized",
+        ),
+        (with(&["--amplitude", "0.1"]), "--angular-frequency"),
+        (with(&["--angular-frequency", "0.1"]), "--amplitude"),
+    ];
+    for (extra, needle) in &cases {
+        let extra: Vec<&str> = extra.iter().map(String::as_str).collect();
+        assert_refused(&simulate_args(c, &extra), 2, needle, &csv);
+    }
+    // --total is required (one of --total/--left)
+    assert_refused(&simulate_args(c, &["--cylinders", "4"]), 2, "--total", &csv);
+    // --every without --csv would do nothing; --csv - and --json both want stdout
+    let plain = [
         "simulate",
         "--mu",
         "0.4",
@@ -139,140 +274,332 @@ fn bad_input_is_one_line_with_nonzero_exit_and_no_file() {
         "--dt",
         "0.01",
         "--steps",
-        "100",
-        "--csv",
-        c,
+        "10",
+        "--cylinders",
+        "4",
+        "--total",
+        "1.4",
     ];
-    let cases: Vec<(Vec<&str>, &str)> = vec![
+    assert_refused(&[&plain[..], &["--every", "3"]].concat(), 2, "--csv", &csv);
+    assert_refused(
+        &[&plain[..], &["--csv", "-", "--json"]].concat(),
+        2,
+        "standard output",
+        &csv,
+    );
+    let out_dir = d.to_str().unwrap();
+    for (args, needle) in [
+        (vec!["scene", "fig12", "--out", out_dir], "'fig12'"),
         (
-            [
-                &base[..],
-                &["--cylinders", "4", "--total", "1.4", "--bogus"],
-            ]
-            .concat(),
-            "--bogus",
-        ),
-        (
-            [&base[..], &["--cylinders", "0", "--total", "1.4"]].concat(),
-            "--cylinders 0",
-        ),
-        (
-            [&base[..], &["--cylinders", "257", "--total", "1.4"]].concat(),
-            "--cylinders 257",
-        ),
-        (
-            [&base[..], &["--cylinders", "four", "--total", "1.4"]].concat(),
-            "four",
-        ),
-        (
-            [&base[..], &["--cylinders", "4", "--total", "abc"]].concat(),
-            "abc",
-        ),
-        (
-            [&base[..], &["--cylinders", "4", "--total", "0.5"]].concat(),
-            "N_0",
-        ),
-        (
-            [
-                &base[..],
-                &["--cylinders", "4", "--total", "1.4", "--left", "1"],
-            ]
-            .concat(),
-            "--left",
-        ),
-        ([&base[..], &["--cylinders", "4"]].concat(), "--total"),
-        (
-            [
-                &base[..],
-                &["--cylinders", "4", "--total", "1.4", "--omega0", "1,2"],
-            ]
-            .concat(),
-            "--omega0",
-        ),
-        (
-            [
-                &base[..],
-                &["--cylinders", "4", "--total", "1.4", "--mu-wall", "-1"],
-            ]
-            .concat(),
-            "mu_wall",
+            vec!["oracle", "--mu", "nan", "--mu-plane", "0.3"],
+            "'nan' for '--mu",
         ),
         (
             vec![
-                "simulate",
-                "--cylinders",
-                "2",
-                "--mu",
-                "3",
-                "--mu-plane",
-                "0.5",
-                "--total",
-                "4",
-                "--dt",
-                "0.01",
-                "--steps",
-                "1",
-            ],
-            "mu * mu_plane",
-        ),
-        (
-            vec![
-                "simulate",
-                "--cylinders",
-                "2",
-                "--mu",
-                "0.3",
-                "--mu-plane",
-                "0.5",
-                "--total",
-                "4",
-                "--dt",
-                "0",
-                "--steps",
-                "1",
-            ],
-            "dt",
-        ),
-        // fails after some steps, with rows already streamed: the partial CSV is removed
-        (
-            vec![
-                "simulate",
-                "--cylinders",
-                "1",
+                "oracle",
                 "--mu",
                 "0.4",
                 "--mu-plane",
                 "0.3",
-                "--left",
-                "0.2",
-                "--omega0",
-                "0.95",
-                "--dt",
-                "0.01",
-                "--steps",
-                "100",
-                "--csv",
-                c,
+                "--total",
+                "1.5",
             ],
-            "N_1",
+            "--cylinders",
         ),
         (
-            vec!["scene", "fig99", "--out", d.to_str().unwrap()],
-            "fig99",
+            vec![
+                "oracle",
+                "--mu",
+                "0.4",
+                "--mu-plane",
+                "0.3",
+                "--cylinders",
+                "0",
+            ],
+            "'0' for '--cylinders",
         ),
-        (vec!["oracle", "--mu", "nan", "--mu-plane", "0.3"], "mu"),
+        (
+            vec!["oracle", "--mu", "0.4", "--mu-plane", "3"],
+            "mu * mu_plane",
+        ),
+        (
+            vec!["precision", "--out", out_dir, "--epsilon", "0"],
+            "'0' for '--epsilon",
+        ),
         (vec!["frobnicate"], "frobnicate"),
-    ];
-    for (args, needle) in cases {
-        let out = rollchain(&args);
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert!(!out.status.success(), "{args:?} succeeded");
-        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
-        assert!(err.contains(needle), "{args:?}: `{err}` lacks `{needle}`");
-        assert!(out.stdout.is_empty(), "{args:?} printed to stdout");
-        assert!(!csv.exists(), "{args:?} left a file");
-        assert!(!d.join("never.csv.partial").exists());
+    ] {
+        assert_refused(&args, 2, needle, &csv);
     }
+}
+
+/// Every failed run exits 1 with one line naming what failed, and leaves no file, also when
+/// rows were already streamed.
+#[test]
+fn failed_runs_exit_1() {
+    let d = tmpdir("physics");
+    let csv = d.join("never.csv");
+    let c = csv.to_str().unwrap();
+    for (extra, needle) in [
+        (vec!["--cylinders", "4", "--total", "0.5"], "N_0 = -0.35"),
+        (vec!["--cylinders", "4", "--total=-5"], "N_0 = -3.1"),
+        // fails after some steps, with rows already streamed
+        (
+            vec!["--cylinders", "1", "--left", "0.2", "--omega0", "0.95"],
+            "N_1",
+        ),
+        // the time step overflows the angles: the run is refused, not reported as inf
+        (
+            vec!["--cylinders", "4", "--total", "1.4", "--dt", "1e200"],
+            "non-finite angle theta' of cylinder 1",
+        ),
+        // mu' = 1 makes the stuck-contact solve singular; the message names mu'
+        (
+            vec![
+                "--cylinders",
+                "4",
+                "--total",
+                "1.4",
+                "--mu-plane",
+                "1",
+                "--stepper",
+                "implicit",
+            ],
+            "mu' = 1",
+        ),
+    ] {
+        assert_refused(&simulate_args(c, &extra), 1, needle, &csv);
+    }
+}
+
+/// The oracle refuses what `simulate` refuses, with the same message and status.
+#[test]
+fn oracle_refuses_what_simulate_refuses() {
+    let d = tmpdir("oracle-refuses");
+    let csv = d.join("never.csv");
+    for total in ["0.5", "-5"] {
+        let sim = rollchain(&[
+            "simulate",
+            "--cylinders",
+            "4",
+            "--mu",
+            "0.4",
+            "--mu-plane",
+            "0.3",
+            "--total",
+            total,
+            "--dt",
+            "0.01",
+            "--steps",
+            "10",
+        ]);
+        assert_eq!(sim.status.code(), Some(1));
+        let flag = format!("--total={total}");
+        let args = [
+            "oracle",
+            "--mu",
+            "0.4",
+            "--mu-plane",
+            "0.3",
+            &flag,
+            "--cylinders",
+            "4",
+        ];
+        assert_refused(
+            &args,
+            1,
+            &String::from_utf8_lossy(&sim.stderr).trim_end()[7..],
+            &csv,
+        );
+    }
+    // left control without a length: N_0 itself must be >= 0
+    assert_refused(
+        &["oracle", "--mu", "0.4", "--mu-plane", "0.3", "--left=-0.1"],
+        1,
+        "N_0 = -0.1",
+        &csv,
+    );
+}
+
+/// `--help` states the exit statuses, `scene --help` lists every scene name.
+#[test]
+fn help_states_exit_codes_and_scene_names() {
+    for args in [
+        vec!["--help"],
+        vec!["simulate", "--help"],
+        vec!["scene", "--help"],
+    ] {
+        let out = rollchain(&args);
+        assert!(out.status.success());
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            text.contains("2 a rejected argument") && text.contains("1 the run failed"),
+            "{text}"
+        );
+    }
+    let text = String::from_utf8_lossy(&rollchain(&["scene", "--help"]).stdout).to_string();
+    for name in ["fig5", "fig9", "fig11", "checks", "all"] {
+        assert!(text.contains(name), "{name} missing from scene --help");
+    }
+}
+
+fn spawn_endless(csv: &std::path::Path) -> std::process::Child {
+    Command::new(env!("CARGO_BIN_EXE_rollchain"))
+        .args([
+            "simulate",
+            "--cylinders",
+            "4",
+            "--mu",
+            "0.4",
+            "--mu-plane",
+            "0.3",
+            "--total",
+            "1.4",
+            "--dt",
+            "0.01",
+            "--steps",
+            "18446744073709551615",
+            "--csv",
+        ])
+        .arg(csv)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .expect("spawns")
+}
+
+/// SIGTERM and SIGINT stop a run that is streaming its CSV, exit with 128 + signal, and
+/// leave neither the file nor its partial file.
+#[test]
+fn interrupted_run_leaves_no_file() {
+    let d = tmpdir("interrupt");
+    for (signal, code) in [("TERM", 143), ("INT", 130)] {
+        let csv = d.join("huge.csv");
+        let partial = d.join("huge.csv.partial");
+        let mut child = spawn_endless(&csv);
+        let t0 = std::time::Instant::now();
+        while !partial.exists() && t0.elapsed().as_secs() < 20 {
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
+        assert!(partial.exists(), "the run never started streaming");
+        std::thread::sleep(std::time::Duration::from_millis(200));
+        let killed = Command::new("kill")
+            .args([format!("-{signal}"), child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(killed.success());
+        let status = child.wait().unwrap();
+        assert_eq!(status.code(), Some(code), "SIG{signal}");
+        assert!(
+            !csv.exists() && !partial.exists(),
+            "SIG{signal} left a file"
+        );
+    }
+}
+
+/// `--csv` through a symbolic link writes the link's target and keeps the link; `--csv -`
+/// streams to standard output (the summary then goes to standard error).
+#[test]
+fn csv_through_a_link_and_to_stdout() {
+    let d = tmpdir("link");
+    std::fs::create_dir_all(d.join("data")).unwrap();
+    let link = d.join("run.csv");
+    std::os::unix::fs::symlink("data/target.csv", &link).unwrap();
+    let args = [
+        "simulate",
+        "--cylinders",
+        "2",
+        "--mu",
+        "0.4",
+        "--mu-plane",
+        "0.3",
+        "--total",
+        "4",
+        "--dt",
+        "0.01",
+        "--steps",
+        "20",
+        "--csv",
+    ];
+    let out = rollchain(&[&args[..], &[link.to_str().unwrap()]].concat());
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(std::fs::symlink_metadata(&link)
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    let through_link = std::fs::read_to_string(d.join("data/target.csv")).unwrap();
+    assert_eq!(through_link.lines().count(), 22);
+    assert!(!d.join("data/target.csv.partial").exists());
+    let out = rollchain(&[&args[..], &["-"]].concat());
+    assert!(out.status.success());
+    assert_eq!(String::from_utf8_lossy(&out.stdout), through_link);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("pattern"));
+}
+
+/// With no steps, the means of the "last 10 %" are those of the initial state: `omega0`
+/// itself and `N_0` of the solve at rest (total 1.4 on Fig. 7's chain: the kernel's value).
+#[test]
+fn zero_steps_report_the_initial_state() {
+    let out = rollchain(&[
+        "simulate",
+        "--cylinders",
+        "4",
+        "--mu",
+        "0.4",
+        "--mu-plane",
+        "0.3",
+        "--total",
+        "1.4",
+        "--dt",
+        "0.01",
+        "--steps",
+        "0",
+        "--omega0",
+        "0.5,0,0,0",
+        "--json",
+    ]);
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["omega_mean"], serde_json::json!([0.5, 0.0, 0.0, 0.0]));
+    let mut scene = rollchain_host::sim::Scene::new(4, 0.4, 0.3, 1.4, 0.01, 0);
+    scene.omega0 = vec![0.5, 0.0, 0.0, 0.0];
+    let n0 = rollchain_host::sim::build(&scene)
+        .unwrap()
+        .forces()
+        .unwrap()
+        .normal[0];
+    assert_eq!(v["n_left_mean"].as_f64().unwrap().to_bits(), n0.to_bits());
+}
+
+/// Plain-text output is `name = value` lines, not JSON; `oracle --json` is JSON; stderr stays
+/// empty when it is not a terminal (no progress bar).
+#[test]
+fn plain_text_and_json_output() {
+    let sim = rollchain(&FIG7[..FIG7.len() - 1]);
+    assert!(sim.status.success());
+    let text = String::from_utf8_lossy(&sim.stdout);
+    assert!(!text.contains('{'), "{text}");
+    assert!(text.contains("  steady_pattern = ++-+"), "{text}");
+    assert!(sim.stderr.is_empty());
+    let args = [
+        "oracle",
+        "--mu",
+        "0.4",
+        "--mu-plane",
+        "0.3",
+        "--total",
+        "1.6",
+        "--cylinders",
+        "4",
+    ];
+    let plain = rollchain(&args);
+    let text = String::from_utf8_lossy(&plain.stdout);
+    assert!(serde_json::from_str::<serde_json::Value>(&text).is_err());
+    assert!(text.lines().all(|l| l.contains(" = ")), "{text}");
+    assert!(text.contains("steady_pattern = +-+-"));
 }
 
 #[test]
@@ -304,9 +631,48 @@ fn oracle_json() {
         "0.1",
         "--cylinders",
         "6",
+        "--json",
     ]);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert!(v["phase1_bound"].is_number() && v["phase1_length"].is_number());
+    // One cylinder: no counter-rotating array, so no Eq. (17) acceleration (and no
+    // two-cylinder rate); the one-cylinder rates instead.
+    let out = rollchain(&[
+        "oracle",
+        "--mu",
+        "0.4",
+        "--mu-plane",
+        "0.3",
+        "--total",
+        "1.6",
+        "--cylinders",
+        "1",
+        "--json",
+    ]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(v.get("counter_rotating_accel").is_none() && v.get("two_cylinder_accel").is_none());
+    assert_eq!(v["one_cylinder_accel_positive"], 2.0 * 0.3);
+}
+
+/// `scene checks` writes only its table (and says so, on stderr); the table on stdout is the
+/// whole of stdout.
+#[test]
+fn scene_checks_writes_only_the_table() {
+    let d = tmpdir("checks");
+    let out = rollchain(&["scene", "checks", "--out", d.to_str().unwrap()]);
+    assert!(out.status.success());
+    let files: Vec<_> = std::fs::read_dir(&d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(files, vec![std::ffi::OsString::from("table_checks.md")]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.lines().all(|l| l.starts_with('|')), "{stdout}");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("wrote table_checks.md") && !stderr.contains("CSV"),
+        "{stderr}"
+    );
 }
 
 #[test]
@@ -404,19 +770,17 @@ fn simulate_with_each_stepper() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(err.lines().count(), 1, "{err}");
     assert!(err.contains("stability bound"), "{err}");
-    // A bad epsilon names the parameter; an unknown stepper is an argument error (exit 2).
-    let out = run(&[
-        "--dt",
-        "0.01",
-        "--steps",
-        "10",
-        "--stepper",
-        "regularized-implicit",
-        "--epsilon",
-        "-1",
-    ]);
-    assert_eq!(out.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("epsilon"));
+    // An unknown stepper is an argument error (exit 2).
     let out = run(&["--dt", "0.01", "--steps", "10", "--stepper", "euler"]);
     assert_eq!(out.status.code(), Some(2));
+}
+
+/// The scene names the program prints are the ones it parses.
+#[test]
+fn scene_names_round_trip() {
+    use clap::ValueEnum;
+    for name in rollchain_host::scenes::SceneName::value_variants() {
+        let parsed = rollchain_host::scenes::SceneName::from_str(name.as_str(), false).unwrap();
+        assert_eq!(&parsed, name);
+    }
 }

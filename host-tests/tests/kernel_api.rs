@@ -338,3 +338,91 @@ fn failed_step_leaves_a_long_chain_untouched() {
     }
     panic!("expected a lift-off within 1000 steps");
 }
+
+/// A step whose angles or end time would overflow is refused with `NotFinite` naming the
+/// quantity and the cylinder (1-based), and changes nothing; short (in-register) and long
+/// chains alike. At `dt = 1e154` every step adds `dt omega' ~ dt^2 a ~ 1e307` to the angle
+/// of cylinder 1 (it overshoots rolling by `dt a` each step), so a handful of steps
+/// overflow it.
+#[test]
+fn overflowing_angles_are_refused_and_leave_the_state_untouched() {
+    fn check<const L: usize>() {
+        let p = Params::new(0.4, 0.3).unwrap();
+        let c = Constant::new(L as f64 * 0.3 + 2.0).unwrap();
+        let mut chain = Chain::<f64, L>::new(p, Control::Total, c, 1e154)
+            .unwrap()
+            .with_angles();
+        for n in 0..100 {
+            let (w, th) = (*chain.omega(), chain.angles());
+            match chain.step() {
+                Ok(()) => assert!(chain.angles().iter().all(|x| x.is_finite())),
+                Err(StepError::NotFinite {
+                    quantity: "theta",
+                    index: 1,
+                    time,
+                }) => {
+                    assert!(n >= 1 && time == n as f64 * 1e154, "L = {L}: step {n}");
+                    assert_eq!((chain.omega(), chain.angles(), chain.steps()), (&w, th, n));
+                    return;
+                }
+                Err(e) => panic!("L = {L}: expected a non-finite theta'_1, got {e:?}"),
+            }
+        }
+        panic!("L = {L}: the angles never overflowed");
+    }
+    check::<2>();
+    check::<16>();
+    // Without angles, the time `n dt` is what overflows: at dt = 1e307 the 18th step would end
+    // at 1.8e308 > f64::MAX (omega' stays near dt a ~ 1e307, finite).
+    let p = Params::new(0.4, 0.3).unwrap();
+    let mut chain =
+        Chain::<f64, 1>::new(p, Control::Total, Constant::new(4.0).unwrap(), 1e307).unwrap();
+    chain.run(17).unwrap();
+    let w = *chain.omega();
+    assert!(matches!(
+        chain.step(),
+        Err(StepError::NotFinite {
+            quantity: "time",
+            index: 0,
+            ..
+        })
+    ));
+    assert_eq!((chain.steps(), chain.omega()), (17, &w));
+}
+
+/// Messages: values outside 1e-4..1e15 in scientific notation (no 300-digit integers),
+/// cylinders numbered from 1 and named as such, the singular implicit solve names `mu'`.
+#[test]
+fn error_messages_are_readable() {
+    let e = StepError::ChainOpens {
+        contact: 0,
+        normal: -1e-300,
+        time: 1e300,
+    };
+    assert_eq!(
+        e.to_string(),
+        "inadmissible at t' = 1e300: normal force N_0 = -1e-300 < 0 (the chain opens)"
+    );
+    let e = StepError::NotFinite {
+        quantity: "omega",
+        index: 1,
+        time: 12.5,
+    };
+    assert_eq!(
+        e.to_string(),
+        "non-finite omega' of cylinder 1 in the step from t' = 12.5"
+    );
+    let e = StepError::NotFinite {
+        quantity: "N",
+        index: 0,
+        time: 0.0,
+    };
+    assert!(e.to_string().contains("N_0 (contact 0)"));
+    let e = StepError::Degenerate {
+        cylinder: 2,
+        time: 0.0,
+    };
+    assert!(e.to_string().contains("mu' = 1"), "{e}");
+    let e = Params::new(0.4, 1e20).unwrap_err();
+    assert!(e.to_string().contains("= 4e19 "), "{e}");
+}
