@@ -332,6 +332,78 @@ fn fig8(out: &Path, rows: &mut Vec<Row>) -> Result<(), String> {
     Ok(())
 }
 
+/// Rotation pattern of `omega'`: the sign of each cylinder's rotation (`+`, `-`, `0`).
+fn sign_pattern(omega: &[f64]) -> String {
+    omega
+        .iter()
+        .map(|&w| match w.partial_cmp(&0.0) {
+            Some(core::cmp::Ordering::Greater) => '+',
+            Some(core::cmp::Ordering::Less) => '-',
+            _ => '0',
+        })
+        .collect()
+}
+
+/// Per rotation pattern: the fraction of the run's samples in it, and the fraction of the
+/// same instants at which the oracle's quasi-static pattern ([`oracle::rolling_pattern`] at
+/// `C(t')`) is it. Sorted by quasi-static fraction, then measured.
+pub fn pattern_fractions(r: &Recorded) -> Vec<(String, f64, f64)> {
+    let s = &r.scene;
+    let n = r.samples.len() as f64;
+    let mut table: Vec<(String, f64, f64)> = Vec::new();
+    let mut add = |p: String, measured: f64, qs: f64| match table.iter_mut().find(|e| e.0 == p) {
+        Some(e) => {
+            e.1 += measured;
+            e.2 += qs;
+        }
+        None => table.push((p, measured, qs)),
+    };
+    for smp in &r.samples {
+        add(sign_pattern(&smp.omega), 1.0 / n, 0.0);
+        let c = s.compression + s.amplitude * (s.angular_frequency * smp.t).cos();
+        if let Ok(Some(p)) = oracle::rolling_pattern(s.cylinders, &s.coefficients(), s.control, c) {
+            add(p.pattern, 0.0, 1.0 / n);
+        }
+    }
+    table.sort_by(|a, b| b.2.total_cmp(&a.2).then(b.1.total_cmp(&a.1)));
+    table
+}
+
+/// Time the chain takes, at constant compression `c` (stick-capturing stepper, dt' = 0.1),
+/// to go from the rotation pattern `from` (as `+-1`) to `to`; `None` if not within `t_max`.
+pub fn switch_time(
+    s: &Scene,
+    from: &str,
+    to: &str,
+    c: f64,
+    t_max: f64,
+) -> Result<Option<f64>, String> {
+    let mut q = s.clone();
+    q.amplitude = 0.0;
+    q.angular_frequency = 0.0;
+    q.compression = c;
+    q.dt = 0.1;
+    q.steps = 0;
+    q.omega0 = from
+        .chars()
+        .map(|ch| if ch == '+' { 1.0 } else { -1.0 })
+        .collect();
+    q.stepper = crate::sim::StepperChoice::Implicit;
+    let mut chain = crate::sim::build(&q).map_err(|e| e.to_string())?;
+    while chain.time() < t_max {
+        chain.step(None).map_err(|e| e.to_string())?;
+        if sign_pattern(chain.omega()) == to {
+            return Ok(Some(chain.time()));
+        }
+    }
+    Ok(None)
+}
+
+/// Figs. 10 and 11. Rows: the mean `omega'_i` against the quasi-static expectation (an error
+/// only where the chain follows it, Fig. 11); per rotation pattern, the fraction of time the
+/// chain spends in it against the quasi-static fraction; and, for each quasi-static pattern the
+/// chain never reaches, why: the time the switch takes at the drive's extreme compression
+/// against the time per period the drive spends where that pattern is predicted.
 fn fig10_11(out: &Path, rows: &mut Vec<Row>, w: f64, name: &str) -> Result<(), String> {
     let r = record(fig10_scene(w), 5000)?;
     r.write_polar(
@@ -343,13 +415,56 @@ fn fig10_11(out: &Path, rows: &mut Vec<Row>, w: f64, name: &str) -> Result<(), S
     let t_end = r.summary.t_end;
     let measured: Vec<f64> = r.summary.theta.iter().map(|th| th / t_end).collect();
     let qs = quasi_static_mean(&r.scene, 0.0);
+    let fractions = pattern_fractions(&r);
+    // The chain follows the quasi-static sequence when it spends, in every pattern, the
+    // predicted fraction of the time to within FOLLOWS (5 % of a period); only then is the
+    // quasi-static mean the expectation, and its distance an error.
+    const FOLLOWS: f64 = 0.05;
+    let follows = fractions.iter().all(|(_, m, q)| (m - q).abs() <= FOLLOWS);
     for i in 0..8 {
-        rows.push(num_row(
-            name,
-            &format!("mean omega'_{} (quasi-static)", i + 1),
-            measured[i],
-            qs[i],
-        ));
+        let quantity = format!("mean omega'_{} (quasi-static)", i + 1);
+        let mut row = num_row(name, &quantity, measured[i], qs[i]);
+        if !follows {
+            row.error = None;
+        }
+        rows.push(row);
+    }
+    for (p, m, q) in &fractions {
+        if *m >= 0.01 || *q > 0.0 {
+            rows.push(text_row(
+                name,
+                &format!("time fraction in rotation pattern {p} (measured / quasi-static)"),
+                &format!("{m:.3}"),
+                &format!("{q:.3}"),
+            ));
+        }
+    }
+    let dominant = fractions
+        .iter()
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|e| e.0.clone())
+        .unwrap_or_default();
+    let period = std::f64::consts::TAU / w;
+    let s = &r.scene;
+    for (p, _, q) in fractions.iter().filter(|e| e.2 > 0.0 && e.0 != dominant) {
+        // the extreme of the drive at which `p` is predicted
+        let extreme = [s.compression + s.amplitude, s.compression - s.amplitude]
+            .into_iter()
+            .find(|&c| {
+                oracle::rolling_pattern(s.cylinders, &s.coefficients(), s.control, c)
+                    .ok()
+                    .flatten()
+                    .is_some_and(|x| &x.pattern == p)
+            });
+        if let Some(c) = extreme {
+            let t = switch_time(s, &dominant, p, c, 10.0 * period)?;
+            rows.push(text_row(
+                name,
+                &format!("switch {dominant} -> {p} at constant C = {c:.3} (drive extreme): time taken / time per period with {p} predicted"),
+                &t.map_or("never".into(), |t| format!("t' = {t:.0}")),
+                &format!("{:.0}", q * period),
+            ));
+        }
     }
     Ok(())
 }

@@ -144,3 +144,30 @@ fn fig8_low_and_high_frequency() {
         assert_eq!(at_mean.pattern.as_bytes()[1] == b'+', dominant_positive);
     }
 }
+
+/// Figs. 10 and 11 (L = 8, 1.8 + 0.1 cos(w t')): the chain follows the quasi-static sequence
+/// of rotation patterns only when the drive holds each pattern longer than the switch into it
+/// takes. Even at the drive's maximum 1.9, the switch `+++-+-+- -> ++-+-+-+` takes longer
+/// (t' = 451) than the part of a period in which the oracle predicts it at w = 0.005
+/// (`0.205 T = 257`), so Fig. 10 barely enters that pattern; at w = 0.001 that window is five
+/// times longer (1191) and Fig. 11's fractions agree with the quasi-static ones within 5 % of
+/// the period.
+#[test]
+fn fig10_11_follow_the_quasi_static_patterns_only_when_the_switch_fits() {
+    use rollchain_host::scenes::{fig10_scene, pattern_fractions, record, switch_time};
+    let slow = record(fig10_scene(1e-3), 5000).unwrap();
+    for (p, m, q) in pattern_fractions(&slow) {
+        assert!((m - q).abs() <= 0.05, "fig11 {p}: {m} vs quasi-static {q}");
+    }
+    let fast = record(fig10_scene(5e-3), 5000).unwrap();
+    let f = pattern_fractions(&fast);
+    let high = f
+        .iter()
+        .find(|e| e.0 == "++-+-+-+")
+        .expect("predicted at high C");
+    assert!(high.2 > 0.2 && high.1 < 0.05, "fig10 ++-+-+-+: {high:?}");
+    let window = high.2 * std::f64::consts::TAU / 5e-3;
+    let t = switch_time(&fast.scene, "+++-+-+-", "++-+-+-+", 1.9, 1e4).unwrap();
+    let t = t.expect("the switch happens at constant 1.9");
+    assert!(t > window, "switch {t} fits in the window {window}");
+}
