@@ -208,28 +208,37 @@ fn long_chain_force_balance() {
 }
 
 /// The closed forms with alpha^L3 and ((1 + mu)/(1 - mu))^i at L = 256, mu' = 0.9
-/// (alpha = 19, alpha^256 ~ 1e327 overflows f64): finite results or typed errors, never
-/// inf or NaN.
+/// (alpha = 19, alpha^256 ~ 1e327 overflows f64) take their limits instead of overflowing:
+/// Eq. (17) with `T_{i0} = -0.2`, `T_{i0+L3} = 0` tends to `4 mu' (T_{i0} + mu'/2) = 0.9`
+/// (the correction is `alpha^-L3 < 1e-81`); the weights `p_l` are 0 and 1 at the ends and
+/// `alpha^(l - L3)` in the middle; the phase-I force `T_i = q^(i-1) T_1` with `q = 19`,
+/// `T_1 = -9` is finite up to `19^127` and a typed "not representable" error at `19^255`.
+/// Tolerances: a few roundings of the log-exp evaluation, relative `1e-12`.
 #[test]
 fn closed_forms_do_not_overflow() {
+    let rel = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs();
+    let ln19 = 19f64.ln();
     for l3 in [64, 128, 256] {
-        match oracle::counter_rotating_accel(0.9, l3, -0.2, 0.0) {
-            Ok(a) => assert!(a.is_finite(), "{a}"),
-            Err(e) => assert!(!e.to_string().is_empty()),
-        }
-        for l in [0, l3 / 2, l3] {
-            match oracle::weight(0.9, l3, l) {
-                Ok(p) => assert!(p.is_finite() && (0.0..=1.0).contains(&p), "{p}"),
-                Err(e) => assert!(!e.to_string().is_empty()),
-            }
-        }
+        let a = oracle::counter_rotating_accel(0.9, l3, -0.2, 0.0).unwrap();
+        assert!(rel(a, 0.9), "L3 = {l3}: {a}");
+        assert_eq!(oracle::weight(0.9, l3, 0).unwrap(), 0.0);
+        assert_eq!(oracle::weight(0.9, l3, l3).unwrap(), 1.0);
+        let mid = oracle::weight(0.9, l3, l3 / 2).unwrap();
+        assert!(
+            rel(mid, (-(l3 as f64 / 2.0) * ln19).exp()),
+            "L3 = {l3}: {mid}"
+        );
     }
-    for i in [1, 128, 256] {
-        match oracle::phase1_tangential(0.9, 0.0, 1.0, i) {
-            Ok(t) => assert!(t.is_finite(), "{t}"),
-            Err(e) => assert!(!e.to_string().is_empty()),
-        }
+    for i in [1, 128] {
+        let t = oracle::phase1_tangential(0.9, 0.0, 1.0, i).unwrap();
+        assert!(
+            rel(t, -9.0 * ((i as f64 - 1.0) * ln19).exp()),
+            "i = {i}: {t}"
+        );
     }
+    let e = oracle::phase1_tangential(0.9, 0.0, 1.0, 256).unwrap_err();
+    assert_eq!(e.quantity, "phase-I force");
+    assert!(e.reason.contains("not representable"), "{e}");
 }
 
 /// At and just past the admissibility limit: one cylinder sliding (omega' < 1) between
@@ -371,8 +380,8 @@ fn tiny_time_step_keeps_time_and_angles() {
 }
 
 /// dt = 1 and 10: the implicit step locates the events inside the step, so Fig. 7's chain
-/// follows the exact reference to round-off; the sign ansatz produces a finite state (no
-/// NaN) or a typed error.
+/// follows the exact reference to round-off; the sign ansatz runs (its chatter at these steps
+/// is of order `dt a_max`, but every state stays admissible) to a finite state.
 #[test]
 fn huge_time_steps() {
     for dt in [1.0, 10.0] {
@@ -386,10 +395,8 @@ fn huge_time_steps() {
                 e <= roundoff(steps, 4, f64::EPSILON) + 1e-12 * (1.0 + 600.0 * a_max) * 4.0,
                 "dt = {dt}, C = {c}: {e}"
             );
-            match run(&Scene::new(4, 0.4, 0.3, c, dt, steps)) {
-                Ok(w) => assert!(w.iter().all(|x| x.is_finite())),
-                Err(e) => assert!(!e.to_string().is_empty()),
-            }
+            let w = run(&Scene::new(4, 0.4, 0.3, c, dt, steps)).expect("admissible");
+            assert!(w.iter().all(|x| x.is_finite()), "dt = {dt}, C = {c}: {w:?}");
         }
     }
 }

@@ -246,22 +246,40 @@ proptest! {
     }
 }
 
-/// Oscillating drive (Fig. 8's 1.58 + 0.2 cos(0.2 t')): a release (a stuck force leaving its
-/// cone as the compression changes) is taken at the start of the step in which the step-mean
-/// force leaves the cone, so each of the reference's events may cost `dt |Delta a|` with
-/// `|Delta a| <= 2 a_max` once; the implicit stepper stays within that.
+/// Oscillating drive (Fig. 8's 1.58 + 0.2 cos(0.2 t'), 60 time units): the implicit step is
+/// second order in `dt`. Between events it is exact for the step-mean compression (the
+/// accelerations are affine in `C`, and the mean is exact); a release (a stuck force leaving
+/// its cone) is taken at the start of the step in which the step-mean force leaves the cone,
+/// but at a release under a continuous drive the relative acceleration starts from zero and
+/// grows like `a_C |C'|` (`a_C = d a / d C`), so a release `delta <= dt` before the step's end
+/// costs `O(a_C |C'| delta^2)`. The error is therefore not smooth in `dt` (it depends on where
+/// each release falls in its step: dt = 0.0125 and 0.00625 give the same 5.95e-8), but it is
+/// bounded by `K dt^2`: over the ladder 0.1 .. 0.003125 (a factor 32) the largest `e / dt^2`
+/// measured is 1.52e-3 (at dt = 0.00625), and `K = 2e-3`. A first-order error of the drive
+/// (the end-of-step value `C(t + dt)` instead of the step mean: 4e-3 at dt = 0.05, `K dt^2 =
+/// 5e-6`) fails it by orders of magnitude, and at every rung.
 #[test]
 fn implicit_follows_the_exact_reference_under_an_oscillating_drive() {
-    let mut scene = Scene::new(4, 0.4, 0.3, 1.58, 0.05, 1200);
-    scene.amplitude = 0.2;
-    scene.angular_frequency = 0.2;
-    let scene = scene.with_stepper(StepperChoice::Implicit);
-    let reference = exact::integrate(&scene, 60.0);
+    let mut base = Scene::new(4, 0.4, 0.3, 1.58, 0.1, 600);
+    base.amplitude = 0.2;
+    base.angular_frequency = 0.2;
+    let reference = exact::integrate(&base, 60.0 + 0.1);
     assert!(reference.outcome.is_ok());
-    let a_max = common::accel_bound(&scene, 1.78 + 4.0 * 0.3);
-    let e = stepper_error(&scene, &reference).unwrap();
-    let tol = reference.events as f64 * scene.dt * 2.0 * a_max * scene.dt;
-    assert!(e <= tol, "error {e} > {tol}");
+    let errors: Vec<(f64, f64)> = [0.1, 0.05, 0.025, 0.0125, 0.00625, 0.003125]
+        .into_iter()
+        .map(|dt| {
+            let mut s = base.clone().with_stepper(StepperChoice::Implicit);
+            s.dt = dt;
+            s.steps = (60.0 / dt).round() as u64;
+            (dt, stepper_error(&s, &reference).unwrap())
+        })
+        .collect();
+    for &(dt, e) in &errors {
+        assert!(
+            e <= 2e-3 * dt * dt,
+            "dt = {dt}: error {e} > 2e-3 dt^2 ({errors:?})"
+        );
+    }
 }
 
 /// The explicit regularised step refuses a time step above its stability bound with a typed
