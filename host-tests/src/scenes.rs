@@ -590,15 +590,23 @@ fn checks(rows: &mut Vec<Row>) -> Result<(), String> {
             .map(|p| p.pattern)
             .unwrap_or_default(),
     ));
-    // Phase-I length: Fig. 7 at 1.4, transient phase I = cylinder 1.
-    let c = Scene::new(4, 0.4, 0.3, 1.4, 0.01, 0).coefficients();
+    // Phase-I length: Fig. 7 at 1.4, the transient phase I measured at t' = 15 (stick-capturing
+    // stepper: a cylinder in phase I rolls with the plane exactly, omega' = 1).
+    let transient =
+        Scene::new(4, 0.4, 0.3, 1.4, 0.01, 1500).with_stepper(crate::sim::StepperChoice::Implicit);
+    let mut chain = crate::sim::build(&transient).map_err(|e| e.to_string())?;
+    for _ in 0..transient.steps {
+        chain.step(None).map_err(|e| e.to_string())?;
+    }
+    let l1 = chain.omega().iter().take_while(|&&w| w == 1.0).count();
+    let c = transient.coefficients();
     let tr =
         oracle::two_phase(4, &c, rollchain::Control::Total, 1.4, 1).map_err(|e| e.to_string())?;
     let x = oracle::phase1_bound(&c, tr.normal[0]).map_err(|e| e.to_string())?;
     rows.push(text_row(
         name,
         "phase-I length, Fig. 7 at 1.4: X < L1 <= X + 1 (printed: L1 <= X)",
-        "L1 = 1",
+        &format!("L1 = {l1} (at t' = 15)"),
         &format!(
             "X = {x:.4}, floor(X) + 1 = {}",
             oracle::phase1_length(&c, tr.normal[0], 4).map_err(|e| e.to_string())?

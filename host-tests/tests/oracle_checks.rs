@@ -103,7 +103,13 @@ fn erratum_phase1_bound_on_fig7() {
     assert!(
         (smp.omega[1] + smp.omega[2]).abs() <= band && (smp.omega[2] + smp.omega[3]).abs() <= band
     );
-    let measured_l1 = 1;
+    // the simulated transient phase I: the leading cylinders rolling with the plane at t' = 15
+    let measured_l1 = smp
+        .omega
+        .iter()
+        .take_while(|w| (*w - 1.0).abs() <= band)
+        .count();
+    assert!(measured_l1 >= 1);
     // the measured mean N_0 of the transient, against the oracle's transient structure
     let tail: Vec<f64> = r.samples[5_000..]
         .iter()
