@@ -77,8 +77,12 @@ pub struct Trajectory {
     pub segments: Vec<Segment>,
     /// First time each contact locked (became stuck after sliding or at the start).
     pub locks: Vec<(ContactId, f64)>,
-    /// Number of events.
+    /// Number of events (every root of a monitored function, whether or not a contact changes
+    /// state there).
     pub events: usize,
+    /// Times at which some contact changed between stuck and sliding (a release or a
+    /// capture): the events that cost a stepper which locates them to its step.
+    pub transitions: Vec<f64>,
     /// `Err` when the exact motion stops being admissible (the trajectory ends there).
     pub outcome: Result<(), String>,
 }
@@ -126,6 +130,14 @@ struct Modes {
     plane_q: Vec<i8>,
     contact: Vec<i8>,
     right_q: i8,
+}
+
+impl Modes {
+    /// Whether some contact is stuck in one of `self`, `before` and sliding in the other.
+    fn changes_stick(&self, before: &Modes) -> bool {
+        let flip = |a: &[i8], b: &[i8]| a.iter().zip(b).any(|(x, y)| (*x == 0) != (*y == 0));
+        flip(&self.plane, &before.plane) || flip(&self.contact, &before.contact)
+    }
 }
 
 /// Solution of the dense system, affine in `C`.
@@ -564,6 +576,7 @@ pub fn integrate(scene: &Scene, t_end: f64) -> Trajectory {
         segments: Vec::new(),
         locks: Vec::new(),
         events: 0,
+        transitions: Vec::new(),
         outcome: Ok(()),
     };
     let mut omega = if scene.omega0.is_empty() {
@@ -595,6 +608,9 @@ pub fn integrate(scene: &Scene, t_end: f64) -> Trajectory {
             }
         };
         g.snap(&mut omega, &m, &st);
+        if !traj.segments.is_empty() && m.changes_stick(&modes) {
+            traj.transitions.push(t);
+        }
         let c = g.c_at(t);
         let v = |i: usize| x.x0[i] + c * x.x1[i];
         // Admissibility of the exact forces.

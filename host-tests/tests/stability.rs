@@ -322,8 +322,13 @@ fn high_load_chatter() {
 
 /// Drives near the transition time (period 30, Fig. 7's chain locks within ~22-36 time
 /// units) and very slow (2 pi nu = 1e-4 over 2e4 time units, 2e5 steps): the implicit step
-/// against the exact reference. Releases are located to the step only: each event may cost
-/// `dt 2 a_max` once.
+/// against the exact reference, within the release allowance (`common::release_allowance`,
+/// `|a1| |C'| dt^2 / 8` per contact transition) and the round-off of the run. Measured:
+/// 2.1e-7 against 2.0e-5 (9 transitions) at period 30; 4.2e-11 against 1.6e-8 on the slow
+/// drive, where the allowance is 1e-10 and the tolerance is the round-off bound
+/// `64 (n + 1) L eps` of 2e5 steps (a worst-case linear sum; the measured round-off grows like
+/// a random walk). The drive at the wrong time level (`C(t + dt)` for the step mean) fails
+/// both: 1.9e-3 and 1.9e-4.
 #[test]
 fn slow_and_transition_time_drives() {
     for (w, dt, steps) in [
@@ -335,8 +340,7 @@ fn slow_and_transition_time_drives() {
         s.angular_frequency = w;
         let (e, reference) = error_vs_exact(&s);
         assert!(reference.outcome.is_ok());
-        let a_max = common::accel_bound(&s, 1.6 + 1.2);
-        let tol = (reference.events as f64 + 1.0) * dt * 2.0 * a_max * dt + 1e-9;
+        let tol = common::release_allowance(&s, &reference) + roundoff(steps, 4, f64::EPSILON);
         assert!(e <= tol, "w = {w}: {e} > {tol}");
     }
 }

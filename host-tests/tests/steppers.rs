@@ -216,7 +216,11 @@ proptest! {
 proptest! {
     #![proptest_config(common::config(24))]
 
-    /// Random scenes under `C + A cos(w t')`: within the release allowance of the test below.
+    /// Random scenes under `C + A cos(w t')`: within the release allowance
+    /// (`common::release_allowance`, `|a1| |C'| dt^2 / 8` per contact transition of the exact
+    /// reference) and the round-off of the run. The largest `error / tolerance` of the 24 cases
+    /// is 0.18 (1.1e-6 against 6.4e-6, 4 transitions); the drive at the wrong time level
+    /// (`C(t + dt)` for the step mean) fails it (5.4e-8 against 2.8e-10 in the first case).
     #[test]
     fn implicit_follows_the_exact_reference_under_random_drives(
         l in 1usize..=6,
@@ -236,7 +240,7 @@ proptest! {
         let reference = exact::integrate(&scene, t_end);
         prop_assume!(reference.outcome.is_ok());
         let a_max = common::accel_bound(&scene, c + amp + l as f64 * mu_plane);
-        let tol = (reference.events as f64 + 1.0) * dt * 2.0 * a_max * dt
+        let tol = common::release_allowance(&scene, &reference)
             + roundoff(scene.steps, l)
             + 1e-12 * (1.0 + t_end * a_max) * l as f64;
         match stepper_error(&scene, &reference) {

@@ -20,6 +20,37 @@ pub fn chatter(scene: &Scene, n_max: f64) -> f64 {
     scene.dt * accel_bound(scene, n_max)
 }
 
+/// What the contact transitions (releases and captures) of the exact reference cost the
+/// implicit stepper, which locates them to its step, under the drive
+/// `C(t') = C + A cos(w t')`. Between events the step is exact for the step-mean compression
+/// (the accelerations are affine in `C`, `a = a0 + C a1`, and the mean is exact). A stuck
+/// force leaves its cone at `t_r`; the stepper releases it from the start `t_s` of the step
+/// whose step-mean force (the force at the step's midpoint, to `O(dt^2)`) is outside the cone,
+/// so `|t_s - t_r| <= dt / 2`. The acceleration of the new state differs from the stepper's by
+/// `|a1| |C'| |t - t_r|` over that half step, so one release costs at most
+/// `|a1| |C'| dt^2 / 8` of velocity, with
+/// `a1` the exact reference's slope in the segment that the transition opens and
+/// `|C'| <= A w (|sin(w t_r)| + w dt)` over the step. A capture is located inside the step for
+/// the step-mean drive, so its time, and the velocities, are off by the same order. Second
+/// order, `K dt^2` per transition. A drive taken at the wrong time level (`C(t + dt)` for the
+/// step mean) costs as much at every step instead, `t / dt` times as much.
+pub fn release_allowance(scene: &Scene, reference: &rollchain_host::exact::Trajectory) -> f64 {
+    let (amp, w, dt) = (scene.amplitude, scene.angular_frequency, scene.dt);
+    reference
+        .transitions
+        .iter()
+        .map(|&t| {
+            let k = reference.segments.partition_point(|s| s.t0 < t);
+            let slope = reference
+                .segments
+                .get(k)
+                .map_or(0.0, |s| s.a1.iter().fold(0.0f64, |m, a| m.max(a.abs())));
+            let rate = amp * w * ((w * t).sin().abs() + w * dt);
+            0.125 * slope * rate * dt * dt
+        })
+        .sum()
+}
+
 pub struct Recorded {
     pub samples: Vec<Sample>,
     pub summary: Summary,
