@@ -349,31 +349,114 @@ fn regularized_steady_states_are_within_the_band() {
     }
 }
 
-/// Explicit and implicit regularised steps solve the same ODE: at a stable dt they agree to
-/// first order, `|difference| <= t a' dt` with `a'` the accelerations' rate of change bound
-/// `a_max / eps` (the Lipschitz constant of the law) times `a_max`.
+/// Explicit (forward Euler) and implicit (backward Euler) regularised steps solve the same
+/// ODE, each to first order, with leading errors of opposite sign: their largest difference
+/// over the run is `c dt` to leading order, so a quarter of the step divides it by 4.
+/// Measured on Fig. 6's chain (tanh, eps = 1e-2, 2 time units through the spin-up and
+/// capture): ratio 4.09, held to `4 +- 0.25`; a stepper that were the other one (difference 0)
+/// or of the wrong order (ratio 1 or 16) fails.
 #[test]
 fn regularized_explicit_and_implicit_agree() {
     let eps = 1e-2;
     let p = Params::new(0.4, 0.3).unwrap();
-    let dt = 1e-4;
-    let n = 20_000;
-    let mk = |implicit: bool| {
-        let st = if implicit {
-            Regularized::<f64, Tanh>::implicit(eps).unwrap()
-        } else {
-            Regularized::<f64, Tanh>::explicit(eps).unwrap()
+    let diff = |dt: f64| {
+        let mk = |implicit: bool| {
+            let st = if implicit {
+                Regularized::<f64, Tanh>::implicit(eps).unwrap()
+            } else {
+                Regularized::<f64, Tanh>::explicit(eps).unwrap()
+            };
+            Chain::<f64, 2>::new(p, Control::Total, Constant::new(4.0).unwrap(), dt)
+                .unwrap()
+                .with_stepper(st)
         };
-        let mut c = Chain::<f64, 2>::new(p, Control::Total, Constant::new(4.0).unwrap(), dt)
-            .unwrap()
-            .with_stepper(st);
-        c.run(n).unwrap();
-        *c.omega()
+        let (mut a, mut b) = (mk(false), mk(true));
+        let mut worst = 0.0f64;
+        for _ in 0..(2.0 / dt).round() as u64 {
+            a.step().unwrap();
+            b.step().unwrap();
+            for j in 0..2 {
+                worst = worst.max((a.omega()[j] - b.omega()[j]).abs());
+            }
+        }
+        worst
     };
-    let (a, b) = (mk(false), mk(true));
-    let a_max = 2.0 * (2.0 * 0.4 * 4.0 + 0.3 * (1.0 + 2.0 * 0.4 * 4.0));
-    let tol = n as f64 * dt * dt * a_max * a_max / eps;
-    for j in 0..2 {
-        assert!((a[j] - b[j]).abs() <= tol, "{a:?} vs {b:?} (tol {tol})");
+    let (coarse, fine) = (diff(1e-3), diff(2.5e-4));
+    assert!(fine > 0.0, "explicit and implicit steps coincide");
+    let ratio = coarse / fine;
+    assert!(
+        (ratio - 4.0).abs() <= 0.25,
+        "{coarse} / {fine} = {ratio} (first order: 4)"
+    );
+}
+
+/// Scenes for the regularised steppers: Fig. 7's chain with wall friction, under the left
+/// control, and under Fig. 8's drive.
+fn regularized_scenes() -> Vec<(&'static str, Scene, f64)> {
+    let mut walls = Scene::new(4, 0.4, 0.3, 1.6, 0.1, 0);
+    walls.mu_wall = 0.25;
+    let mut left = Scene::new(4, 0.4, 0.3, 0.6, 0.1, 0);
+    left.control = Control::Left;
+    let mut driven = Scene::new(4, 0.4, 0.3, 1.58, 0.1, 0);
+    driven.amplitude = 0.2;
+    driven.angular_frequency = 0.2;
+    vec![
+        ("walls", walls, 40.0),
+        ("left", left, 40.0),
+        ("driven", driven, 60.0),
+    ]
+}
+
+/// The regularised steppers against the exact reference, on walls with `mu'' > 0`, under the
+/// left control and under a drive, for the whole run: the error is first order in `eps` with
+/// its constant. With the ramp a stuck contact creeps at `|u| <= eps` (`T = mu N u / eps`
+/// inside the band) and a sliding one feels exactly the Coulomb force, so a cylinder `k`
+/// stuck contacts from its ground is within `k eps` of the exact motion, and the release and
+/// capture times shift by what it takes to cross the band: `e <= L eps`. Measured:
+/// 1.41-1.82 eps for both ramp steppers on all three scenes, at eps = 1e-2 and 1e-3 alike. The
+/// tanh law creeps at `eps atanh(T / (mu N))`, which exceeds `eps` once `|T| > 0.76 mu N` and
+/// has no band to derive; it is measured, 1.89-4.19 eps, and held to `2 L eps`. At
+/// `dt <= eps / 8` the time-step error is below 1 % of this (eps / 8 and eps / 32 agree
+/// within 0.7 %). Order one in `eps`: at constant compression the run at `eps / 10` (and
+/// `dt / 10`) is the same motion on a tenth of the scale, so the error ratio is 0.1 exactly
+/// (measured 0.10000); under the drive it is 0.1001 for the ramp and 0.1161 for tanh, held to
+/// `0.1 +- 0.002` and `0.1 +- 0.02`. Dropping wall friction from the regularised law leaves
+/// an `O(1)` error on the walls scene.
+#[test]
+fn regularized_steppers_follow_the_exact_reference_to_order_eps() {
+    for (name, base, t_end) in regularized_scenes() {
+        let reference = exact::integrate(&base, t_end);
+        assert!(reference.outcome.is_ok(), "{name}: {:?}", reference.outcome);
+        let l = base.cylinders as f64;
+        // (law, error constant, first-order ratio tolerance)
+        for (law, k, r) in [(LawChoice::Ramp, l, 2e-3), (LawChoice::Tanh, 2.0 * l, 0.02)] {
+            let steppers = [
+                StepperChoice::Regularized { law, epsilon: 0.0 },
+                StepperChoice::RegularizedImplicit { law, epsilon: 0.0 },
+            ];
+            for st in steppers {
+                let err = |eps: f64| {
+                    let st = match st {
+                        StepperChoice::Regularized { law, .. } => {
+                            StepperChoice::Regularized { law, epsilon: eps }
+                        }
+                        _ => StepperChoice::RegularizedImplicit { law, epsilon: eps },
+                    };
+                    let mut s = base.clone().with_stepper(st);
+                    s.dt = eps / 8.0;
+                    s.steps = (t_end / s.dt).round() as u64;
+                    stepper_error(&s, &reference).unwrap()
+                };
+                let (coarse, fine) = (err(1e-2), err(1e-3));
+                for (eps, e) in [(1e-2, coarse), (1e-3, fine)] {
+                    assert!(e <= k * eps, "{name} {st:?} eps = {eps}: {e} > {k} eps");
+                }
+                let ratio = fine / coarse;
+                assert!(
+                    (ratio - 0.1).abs() <= r,
+                    "{name} {st:?}: error ratio {ratio} for eps / 10 (first order: 0.1)"
+                );
+            }
+        }
     }
 }
