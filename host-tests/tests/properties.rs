@@ -87,35 +87,7 @@ proptest! {
         mu_plane in 0.1..0.4f64,
         excess in 0.1..0.8f64,
     ) {
-        let c = l as f64 * mu_plane + excess;
-        let s = Scene::new(l, mu, mu_plane, c, 0.005, 0);
-        let pred = oracle::steady_pattern(l, &s.coefficients(), Control::Total, c).unwrap();
-        prop_assume!(pred.is_some());
-        let pred = pred.unwrap();
-        let tr = &pred.transient;
-        prop_assume!(tr.l1 == l || tr.accel.abs() >= 0.01);
-        let band = chatter(&s, c);
-        let steady = steady_state(&s, band)?;
-        // A cylinder k contacts along a stuck cluster from a rolling one deviates by up to k + 1
-        // one-step bands (each stuck contact's relative velocity stays within one band).
-        let tol = l as f64 * band;
-        for w in &steady.omega_mean {
-            prop_assert!((w.abs() - 1.0).abs() <= tol, "mean omega' {w} not within {tol} of +-1 ({:?})", steady.omega_mean);
-        }
-        prop_assert_eq!(rollchain_host::run::pattern_of(&steady.omega_mean), pred.pattern.clone());
-        if tr.l1 >= 1 && tr.l1 < l {
-            let x = oracle::phase1_bound(&s.coefficients(), tr.normal[0]).unwrap();
-            // Lower bound: when the phase is cut by the force criterion, not by a cylinder
-            // that decelerates from the start.
-            let spin_up = oracle::all_sliding_accel(l, &s.coefficients(), Control::Total, c);
-            if spin_up.iter().take_while(|&&a| a > 0.0).count() > tr.l1 {
-                prop_assert!(tr.l1 as f64 > x - 1e-9, "L1 = {} but X = {x}", tr.l1);
-            }
-            if tr.l1 >= 2 {
-                prop_assert!(tr.l1 as f64 <= x + 1.0 + 1e-9, "L1 = {} but X + 1 = {}", tr.l1, x + 1.0);
-            }
-            prop_assert_eq!(pred.leading_plus, tr.l1 + usize::from(tr.accel > 0.0));
-        }
+        steady_states_are_plus_minus_one_and_match_the_oracle_case(l, mu, mu_plane, excess)?;
     }
 
     /// A chain started counter-rotating, omega' = (a, -a, a, ...) with |a| < 1 between
@@ -131,32 +103,7 @@ proptest! {
         a in prop_oneof![-0.5..-0.1f64, 0.1..0.5f64],
         extra in 1.0..3.0f64,
     ) {
-        let c = l as f64 * mu_plane + extra;
-        let mut s = Scene::new(l, mu, mu_plane, c, 0.002, 0);
-        let tr = oracle::two_phase(l, &s.coefficients(), Control::Total, c, 0).unwrap();
-        prop_assume!(tr.array_sticks && tr.admissible);
-        let accel = oracle::counter_rotating_accel(mu_plane, l, 0.0, 0.0).unwrap();
-        prop_assert!((accel - tr.accel).abs() <= 1e-12);
-        // run until the first cylinder has moved by 0.4 (or 100 time units)
-        let t_run = (0.4 / accel.abs()).min(100.0);
-        s.steps = (t_run / s.dt) as u64;
-        s.omega0 = (0..l).map(|i| if i % 2 == 0 { a } else { -a }).collect();
-        let r = try_record(&s);
-        // chatter-induced inadmissibility of the sign ansatz: not a statement about Eq. (17)
-        prop_assume!(r.is_ok());
-        let r = r.unwrap();
-        let band = chatter(&s, r.n_max);
-        let (measured, tol) = endpoint_slope(&r.omega(0), band);
-        prop_assert!((measured - accel).abs() <= tol, "slope {measured} vs Eq. (17) {accel}, tol {tol}");
-        // averaged forces against Eq. (18)
-        let n = r.samples.len() as f64;
-        let alpha = oracle::alpha(mu_plane).unwrap();
-        let tol_t = tol * alpha.powi(l as i32) * l as f64;
-        for k in 1..l {
-            let mean_t = r.samples.iter().map(|x| x.forces.as_ref().unwrap().tangential[k]).sum::<f64>() / n;
-            let exact = oracle::counter_rotating_tangential(mu_plane, l, 0.0, 0.0, k).unwrap();
-            prop_assert!((mean_t - exact).abs() <= tol_t, "T_{k}: mean {mean_t} vs Eq. (18) {exact}, tol {tol_t}");
-        }
+        counter_rotating_array_accelerates_as_eq17_case(l, mu, mu_plane, a, extra)?;
     }
 
     /// Phase-I force growth: in the steady state, the time-averaged tangential forces of the
@@ -171,25 +118,7 @@ proptest! {
         mu_plane in 0.15..0.3f64,
         excess in 0.05..0.3f64,
     ) {
-        let l = 8;
-        let c = l as f64 * mu_plane + excess;
-        let s = Scene::new(l, mu, mu_plane, c, 0.005, 0);
-        let pred = oracle::steady_pattern(l, &s.coefficients(), Control::Total, c).unwrap();
-        prop_assume!(pred.as_ref().is_some_and(|p| p.leading_plus >= 3 && p.transient.accel.abs() > 0.01));
-        let pred = pred.unwrap();
-        let band = chatter(&s, c);
-        let steady = steady_state(&s, band)?;
-        let q = (1.0 + mu) / (1.0 - mu);
-        let per = mu * steady.residual / (2.0 * (1.0 - mu)) + 1e-12;
-        let n0 = steady.normal_mean[0];
-        let mut tol = 0.0;
-        // contacts 1..leading_plus-1 join two rolling cylinders
-        for i in 1..pred.leading_plus {
-            tol = q * tol + per;
-            let exact = oracle::phase1_tangential(mu, 0.0, n0, i).unwrap();
-            let mean_t = steady.tangential_mean[i];
-            prop_assert!((mean_t - exact).abs() <= tol, "T_{i}: {mean_t} vs {exact} (tol {tol})");
-        }
+        phase1_forces_grow_geometrically_case(mu, mu_plane, excess)?;
     }
 }
 
@@ -209,22 +138,254 @@ proptest! {
         mu_wall in 0.05..0.6f64,
         excess in 0.1..1.5f64,
     ) {
-        let c = l as f64 * mu_plane + excess;
-        let mut s = Scene::new(l, mu, mu_plane, c, 0.005, 0);
-        s.mu_wall = mu_wall;
-        let band = chatter(&s, c);
-        let steady = steady_state(&s, band)?;
-        // as above: up to L one-step bands along a stuck cluster
-        let tol = l as f64 * band;
-        for w in &steady.omega_mean {
-            let d = [(w - 1.0).abs(), w.abs(), (w + 1.0).abs()].into_iter().fold(f64::INFINITY, f64::min);
-            prop_assert!(d <= tol, "mean omega' {w} not within {tol} of -1, 0, 1 ({:?})", steady.omega_mean);
-        }
-        if l == 1 {
-            let up = oracle::one_cylinder_accel(mu_plane, mu_wall, c, 1.0);
-            prop_assume!(up.abs() > 1e-3);
-            let expected = if up < 0.0 { 0.0 } else { 1.0 };
-            prop_assert!((steady.omega_mean[0] - expected).abs() <= band);
-        }
+        wall_friction_adds_the_jammed_state_case(l, mu, mu_plane, mu_wall, excess)?;
     }
+}
+
+fn steady_states_are_plus_minus_one_and_match_the_oracle_case(
+    l: usize,
+    mu: f64,
+    mu_plane: f64,
+    excess: f64,
+) -> Result<(), TestCaseError> {
+    let c = l as f64 * mu_plane + excess;
+    let s = Scene::new(l, mu, mu_plane, c, 0.005, 0);
+    let pred = oracle::steady_pattern(l, &s.coefficients(), Control::Total, c).unwrap();
+    prop_assume!(pred.is_some());
+    let pred = pred.unwrap();
+    let tr = &pred.transient;
+    prop_assume!(tr.l1 == l || tr.accel.abs() >= 0.01);
+    let band = chatter(&s, c);
+    let steady = steady_state(&s, band)?;
+    // A cylinder k contacts along a stuck cluster from a rolling one deviates by up to k + 1
+    // one-step bands (each stuck contact's relative velocity stays within one band).
+    let tol = l as f64 * band;
+    for w in &steady.omega_mean {
+        prop_assert!(
+            (w.abs() - 1.0).abs() <= tol,
+            "mean omega' {w} not within {tol} of +-1 ({:?})",
+            steady.omega_mean
+        );
+    }
+    prop_assert_eq!(
+        rollchain_host::run::pattern_of(&steady.omega_mean),
+        pred.pattern.clone()
+    );
+    if tr.l1 >= 1 && tr.l1 < l {
+        let x = oracle::phase1_bound(&s.coefficients(), tr.normal[0]).unwrap();
+        // Lower bound: when the phase is cut by the force criterion, not by a cylinder
+        // that decelerates from the start.
+        let spin_up = oracle::all_sliding_accel(l, &s.coefficients(), Control::Total, c);
+        if spin_up.iter().take_while(|&&a| a > 0.0).count() > tr.l1 {
+            prop_assert!(tr.l1 as f64 > x - 1e-9, "L1 = {} but X = {x}", tr.l1);
+        }
+        if tr.l1 >= 2 {
+            prop_assert!(
+                tr.l1 as f64 <= x + 1.0 + 1e-9,
+                "L1 = {} but X + 1 = {}",
+                tr.l1,
+                x + 1.0
+            );
+        }
+        prop_assert_eq!(pred.leading_plus, tr.l1 + usize::from(tr.accel > 0.0));
+    }
+    Ok(())
+}
+
+fn counter_rotating_array_accelerates_as_eq17_case(
+    l: usize,
+    mu: f64,
+    mu_plane: f64,
+    a: f64,
+    extra: f64,
+) -> Result<(), TestCaseError> {
+    let c = l as f64 * mu_plane + extra;
+    let mut s = Scene::new(l, mu, mu_plane, c, 0.002, 0);
+    let tr = oracle::two_phase(l, &s.coefficients(), Control::Total, c, 0).unwrap();
+    prop_assume!(tr.array_sticks && tr.admissible);
+    let accel = oracle::counter_rotating_accel(mu_plane, l, 0.0, 0.0).unwrap();
+    prop_assert!((accel - tr.accel).abs() <= 1e-12);
+    // run until the first cylinder has moved by 0.4 (or 100 time units)
+    let t_run = (0.4 / accel.abs()).min(100.0);
+    s.steps = (t_run / s.dt) as u64;
+    s.omega0 = (0..l).map(|i| if i % 2 == 0 { a } else { -a }).collect();
+    let r = try_record(&s);
+    // chatter-induced inadmissibility of the sign ansatz: not a statement about Eq. (17)
+    prop_assume!(r.is_ok());
+    let r = r.unwrap();
+    let band = chatter(&s, r.n_max);
+    let (measured, tol) = endpoint_slope(&r.omega(0), band);
+    prop_assert!(
+        (measured - accel).abs() <= tol,
+        "slope {measured} vs Eq. (17) {accel}, tol {tol}"
+    );
+    // averaged forces against Eq. (18)
+    let n = r.samples.len() as f64;
+    let alpha = oracle::alpha(mu_plane).unwrap();
+    let tol_t = tol * alpha.powi(l as i32) * l as f64;
+    for k in 1..l {
+        let mean_t = r
+            .samples
+            .iter()
+            .map(|x| x.forces.as_ref().unwrap().tangential[k])
+            .sum::<f64>()
+            / n;
+        let exact = oracle::counter_rotating_tangential(mu_plane, l, 0.0, 0.0, k).unwrap();
+        prop_assert!(
+            (mean_t - exact).abs() <= tol_t,
+            "T_{k}: mean {mean_t} vs Eq. (18) {exact}, tol {tol_t}"
+        );
+    }
+    Ok(())
+}
+
+fn phase1_forces_grow_geometrically_case(
+    mu: f64,
+    mu_plane: f64,
+    excess: f64,
+) -> Result<(), TestCaseError> {
+    let l = 8;
+    let c = l as f64 * mu_plane + excess;
+    let s = Scene::new(l, mu, mu_plane, c, 0.005, 0);
+    let pred = oracle::steady_pattern(l, &s.coefficients(), Control::Total, c).unwrap();
+    prop_assume!(pred
+        .as_ref()
+        .is_some_and(|p| p.leading_plus >= 3 && p.transient.accel.abs() > 0.01));
+    let pred = pred.unwrap();
+    let band = chatter(&s, c);
+    let steady = steady_state(&s, band)?;
+    let q = (1.0 + mu) / (1.0 - mu);
+    let per = mu * steady.residual / (2.0 * (1.0 - mu)) + 1e-12;
+    let n0 = steady.normal_mean[0];
+    let mut tol = 0.0;
+    // contacts 1..leading_plus-1 join two rolling cylinders
+    for i in 1..pred.leading_plus {
+        tol = q * tol + per;
+        let exact = oracle::phase1_tangential(mu, 0.0, n0, i).unwrap();
+        let mean_t = steady.tangential_mean[i];
+        prop_assert!(
+            (mean_t - exact).abs() <= tol,
+            "T_{i}: {mean_t} vs {exact} (tol {tol})"
+        );
+    }
+    Ok(())
+}
+
+fn wall_friction_adds_the_jammed_state_case(
+    l: usize,
+    mu: f64,
+    mu_plane: f64,
+    mu_wall: f64,
+    excess: f64,
+) -> Result<(), TestCaseError> {
+    let c = l as f64 * mu_plane + excess;
+    let mut s = Scene::new(l, mu, mu_plane, c, 0.005, 0);
+    s.mu_wall = mu_wall;
+    let band = chatter(&s, c);
+    let steady = steady_state(&s, band)?;
+    // as above: up to L one-step bands along a stuck cluster
+    let tol = l as f64 * band;
+    for w in &steady.omega_mean {
+        let d = [(w - 1.0).abs(), w.abs(), (w + 1.0).abs()]
+            .into_iter()
+            .fold(f64::INFINITY, f64::min);
+        prop_assert!(
+            d <= tol,
+            "mean omega' {w} not within {tol} of -1, 0, 1 ({:?})",
+            steady.omega_mean
+        );
+    }
+    if l == 1 {
+        let up = oracle::one_cylinder_accel(mu_plane, mu_wall, c, 1.0);
+        prop_assume!(up.abs() > 1e-3);
+        let expected = if up < 0.0 { 0.0 } else { 1.0 };
+        prop_assert!((steady.omega_mean[0] - expected).abs() <= band);
+    }
+    Ok(())
+}
+
+/// The counterexamples proptest once shrank to (they were kept in
+/// `properties.proptest-regressions`, which a fixed-seed run with persistence off never read),
+/// replayed as ordinary cases. Three run to their checks and must pass. Four are now rejected
+/// by assumptions that were added after they were found (the sign ansatz lifting off, no
+/// oracle prediction, a phase I shorter than 3): they are replayed and must be rejected by
+/// exactly that assumption, so that widening the generators (running the stick-capturing
+/// stepper where the sign ansatz lifts off) moves them into the first list.
+#[test]
+fn recorded_counterexamples() {
+    use steady_states_are_plus_minus_one_and_match_the_oracle_case as steady;
+    // (case, result, None if it must run to its checks and pass, or the assumption that
+    // must reject it)
+    let cases: [(&str, Result<(), TestCaseError>, Option<&str>); 7] = [
+        (
+            "walls L = 6",
+            wall_friction_adds_the_jammed_state_case(
+                6,
+                0.2527301523820909,
+                0.1976126500853639,
+                0.10204730058767099,
+                1.1568014857226274,
+            ),
+            None,
+        ),
+        (
+            "steady L = 2",
+            steady(2, 0.3991834902965996, 0.1, 0.1),
+            None,
+        ),
+        (
+            "steady L = 3",
+            steady(
+                3,
+                0.14480928181724742,
+                0.11849344548731411,
+                0.5175483412295787,
+            ),
+            Some("pred.is_some()"),
+        ),
+        (
+            "steady L = 4",
+            steady(
+                4,
+                0.24253643118542828,
+                0.16177100749896992,
+                0.2759601447987652,
+            ),
+            None,
+        ),
+        (
+            "phase1 a",
+            phase1_forces_grow_geometrically_case(
+                0.12462362240267343,
+                0.24158544799539225,
+                0.20755340386432744,
+            ),
+            Some("leading_plus >= 3"),
+        ),
+        (
+            "phase1 b",
+            phase1_forces_grow_geometrically_case(0.12300489721988217, 0.15, 0.1451106534763684),
+            Some("leading_plus >= 3"),
+        ),
+        (
+            "eq17 L = 4",
+            counter_rotating_array_accelerates_as_eq17_case(
+                4,
+                0.7127335419065364,
+                0.11792750830214835,
+                0.0,
+                1.0,
+            ),
+            Some("r.is_ok()"),
+        ),
+    ];
+    let wrong: Vec<String> = cases
+        .iter()
+        .filter_map(|(name, r, why)| match (r, why) {
+            (Ok(()), None) => None,
+            (Err(TestCaseError::Reject(m)), Some(w)) if m.message().contains(w) => None,
+            _ => Some(format!("{name}: {r:?} (expected {why:?})")),
+        })
+        .collect();
+    assert!(wrong.is_empty(), "{wrong:#?}");
 }

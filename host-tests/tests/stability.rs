@@ -165,10 +165,14 @@ fn large_wall_friction() {
     }
 }
 
-/// The force balance (8) `N_i - N_{i-1} = S_i` at L = 256, f64 and f32, implicit step from
-/// rest to the steady state: the residual stays within `L eps N_max` (each recurrence step
-/// adds at most one rounding of size `eps N`).
-fn balance_residual<F: Float>(eps: f64) -> (f64, f64) {
+/// Forces of a chain at rest, L = 256, f64 and f32: the implicit step from rest until a
+/// step leaves every `omega'` unchanged, then Eq. (10) read from the reported forces,
+/// `T_{i-1} + T_i + S_i = 0` for every cylinder (the step builds (8) and (9) into its sweep,
+/// but (10) holds only if it found the right stuck forces), and every force inside its
+/// Coulomb cone, `|T_k| <= mu N_k`, `|S_i| <= mu' R_i`. Residuals relative to the size of
+/// the terms, `|T_{i-1}| + |T_i| + |S_i|` and `mu N_k` or `mu' R_i`: returns the worst of each
+/// and the steps taken.
+fn rest_residual<F: Float>() -> (f64, f64, u64) {
     let p = Params::<F>::new(F::from_f64(0.05), F::from_f64(0.1)).unwrap();
     let mut c = Chain::<F, 256>::new(
         p,
@@ -179,32 +183,48 @@ fn balance_residual<F: Float>(eps: f64) -> (f64, f64) {
     .unwrap()
     .with_stepper(Implicit::default());
     let mut f = Forces::<F, 256>::default();
-    let mut worst = 0.0f64;
-    let mut n_max = 0.0f64;
-    for _ in 0..400 {
+    let mut steps = 0;
+    loop {
+        let before = *c.omega();
         c.step_observed(&mut f).unwrap();
-        let mut nl = f.n_left.to_f64();
-        for j in 0..256 {
-            let n = f.normal[j].to_f64();
-            worst = worst.max((n - nl - f.plane[j].to_f64()).abs());
-            n_max = n_max.max(n.abs());
-            nl = n;
+        steps += 1;
+        if *c.omega() == before || steps == 20_000 {
+            break;
         }
     }
-    let _ = eps;
-    (worst, n_max)
+    let (mu, mup) = (0.05, 0.1);
+    let (mut balance, mut cone) = (0.0f64, 0.0f64);
+    let mut t_prev = f.t_left.to_f64();
+    for j in 0..256 {
+        let (n, t) = (f.normal[j].to_f64(), f.tangential[j].to_f64());
+        let (r, s) = (f.reaction[j].to_f64(), f.plane[j].to_f64());
+        let size = t_prev.abs() + t.abs() + s.abs();
+        balance = balance.max((t_prev + t + s).abs() / size);
+        let mu_k = if j == 255 { 0.0 } else { mu };
+        cone = cone
+            .max((t.abs() - mu_k * n) / (mu * n))
+            .max((s.abs() - mup * r) / (mup * r));
+        t_prev = t;
+    }
+    (balance, cone, steps)
 }
 
 #[test]
 fn long_chain_force_balance() {
-    let (r64, n64) = balance_residual::<f64>(f64::EPSILON);
-    assert!(r64 <= 256.0 * f64::EPSILON * n64, "f64 residual {r64}");
-    let (r32, n32) = balance_residual::<f32>(f32::EPSILON as f64);
-    assert!(
-        r32 <= 256.0 * f32::EPSILON as f64 * n32,
-        "f32 residual {r32}"
-    );
-    println!("L = 256 balance residual: f64 {r64:.3e}, f32 {r32:.3e} (N_max {n64:.1})");
+    for (name, (balance, cone, steps), eps) in [
+        ("f64", rest_residual::<f64>(), f64::EPSILON),
+        ("f32", rest_residual::<f32>(), f32::EPSILON as f64),
+    ] {
+        assert!(steps < 20_000, "{name}: no rest in {steps} steps");
+        // Two roundings of the three-term sum and one of each force: 4 eps of the terms'
+        // size. Measured: 0.32 / 0.63 eps (f64), 0.33 / 1.12 eps (f32), after 1002 steps.
+        let tol = 4.0 * eps;
+        assert!(
+            balance <= tol,
+            "{name}: Eq. (10) residual {balance} > {tol}"
+        );
+        assert!(cone <= tol, "{name}: a force {cone} outside its cone");
+    }
 }
 
 /// The closed forms with alpha^L3 and ((1 + mu)/(1 - mu))^i at L = 256, mu' = 0.9
