@@ -426,3 +426,34 @@ fn error_messages_are_readable() {
     let e = Params::new(0.4, 1e20).unwrap_err();
     assert!(e.to_string().contains("= 4e19 "), "{e}");
 }
+
+/// The contact accessors of `Forces` against the balance laws, on Fig. 7's chain with rough
+/// walls under the sign ansatz (which computes the accelerations from the forces): Eq. (8)
+/// `S_i = N_i - N_{i-1}`, Eq. (9) `R_i = 1 - T_i + T_{i-1}` and Eq. (10)
+/// `a_i = 2 (T_{i-1} + T_i + S_i)` read through `normal_at(k)` and `tangential_at(k)`,
+/// `k = 0..=L`, every step while the chain spins up; both accessors give `None` past the
+/// right wall. Residuals: a few roundings of forces of size `C`, `16 eps (1 + C)`.
+#[test]
+fn force_accessors_satisfy_the_balance_laws() {
+    let c = 1.6;
+    let p = Params::with_wall_friction(0.4, 0.3, 0.2).unwrap();
+    let drive = Constant::new(c).unwrap();
+    let mut chain =
+        Chain::<f64, 4, _, WallFriction<f64>>::new(p, Control::Total, drive, 0.01).unwrap();
+    assert_eq!(Constant::new(c).unwrap().value(), c);
+    let mut f = Forces::<f64, 4>::default();
+    let tol = 16.0 * f64::EPSILON * (1.0 + c);
+    for _ in 0..500 {
+        chain.step_observed(&mut f).unwrap();
+        assert_eq!(f.compression, c);
+        assert_eq!((f.normal_at(5), f.tangential_at(5)), (None, None));
+        for i in 1..=4 {
+            let (n, m) = (f.normal_at(i).unwrap(), f.normal_at(i - 1).unwrap());
+            let (t, tl) = (f.tangential_at(i).unwrap(), f.tangential_at(i - 1).unwrap());
+            let (r, s, a) = (f.reaction[i - 1], f.plane[i - 1], f.accel[i - 1]);
+            assert!((s - (n - m)).abs() <= tol, "(8) at {i}: {s} vs {}", n - m);
+            assert!((r - (1.0 - t + tl)).abs() <= tol, "(9) at {i}");
+            assert!((a - 2.0 * (tl + t + s)).abs() <= 2.0 * tol, "(10) at {i}");
+        }
+    }
+}

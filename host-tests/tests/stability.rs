@@ -165,10 +165,11 @@ fn large_wall_friction() {
     }
 }
 
-/// Forces of a chain at rest, L = 256, f64 and f32: the implicit step from rest until a
-/// step leaves every `omega'` unchanged, then Eq. (10) read from the reported forces,
+/// Forces of a steady chain, L = 256, f64 and f32: the implicit step from rest until a step
+/// leaves every `omega'` unchanged (the steady state, zero acceleration), then Eq. (10) read from the reported forces,
 /// `T_{i-1} + T_i + S_i = 0` for every cylinder (the step builds (8) and (9) into its sweep,
-/// but (10) holds only if it found the right stuck forces), and every force inside its
+/// but (10) holds only if it found the right stuck forces), Eq. (9)
+/// `R_i = 1 - T_i + T_{i-1}` (which a wrong build would break), and every force inside its
 /// Coulomb cone, `|T_k| <= mu N_k`, `|S_i| <= mu' R_i`. Residuals relative to the size of
 /// the terms, `|T_{i-1}| + |T_i| + |S_i|` and `mu N_k` or `mu' R_i`: returns the worst of each
 /// and the steps taken.
@@ -200,6 +201,8 @@ fn rest_residual<F: Float>() -> (f64, f64, u64) {
         let (r, s) = (f.reaction[j].to_f64(), f.plane[j].to_f64());
         let size = t_prev.abs() + t.abs() + s.abs();
         balance = balance.max((t_prev + t + s).abs() / size);
+        // (9), built into the sweep: a wrong build shows here, not in (10)
+        balance = balance.max((r - (1.0 - t + t_prev)).abs() / (1.0 + t.abs() + t_prev.abs()));
         let mu_k = if j == 255 { 0.0 } else { mu };
         cone = cone
             .max((t.abs() - mu_k * n) / (mu * n))
