@@ -96,6 +96,14 @@ impl Trajectory {
     pub fn end(&self) -> f64 {
         self.segments.last().map_or(0.0, |s| s.t1)
     }
+    /// Tangential forces `T_0..T_L` at `t` (clamped to the computed range); at an event, those
+    /// of the segment that starts there.
+    pub fn tangential_at(&self, t: f64) -> Vec<f64> {
+        let k = self.segments.partition_point(|s| s.t1 <= t);
+        let s = &self.segments[k.min(self.segments.len() - 1)];
+        let c = self.c0 + self.amp * (self.w * t).cos();
+        s.tan0.iter().zip(&s.tan1).map(|(a, b)| a + c * b).collect()
+    }
     /// `omega'(t)` (clamped to the computed range).
     pub fn omega_at(&self, t: f64) -> Vec<f64> {
         let k = self.segments.partition_point(|s| s.t1 < t);

@@ -246,7 +246,8 @@ struct SimulateArgs {
     /// through). The file appears only when the run succeeds.
     #[arg(long)]
     csv: Option<PathBuf>,
-    /// Include the contact forces (CSV and JSON).
+    /// Include the contact forces (CSV and JSON): the sign ansatz's solve at each sample's
+    /// t', or, for the other steppers, the forces they imposed over the step ending there
     #[arg(long)]
     forces: bool,
     /// Print one JSON object on stdout.

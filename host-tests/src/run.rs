@@ -145,10 +145,14 @@ pub fn run_with_progress(
         None
     };
     record(&sample(chain.as_ref(), initial.clone().filter(|_| forces)));
+    // The sign ansatz's forces at t' are a function of the state (its solve at t'); the other
+    // steppers report the forces they imposed over the step that ended at t' (a stuck
+    // contact's force is theirs, not the sign ansatz's `sgn(0) = 0`).
+    let own = forces && !matches!(scene.stepper, crate::sim::StepperChoice::Sign);
     for n in 1..=scene.steps {
         let in_tail = n > scene.steps - tail.min(scene.steps);
-        // the tail's N_0 comes from the step's own solve; samples re-solve at the new state
-        chain.step(if in_tail { Some(&mut f) } else { None })?;
+        // the tail's N_0 comes from the step's own solve
+        chain.step(if in_tail || own { Some(&mut f) } else { None })?;
         if in_tail {
             for (s, w) in sum.iter_mut().zip(chain.omega()) {
                 *s += w;
@@ -156,7 +160,11 @@ pub fn run_with_progress(
             n_left_sum += f.normal[0];
         }
         if n % every == 0 || n == scene.steps {
-            let fs = if forces { Some(chain.forces()?) } else { None };
+            let fs = match (forces, own) {
+                (false, _) => None,
+                (true, true) => Some(f.clone()),
+                (true, false) => Some(chain.forces()?),
+            };
             record(&sample(chain.as_ref(), fs));
         }
         if n % PROGRESS_EVERY == 0 && !progress(n) {
@@ -171,7 +179,11 @@ pub fn run_with_progress(
     };
     let pattern = pattern_of(&omega_mean);
     let leading_rolling = pattern.chars().take_while(|&c| c == '+').count();
-    let final_forces = if forces { Some(chain.forces()?) } else { None };
+    let final_forces = match (forces, own && scene.steps > 0) {
+        (false, _) => None,
+        (true, true) => Some(f.clone()),
+        (true, false) => Some(chain.forces()?),
+    };
     let summary = Summary {
         t_end: chain.time(),
         steps: scene.steps,

@@ -12,8 +12,9 @@ proptest! {
     #![proptest_config(config(256))]
 
     /// Eq. (14): with every contact sliding forward (omega' = 0.5 everywhere), an interior
-    /// cylinder accelerates at exactly 4 (T_{i-1} - T*). Round-off: the kernel's accel is a sum
-    /// of O(C) terms, bound 32 eps (1 + C).
+    /// cylinder accelerates at exactly 4 (T_{i-1} - T*), with `T_{i-1}` from the independent
+    /// dense solve (`reference::solve`), not the kernel's. Round-off: the kernel's accel is a
+    /// sum of O(C) terms and the dense solve is backward stable, bound 64 eps (1 + C).
     #[test]
     fn eq14_t_star(l in 3usize..=12, mu in 0.0..0.9f64, mu_plane in 0.0..0.9f64, extra in 0.0..3.0f64) {
         let c = l as f64 * mu_plane + extra;
@@ -23,9 +24,11 @@ proptest! {
         prop_assume!(f.is_ok());
         let f = f.unwrap();
         let ts = oracle::t_star(mu, mu_plane);
+        let dense = rollchain_host::reference::solve(mu, mu_plane, 0.0, Control::Total, c, &s.omega0).unwrap();
         for i in 2..l {
             let a = f.accel[i - 1];
-            prop_assert!((a - 4.0 * (f.tangential[i - 1] - ts)).abs() <= 32.0 * f64::EPSILON * (1.0 + c));
+            // dense.tangential is T_0..T_L: T_{i-1} of cylinder i
+            prop_assert!((a - 4.0 * (dense.tangential[i - 1] - ts)).abs() <= 64.0 * f64::EPSILON * (1.0 + c));
         }
         // and the closed form of the whole start-up state
         let start = oracle::all_sliding_accel(l, &Coefficients { mu, mu_plane, mu_wall: 0.0 }, Control::Total, c);

@@ -7,7 +7,13 @@ use proptest::prelude::*;
 use rollchain::{Control, StepError};
 use rollchain_host::oracle;
 use rollchain_host::reference;
-use rollchain_host::sim::{build, Scene};
+use rollchain_host::sim::{build, Scene, StepperChoice};
+
+/// Round-off of `n` steps of an L-cylinder chain: a few roundings per step and cylinder,
+/// `64 (n + 1) L eps`.
+fn roundoff(n: u64, l: usize) -> f64 {
+    64.0 * (n as f64 + 1.0) * l as f64 * f64::EPSILON
+}
 
 /// Angular velocities with exact zeros of the relative velocities mixed in, so that the
 /// `sgn(0) = 0` branches are exercised.
@@ -91,13 +97,13 @@ proptest! {
     }
 
     /// A chain started counter-rotating, omega' = (a, -a, a, ...) with |a| < 1 between
-    /// frictionless walls, is one counter-rotating array (T_0 = T_L = 0): it accelerates by
-    /// Eq. (17), and its time-averaged tangential forces are those of Eq. (18). Tolerance:
-    /// the chatter band over the window for the slope; for the forces the same residual
-    /// amplified by at most alpha per contact of the recurrence (16).
+    /// frictionless walls, is one counter-rotating array (T_0 = T_L = 0): under the
+    /// stick-capturing step (no chatter, so no lift-off of the sign ansatz to reject) it
+    /// accelerates by Eq. (17) and its tangential forces are those of Eq. (18) in every step,
+    /// to round-off (amplified by at most alpha per contact of the recurrence (16)).
     #[test]
     fn counter_rotating_array_accelerates_as_eq17(
-        l in 2usize..=6,
+        l in 2usize..=12,
         mu in 0.3..0.8f64,
         mu_plane in 0.05..0.4f64,
         a in prop_oneof![-0.5..-0.1f64, 0.1..0.5f64],
@@ -200,7 +206,7 @@ fn counter_rotating_array_accelerates_as_eq17_case(
     extra: f64,
 ) -> Result<(), TestCaseError> {
     let c = l as f64 * mu_plane + extra;
-    let mut s = Scene::new(l, mu, mu_plane, c, 0.002, 0);
+    let mut s = Scene::new(l, mu, mu_plane, c, 0.002, 0).with_stepper(StepperChoice::Implicit);
     let tr = oracle::two_phase(l, &s.coefficients(), Control::Total, c, 0).unwrap();
     prop_assume!(tr.array_sticks && tr.admissible);
     let accel = oracle::counter_rotating_accel(mu_plane, l, 0.0, 0.0).unwrap();
@@ -210,31 +216,29 @@ fn counter_rotating_array_accelerates_as_eq17_case(
     s.steps = (t_run / s.dt) as u64;
     s.omega0 = (0..l).map(|i| if i % 2 == 0 { a } else { -a }).collect();
     let r = try_record(&s);
-    // chatter-induced inadmissibility of the sign ansatz: not a statement about Eq. (17)
-    prop_assume!(r.is_ok());
+    prop_assert!(r.is_ok(), "the stick-capturing step failed: {:?}", r.err());
     let r = r.unwrap();
-    let band = chatter(&s, r.n_max);
-    let (measured, tol) = endpoint_slope(&r.omega(0), band);
+    // Every step is the exact motion of the array to round-off: the velocity carries at
+    // most `roundoff(n)` and the slope over the window twice that over its length.
+    let (measured, tol) = endpoint_slope(&r.omega(0), roundoff(s.steps, l) * (1.0 + c));
     prop_assert!(
         (measured - accel).abs() <= tol,
         "slope {measured} vs Eq. (17) {accel}, tol {tol}"
     );
-    // averaged forces against Eq. (18)
-    let n = r.samples.len() as f64;
+    // every step's tangential forces against Eq. (18): the recurrence (16) amplifies a
+    // rounding by at most alpha per contact
     let alpha = oracle::alpha(mu_plane).unwrap();
-    let tol_t = tol * alpha.powi(l as i32) * l as f64;
+    let tol_t = 64.0 * f64::EPSILON * (1.0 + c) * alpha.powi(l as i32) * l as f64;
     for k in 1..l {
-        let mean_t = r
-            .samples
-            .iter()
-            .map(|x| x.forces.as_ref().unwrap().tangential[k])
-            .sum::<f64>()
-            / n;
         let exact = oracle::counter_rotating_tangential(mu_plane, l, 0.0, 0.0, k).unwrap();
-        prop_assert!(
-            (mean_t - exact).abs() <= tol_t,
-            "T_{k}: mean {mean_t} vs Eq. (18) {exact}, tol {tol_t}"
-        );
+        for x in r.samples.iter().filter(|x| x.t > 0.0) {
+            let t = x.forces.as_ref().unwrap().tangential[k];
+            prop_assert!(
+                (t - exact).abs() <= tol_t,
+                "T_{k} at t' = {}: {t} vs Eq. (18) {exact}, tol {tol_t}",
+                x.t
+            );
+        }
     }
     Ok(())
 }
@@ -306,11 +310,10 @@ fn wall_friction_adds_the_jammed_state_case(
 
 /// The counterexamples proptest once shrank to (they were kept in
 /// `properties.proptest-regressions`, which a fixed-seed run with persistence off never read),
-/// replayed as ordinary cases. Three run to their checks and must pass. Four are now rejected
-/// by assumptions that were added after they were found (the sign ansatz lifting off, no
-/// oracle prediction, a phase I shorter than 3): they are replayed and must be rejected by
-/// exactly that assumption, so that widening the generators (running the stick-capturing
-/// stepper where the sign ansatz lifts off) moves them into the first list.
+/// replayed as ordinary cases. Four run to their checks and must pass. Three are now rejected
+/// by assumptions that were added after they were found (no oracle prediction, a phase I
+/// shorter than 3): they are replayed and must be rejected by exactly that assumption, so
+/// that widening the generators moves them into the first list.
 #[test]
 fn recorded_counterexamples() {
     use steady_states_are_plus_minus_one_and_match_the_oracle_case as steady;
@@ -376,7 +379,7 @@ fn recorded_counterexamples() {
                 0.0,
                 1.0,
             ),
-            Some("r.is_ok()"),
+            None,
         ),
     ];
     let wrong: Vec<String> = cases

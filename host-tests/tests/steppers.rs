@@ -76,7 +76,9 @@ fn implicit_two_cylinder_slope_at_dt_0_1() {
 
 /// Fig. 7 at total 1.4, dt = 0.1: once cylinder 1 rolls, cylinders 2-4 form a counter-rotating
 /// array whose acceleration is Eq. (17) with `T_{i0} = T_1` (sliding contact) and
-/// `T_{i0+L3} = 0` (frictionless wall), to round-off in every step without a change of state.
+/// `T_{i0+L3} = 0` (frictionless wall), `T_1` taken from the exact reference, to round-off in
+/// every step without a change of state. The implicit step's reported tangential forces are
+/// the exact reference's in every such step, `T_0..T_L`.
 #[test]
 fn implicit_counter_rotating_accel_matches_eq17() {
     let dt = 0.1;
@@ -100,12 +102,19 @@ fn implicit_counter_rotating_accel_matches_eq17() {
         chain.step(Some(&mut f)).unwrap();
         let (ta, tb) = (n as f64 * dt, (n + 1) as f64 * dt);
         if ta > t1 && tb < t2 {
+            let exact_t = reference.tangential_at(0.5 * (ta + tb));
             let a = (chain.omega()[1] - before[1]) / dt;
-            let eq17 = oracle::counter_rotating_accel(0.3, 3, f.tangential[1], 0.0).unwrap();
+            let eq17 = oracle::counter_rotating_accel(0.3, 3, exact_t[1], 0.0).unwrap();
             assert!(
                 (a - eq17).abs() <= 8.0 * f64::EPSILON / dt,
                 "t' = {tb}: {a} vs Eq. (17) {eq17}"
             );
+            for (k, (x, y)) in f.tangential.iter().zip(&exact_t).enumerate() {
+                assert!(
+                    (x - y).abs() <= 16.0 * f64::EPSILON * 1.4,
+                    "T_{k}: {x} vs {y}"
+                );
+            }
             checked += 1;
         }
     }
