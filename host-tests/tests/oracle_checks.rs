@@ -14,17 +14,28 @@ proptest! {
     /// Eq. (14): with every contact sliding forward (omega' = 0.5 everywhere), an interior
     /// cylinder accelerates at exactly 4 (T_{i-1} - T*), with `T_{i-1}` from the independent
     /// dense solve (`reference::solve`), not the kernel's. Round-off: the kernel's accel is a
-    /// sum of O(C) terms and the dense solve is backward stable, bound 64 eps (1 + C).
+    /// sum of O(C) terms and the dense solve is backward stable, bound 64 eps (1 + C). A
+    /// draw whose state is inadmissible is not rejected: the kernel must refuse it exactly
+    /// when the dense solve has a negative `N` or `R`. (Eq. (14) is the state `s = sigma = +1`
+    /// of every contact; other sign slots have no closed form of this kind, and are covered by
+    /// `recurrence_matches_dense_solve` over random velocities.)
     #[test]
     fn eq14_t_star(l in 3usize..=12, mu in 0.0..0.9f64, mu_plane in 0.0..0.9f64, extra in 0.0..3.0f64) {
         let c = l as f64 * mu_plane + extra;
         let mut s = Scene::new(l, mu, mu_plane, c, 0.01, 0);
         s.omega0 = vec![0.5; l];
         let f = build(&s).unwrap().forces();
-        prop_assume!(f.is_ok());
-        let f = f.unwrap();
-        let ts = oracle::t_star(mu, mu_plane);
         let dense = rollchain_host::reference::solve(mu, mu_plane, 0.0, Control::Total, c, &s.omega0).unwrap();
+        // Where the kernel refuses the state, the dense solve has a negative force: a chain
+        // that opens or a cylinder that lifts off (beyond round-off of the forces' size).
+        let slack = 1e-9 * (1.0 + c);
+        let lowest = dense.normal.iter().chain(&dense.reaction).fold(f64::INFINITY, |m, &x| m.min(x));
+        if lowest.abs() <= slack {
+            return Ok(()); // on the admissibility boundary to round-off: either answer is right
+        }
+        prop_assert_eq!(f.is_err(), lowest < 0.0, "kernel {:?}, dense minimum force {}", f.as_ref().err(), lowest);
+        let Ok(f) = f else { return Ok(()) };
+        let ts = oracle::t_star(mu, mu_plane);
         for i in 2..l {
             let a = f.accel[i - 1];
             // dense.tangential is T_0..T_L: T_{i-1} of cylinder i

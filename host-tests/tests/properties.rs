@@ -135,7 +135,8 @@ proptest! {
     /// against a wall (and neighbours jammed against it). One cylinder between rough walls
     /// accelerates at 2 mu'/(1 - mu' mu'') - 2 mu'' C while 0 < omega' < 1 and at
     /// 2 mu'/(1 + mu' mu'') + 2 mu'' C > 0 below 0, so it ends at 0 when the former is negative,
-    /// at 1 otherwise. Longer chains: every steady mean is within `L` chatter bands of -1, 0 or 1.
+    /// at 1 otherwise. Longer chains: every steady mean is within `L` chatter bands of -1, 0 or 1,
+    /// and of the state that the exact reference reaches by the same time (which of the three).
     #[test]
     fn wall_friction_adds_the_jammed_state(
         l in 1usize..=6,
@@ -296,6 +297,20 @@ fn wall_friction_adds_the_jammed_state_case(
         prop_assert!(
             d <= tol,
             "mean omega' {w} not within {tol} of -1, 0, 1 ({:?})",
+            steady.omega_mean
+        );
+    }
+    // which state: the exact reference's, run to the same time
+    let reference = rollchain_host::exact::integrate(&s, steady.t_end);
+    // Rough walls can leave the exact reference without a consistent set of contact states
+    // (2 of the 48 draws, at a contact with zero relative velocity against a wall): those
+    // draws say nothing about which state is reached.
+    prop_assume!(reference.outcome.is_ok());
+    let exact_end = reference.omega_at(steady.t_end);
+    for (w, e) in steady.omega_mean.iter().zip(&exact_end) {
+        prop_assert!(
+            (w - e).abs() <= tol,
+            "mean omega' {w} vs the exact reference's {e} ({:?} vs {exact_end:?})",
             steady.omega_mean
         );
     }
