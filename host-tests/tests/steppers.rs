@@ -121,28 +121,41 @@ fn implicit_counter_rotating_accel_matches_eq17() {
     assert!(checked > 100, "{checked}");
 }
 
-/// A stuck contact has exactly zero relative velocity: the kernel's own contact states after
-/// every step of Fig. 7 at 1.6 (dt = 0.05) against the velocities.
+/// The kernel's contact states against the exact reference, after every step of Fig. 7 at
+/// 1.6 (dt = 0.05): a contact the kernel holds stuck is at rest in the exact motion (relative
+/// velocity within round-off, `1e-12`), and one at rest in the exact motion is stuck in the
+/// kernel, with exactly zero relative velocity there.
 #[test]
 fn stuck_contacts_do_not_move() {
     let p = Params::new(0.4, 0.3).unwrap();
-    let mut chain = Chain::<f64, 4>::new(p, Control::Total, Constant::new(1.6).unwrap(), 0.05)
+    let dt = 0.05;
+    let mut chain = Chain::<f64, 4>::new(p, Control::Total, Constant::new(1.6).unwrap(), dt)
         .unwrap()
         .with_stepper(Implicit::default());
+    let reference = exact::integrate(&Scene::new(4, 0.4, 0.3, 1.6, dt, 1200), 60.0 + dt);
+    assert!(reference.outcome.is_ok());
     let mut stuck_seen = 0;
-    for _ in 0..1200 {
+    for n in 1..=1200 {
         chain.step().unwrap();
         let w = *chain.omega();
+        let e = reference.omega_at(n as f64 * dt);
         let (plane, contact, _) = chain.stepper().states();
+        // (kernel stuck, kernel relative velocity, exact relative velocity)
+        let mut checks = Vec::new();
         for j in 0..4 {
-            if plane[j] == 0 {
-                assert_eq!(w[j], 1.0);
-                stuck_seen += 1;
-            }
+            checks.push((plane[j] == 0, 1.0 - w[j], 1.0 - e[j]));
         }
         for k in 1..4 {
-            if contact[k] == 0 {
-                assert_eq!(w[k - 1] + w[k], 0.0);
+            checks.push((contact[k] == 0, w[k - 1] + w[k], e[k - 1] + e[k]));
+        }
+        for (i, (stuck, u, ue)) in checks.into_iter().enumerate() {
+            assert_eq!(
+                stuck,
+                ue.abs() <= 1e-12,
+                "step {n}, contact {i}: exact u = {ue}"
+            );
+            if stuck {
+                assert_eq!(u, 0.0, "step {n}, contact {i}");
                 stuck_seen += 1;
             }
         }
@@ -187,7 +200,9 @@ proptest! {
 
     /// Random scenes at constant compression (wall friction, left control and initial spins
     /// included): where the exact motion is admissible, the implicit stepper follows it to
-    /// round-off at any dt (events are located inside the step).
+    /// round-off at any dt (events are located inside the step). Every draw starts spinning:
+    /// from rest, 9 of 48 draws were a chain that never moves (from-rest starts are the
+    /// paper's scenes, tested one by one).
     #[test]
     fn implicit_follows_the_exact_reference(
         l in 1usize..=8,
@@ -197,7 +212,7 @@ proptest! {
         extra in 0.1f64..3.0,
         dt in prop::sample::select(vec![0.2, 0.1, 0.03]),
         left in any::<bool>(),
-        spin in prop::option::of(prop::collection::vec(-2.0f64..2.0, 8)),
+        spin in prop::collection::vec(-2.0f64..2.0, 8).prop_map(Some),
     ) {
         let c = l as f64 * mu_plane + extra;
         let t_end = 30.0;
