@@ -457,3 +457,32 @@ fn force_accessors_satisfy_the_balance_laws() {
         }
     }
 }
+
+/// The regularisations' potentials `H` (the even convex antiderivatives of `reg`): `H(0) = 0`,
+/// even, and `H' = reg` and `reg' = slope` by central differences `h = 1e-5` on
+/// `[-4, 4]`, within the difference's truncation `h^2 max|reg''| / 6 <= 1e-10` and its
+/// round-off `eps max|H| / h <= 1e-10` (the ramp's kinks at `+-1` are stepped over).
+#[test]
+fn regularisation_potentials_are_antiderivatives() {
+    use rollchain::{Law, Ramp, Tanh};
+    fn check<G: Law<f64>>(name: &str) {
+        assert_eq!(G::potential(0.0), 0.0, "{name}");
+        let h = 1e-5;
+        for i in -400..=400 {
+            let x = i as f64 / 100.0 + 0.003;
+            assert_eq!(G::potential(x), G::potential(-x), "{name} even at {x}");
+            let d = (G::potential(x + h) - G::potential(x - h)) / (2.0 * h);
+            assert!(
+                (d - G::reg(x)).abs() <= 2e-10,
+                "{name}: H'({x}) = {d} vs {}",
+                G::reg(x)
+            );
+            let s = (G::reg(x + h) - G::reg(x - h)) / (2.0 * h);
+            if (x.abs() - 1.0).abs() > h {
+                assert!((s - G::slope(x)).abs() <= 2e-10, "{name}: reg'({x})");
+            }
+        }
+    }
+    check::<Ramp>("ramp");
+    check::<Tanh>("tanh");
+}

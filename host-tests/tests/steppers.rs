@@ -8,7 +8,9 @@
 mod common;
 
 use proptest::prelude::*;
-use rollchain::{Chain, Constant, Control, Implicit, Params, Ramp, Regularized, StepError, Tanh};
+use rollchain::{
+    Chain, Constant, Control, Forces, Implicit, Params, Ramp, Regularized, StepError, Tanh,
+};
 use rollchain_host::exact;
 use rollchain_host::oracle;
 use rollchain_host::sim::{build, DynForces, LawChoice, Scene, StepperChoice};
@@ -161,6 +163,72 @@ fn stuck_contacts_do_not_move() {
         }
     }
     assert!(stuck_seen > 1000);
+}
+
+/// The implicit step's reported forces and accelerations against the exact reference, every
+/// step of Fig. 7 at 1.6 and 1.4 (dt = 0.05, 60 time units), through the spin-up, the locks
+/// and the steady state, whose stuck cluster is hyperstatic (several stuck plane contacts
+/// ground it, and the selection rule decides their share): the reported acceleration is the
+/// step's mean, `(omega'(t + dt) - omega'(t)) / dt` of the exact motion, and in steps without
+/// a contact transition the tangential forces `T_0..T_L` are the exact ones. Round-off:
+/// velocities within `1e-12`, so accelerations within `2e-12 / dt`; forces within
+/// `16 eps (1 + C)`.
+#[test]
+fn implicit_forces_are_the_exact_reference_s() {
+    let dt = 0.05;
+    for c in [1.6, 1.4] {
+        let p = Params::new(0.4, 0.3).unwrap();
+        let mut chain = Chain::<f64, 4>::new(p, Control::Total, Constant::new(c).unwrap(), dt)
+            .unwrap()
+            .with_stepper(Implicit::default());
+        let reference = exact::integrate(&Scene::new(4, 0.4, 0.3, c, dt, 1200), 60.0 + dt);
+        assert!(reference.outcome.is_ok());
+        let mut f = Forces::<f64, 4>::default();
+        let mut forces_checked = 0;
+        for n in 0..1200 {
+            let (t0, t1) = (n as f64 * dt, (n + 1) as f64 * dt);
+            chain.step_observed(&mut f).unwrap();
+            let (e0, e1) = (reference.omega_at(t0), reference.omega_at(t1));
+            for j in 0..4 {
+                let a = (e1[j] - e0[j]) / dt;
+                assert!(
+                    (f.accel[j] - a).abs() <= 2e-12 / dt,
+                    "C = {c}, step {n}, a_{j}"
+                );
+            }
+            if reference.transitions.iter().any(|&t| t > t0 && t <= t1) {
+                continue;
+            }
+            let te = reference.tangential_at(0.5 * (t0 + t1));
+            for k in 0..=4 {
+                let tk = f.tangential_at(k).unwrap();
+                assert!(
+                    (tk - te[k]).abs() <= 16.0 * f64::EPSILON * (1.0 + c),
+                    "C = {c}, step {n}: T_{k} = {tk} vs exact {}",
+                    te[k]
+                );
+            }
+            forces_checked += 1;
+        }
+        assert!(forces_checked > 1100, "{forces_checked}");
+    }
+}
+
+/// A cylinder jammed against the rough right wall alone (L = 3, mu = mu' = 0.2, mu'' = 0.3,
+/// total 0.8: cylinders 1 and 2 roll, cylinder 3 sticks to the wall while its plane contact
+/// slides): the stick-capturing step holds it at exactly 0 and the others at exactly 1, the
+/// state the exact reference reaches.
+#[test]
+fn jammed_against_the_right_wall_is_exactly_at_rest() {
+    let mut scene = Scene::new(3, 0.2, 0.2, 0.8, 0.01, 5000).with_stepper(StepperChoice::Implicit);
+    scene.mu_wall = 0.3;
+    let reference = exact::integrate(&scene, 50.0);
+    assert!(reference.outcome.is_ok());
+    let w = omega_series(&scene);
+    assert_eq!(w.last().unwrap(), &vec![1.0, 1.0, 0.0]);
+    for (a, b) in w.last().unwrap().iter().zip(reference.omega_at(50.0)) {
+        assert!((a - b).abs() <= 1e-12, "{a} vs exact {b}");
+    }
 }
 
 /// Before any contact can stick (Fig. 5, spin-up from -1), the sign ansatz and the implicit
