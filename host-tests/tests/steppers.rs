@@ -400,6 +400,22 @@ fn explicit_regularized_refuses_unstable_steps() {
                 Chain::<f64, 4>::new(p, Control::Total, Constant::new(1.6).unwrap(), 0.9 * limit)
                     .unwrap()
                     .with_stepper(Regularized::<f64, Ramp>::explicit(eps).unwrap());
+            // the limit is the Gershgorin bound of the forces at the start of the step, with
+            // frictionless walls (mu_0 = mu_L = 0)
+            let mut f = Forces::<f64, 4>::default();
+            ok.step_observed(&mut f).unwrap();
+            let mu_k = |k: usize| if k == 0 || k == 4 { 0.0 } else { 0.4 };
+            let mut rows = [0.0f64; 4];
+            for (j, row) in rows.iter_mut().enumerate() {
+                let (nl, nr) = (f.normal_at(j).unwrap(), f.normal_at(j + 1).unwrap());
+                *row = 2.0 * mu_k(j) * nl.abs() + 2.0 * mu_k(j + 1) * nr.abs();
+                *row += 0.3 * f.reaction[j].abs();
+            }
+            let expected = eps / rows.iter().fold(0.0f64, |m, r| m.max(*r));
+            assert!(
+                (limit - expected).abs() <= 4.0 * f64::EPSILON * expected,
+                "{limit} vs {expected}"
+            );
             ok.run(100).unwrap();
         }
         other => panic!("expected Unstable, got {other:?}"),
