@@ -200,12 +200,12 @@ fn implicit_forces_are_the_exact_reference_s() {
                 continue;
             }
             let te = reference.tangential_at(0.5 * (t0 + t1));
-            for k in 0..=4 {
+            assert_eq!(te.len(), 5);
+            for (k, exact_k) in te.iter().enumerate() {
                 let tk = f.tangential_at(k).unwrap();
                 assert!(
-                    (tk - te[k]).abs() <= 16.0 * f64::EPSILON * (1.0 + c),
-                    "C = {c}, step {n}: T_{k} = {tk} vs exact {}",
-                    te[k]
+                    (tk - exact_k).abs() <= 16.0 * f64::EPSILON * (1.0 + c),
+                    "C = {c}, step {n}: T_{k} = {tk} vs exact {exact_k}"
                 );
             }
             forces_checked += 1;
