@@ -784,3 +784,46 @@ fn scene_names_round_trip() {
         assert_eq!(&parsed, name);
     }
 }
+
+/// `--forces` reports each stepper's own forces: two cylinders counter-rotating at
+/// `omega' = (-0.1, 0.1)` hold their shared contact stuck, and the stuck force is
+/// `T_1 = -mu' (R_1 + R_2) / 2 = -mu'` (Eqs. (9), (10) with frictionless walls); the sign
+/// ansatz's `sgn(0) = 0` would give `T_1 = 0` (what `--forces` reported before). The
+/// implicit step within round-off of forces of size 1.
+#[test]
+fn forces_are_the_stepper_s_own() {
+    for stepper in ["implicit", "regularized-implicit"] {
+        let out = rollchain(&[
+            "simulate",
+            "--cylinders",
+            "2",
+            "--mu",
+            "0.3",
+            "--mu-plane",
+            "0.05",
+            "--total",
+            "1.1",
+            "--omega0=-0.1,0.1",
+            "--dt",
+            "0.002",
+            "--steps",
+            "10",
+            "--stepper",
+            stepper,
+            "--forces",
+            "--json",
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let t1 = v["forces"]["tangential"][1].as_f64().unwrap();
+        // The regularised contact creeps inside its band: its force relaxes towards the one
+        // that holds it at the rate `4 mu N_1 / eps ~ 660` per time unit and lags it by the
+        // array's acceleration over that time; measured 1.06e-5 after t' = 0.02.
+        let tol = if stepper == "implicit" { 1e-15 } else { 1e-4 };
+        assert!((t1 + 0.05).abs() <= tol, "{stepper}: T_1 = {t1}");
+    }
+}

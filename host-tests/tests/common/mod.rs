@@ -28,9 +28,8 @@ pub fn chatter(scene: &Scene, n_max: f64) -> f64 {
 /// whose step-mean force (the force at the step's midpoint, to `O(dt^2)`) is outside the cone,
 /// so `|t_s - t_r| <= dt / 2`. The acceleration of the new state differs from the stepper's by
 /// `|a1| |C'| |t - t_r|` over that half step, so one release costs at most
-/// `|a1| |C'| dt^2 / 8` of velocity, with
-/// `a1` the exact reference's slope in the segment that the transition opens and
-/// `|C'| <= A w (|sin(w t_r)| + w dt)` over the step. A capture is located inside the step for
+/// `|a1| |C'| dt^2 / 8` of velocity, with `a1` the exact reference's slope in the segment that
+/// the transition opens and `|C'| <= A w (|sin(w t_r)| + w dt)` over the step. A capture is located inside the step for
 /// the step-mean drive, so its time, and the velocities, are off by the same order. Second
 /// order, `K dt^2` per transition. A drive taken at the wrong time level (`C(t + dt)` for the
 /// step mean) costs as much at every step instead, `t / dt` times as much.
