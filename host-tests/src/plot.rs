@@ -36,7 +36,43 @@ fn bounds(series: &[Series]) -> (f64, f64, f64, f64) {
     b
 }
 
-/// A line plot of `series` (e.g. `omega'` against `t'`).
+/// Okabe-Ito colours (safe for the common colour-vision deficiencies), without its yellow,
+/// which does not show on white: series `k` always gets `PALETTE[k % 7]`, so cylinder `i` has
+/// the same colour in every figure.
+pub const PALETTE: [RGBColor; 7] = [
+    RGBColor(0, 114, 178),   // blue
+    RGBColor(213, 94, 0),    // vermillion
+    RGBColor(0, 158, 115),   // bluish green
+    RGBColor(204, 121, 167), // reddish purple
+    RGBColor(86, 180, 233),  // sky blue
+    RGBColor(230, 159, 0),   // orange
+    RGBColor(0, 0, 0),       // black
+];
+
+/// Stroke of series `k`: its colour, and a width that falls with `k` (4, 3, 2, 1, 1, ...)
+/// while odd series are dashed, so that a curve drawn on top of an earlier one leaves it
+/// visible on both sides.
+fn stroke(k: usize) -> (RGBColor, u32, bool) {
+    let width = 4u32.saturating_sub(k as u32).max(1);
+    (PALETTE[k % PALETTE.len()], width, k % 2 == 1)
+}
+
+/// A tick label with at most `digits` decimals and no negative zero.
+fn tick(v: f64, digits: usize) -> String {
+    let text = format!("{v:.digits$}");
+    let text = if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        text
+    };
+    if text == "-0" {
+        "0".into()
+    } else {
+        text
+    }
+}
+
+/// A line plot of `series` (e.g. `ω′` against `t′`).
 pub fn lines(
     path: &Path,
     title: &str,
@@ -61,15 +97,24 @@ pub fn lines(
             .configure_mesh()
             .x_desc(x_label)
             .y_desc(y_label)
+            .x_label_formatter(&|v| tick(*v, 3))
+            .y_label_formatter(&|v| tick(*v, 3))
             .draw()
             .map_err(|e| e.to_string())?;
         for (k, (label, pts)) in series.iter().enumerate() {
-            let color = Palette99::pick(k).to_rgba();
-            chart
-                .draw_series(LineSeries::new(pts.iter().copied(), color.stroke_width(1)))
+            let (color, width, dashed) = stroke(k);
+            let style = color.stroke_width(width);
+            let drawn = if dashed {
+                chart.draw_series(DashedLineSeries::new(pts.iter().copied(), 9, 6, style))
+            } else {
+                chart.draw_series(LineSeries::new(pts.iter().copied(), style))
+            };
+            drawn
                 .map_err(|e| e.to_string())?
                 .label(label.clone())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color));
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 22, y)], color.stroke_width(width))
+                });
         }
         chart
             .configure_series_labels()
@@ -216,4 +261,30 @@ pub fn work_precision(
         root.present().map_err(|e| e.to_string())?;
     }
     write_atomic(path, &svg)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Ticks print no negative zero and no trailing zeros.
+    #[test]
+    fn ticks_have_no_negative_zero() {
+        assert_eq!(tick(-0.0, 3), "0");
+        assert_eq!(tick(-1e-4, 3), "0");
+        assert_eq!(tick(-0.2, 3), "-0.2");
+        assert_eq!(tick(1.0, 3), "1");
+        assert_eq!(tick(12.5, 3), "12.5");
+    }
+
+    /// Every series gets its own stroke: the colour repeats only after 7, and neighbours differ
+    /// in dash or width.
+    #[test]
+    fn strokes_tell_series_apart() {
+        for k in 0..14 {
+            let (a, b) = (stroke(k), stroke(k + 1));
+            assert!(a.0 != b.0 && (a.1 != b.1 || a.2 != b.2), "{k}");
+            assert_eq!(stroke(k).0, stroke(k + 7).0);
+        }
+    }
 }

@@ -101,13 +101,13 @@ impl Recorded {
         )
         .map_err(|e| e.to_string())?;
         let series: Vec<plot::Series> = (0..self.scene.cylinders)
-            .map(|i| (format!("omega'_{}", i + 1), self.omega_series(i)))
+            .map(|i| (format!("ω′{}", subscript(i + 1)), self.omega_series(i)))
             .collect();
         plot::lines(
             &out.join(format!("{name}.svg")),
             title,
-            "t'",
-            "omega'",
+            "t′ = t g / v_p",
+            "ω′ = ω R / v_p",
             &series,
         )
     }
@@ -324,12 +324,20 @@ fn fig8(out: &Path, rows: &mut Vec<Row>) -> Result<(), String> {
         plot::lines(
             &out.join(format!("fig8_{mean}.svg")),
             &format!("Fig. 8: omega'_2, L = 4, {mean} + 0.2 cos(2 pi nu t')"),
-            "t'",
-            "omega'_2",
+            "t′ = t g / v_p",
+            "ω′₂ = ω₂ R / v_p",
             &series,
         )?;
     }
     Ok(())
+}
+
+/// `n` in Unicode subscript digits (cylinder numbers in labels: `ω′₁₂`).
+fn subscript(n: usize) -> String {
+    n.to_string()
+        .chars()
+        .map(|c| char::from_u32(0x2080 + c.to_digit(10).unwrap_or(0)).unwrap_or(c))
+        .collect()
 }
 
 /// Rotation pattern of `omega'`: the sign of each cylinder's rotation (`+`, `-`, `0`).
