@@ -206,6 +206,12 @@ pub fn work_precision(
         let root = SVGBackend::with_string(&mut svg, (1100, 380 * rows as u32)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| e.to_string())?;
         let areas = root.split_evenly((rows, cols));
+        let mut names: Vec<&str> = Vec::new();
+        for (label, _) in panels.iter().flat_map(|(_, s)| s) {
+            if !names.contains(&label.as_str()) {
+                names.push(label);
+            }
+        }
         for (area, (title, series)) in areas.iter().zip(panels) {
             let clamp = |y: f64| y.max(floor);
             let mut b = (f64::INFINITY, 0.0f64, f64::INFINITY, 0.0f64);
@@ -233,21 +239,37 @@ pub fn work_precision(
             chart
                 .configure_mesh()
                 .x_desc("run time (s)")
-                .y_desc("time-averaged |omega' - exact|")
+                .y_desc("time-averaged |ω′ − ω′_exact|")
                 .x_label_formatter(&|x| format!("{x:.0e}"))
                 .y_label_formatter(&|y| format!("{y:.0e}"))
                 .draw()
                 .map_err(|e| e.to_string())?;
-            for (k, (label, pts)) in series.iter().enumerate() {
-                let color = Palette99::pick(k).to_rgba();
-                let pts: Vec<(f64, f64)> = pts.iter().map(|&(x, y)| (x, clamp(y))).collect();
+            // a stepper keeps its colour in every panel; the points go on top of every line
+            let colour = |label: &str| {
+                let k = names.iter().position(|n| *n == label).unwrap_or(0);
+                PALETTE[k % PALETTE.len()]
+            };
+            let clamped = |pts: &[(f64, f64)]| -> Vec<(f64, f64)> {
+                pts.iter().map(|&(x, y)| (x, clamp(y))).collect()
+            };
+            for (label, pts) in series {
+                let color = colour(label);
                 chart
-                    .draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))
+                    .draw_series(LineSeries::new(clamped(pts), color.stroke_width(2)))
                     .map_err(|e| e.to_string())?
                     .label(label.clone())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color));
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
+                    });
+            }
+            for (label, pts) in series {
+                let color = colour(label);
                 chart
-                    .draw_series(pts.iter().map(|&p| Circle::new(p, 3, color.filled())))
+                    .draw_series(
+                        clamped(pts)
+                            .into_iter()
+                            .map(|p| Circle::new(p, 4, color.filled())),
+                    )
                     .map_err(|e| e.to_string())?;
             }
             chart
