@@ -20,28 +20,33 @@ fn tmpdir(name: &str) -> std::path::PathBuf {
     d
 }
 
-const FIG7: [&str; 14] = [
-    "simulate",
-    "--cylinders",
-    "4",
-    "--mu",
-    "0.4",
-    "--mu-plane",
-    "0.3",
-    "--total",
-    "1.4",
-    "--dt",
-    "0.01",
-    "--steps",
-    "6000",
-    "--json",
-];
+/// `simulate` on Fig. 7's chain at total 1.4, `dt = 0.01`, followed by `tail`.
+fn fig7<'a>(tail: &[&'a str]) -> Vec<&'a str> {
+    let mut v = vec![
+        "simulate",
+        "--cylinders",
+        "4",
+        "--mu",
+        "0.4",
+        "--mu-plane",
+        "0.3",
+        "--total",
+        "1.4",
+        "--dt",
+        "0.01",
+    ];
+    v.extend_from_slice(tail);
+    v
+}
+
+/// Fig. 7 at 1.4 for 6000 steps, JSON.
+const FIG7_TAIL: [&str; 3] = ["--steps", "6000", "--json"];
 
 /// `--json` reports the kernel's final omega' bit for bit (shortest round-trip decimal), the
 /// paper's pattern and the oracle's prediction.
 #[test]
 fn simulate_json_matches_the_kernel_bitwise() {
-    let out = rollchain(&FIG7);
+    let out = rollchain(&fig7(&FIG7_TAIL));
     assert!(
         out.status.success(),
         "{}",
@@ -444,22 +449,7 @@ fn help_states_exit_codes_and_scene_names() {
 
 fn spawn_endless(csv: &std::path::Path) -> std::process::Child {
     Command::new(env!("CARGO_BIN_EXE_rollchain"))
-        .args([
-            "simulate",
-            "--cylinders",
-            "4",
-            "--mu",
-            "0.4",
-            "--mu-plane",
-            "0.3",
-            "--total",
-            "1.4",
-            "--dt",
-            "0.01",
-            "--steps",
-            "18446744073709551615",
-            "--csv",
-        ])
+        .args(fig7(&["--steps", "18446744073709551615", "--csv"]))
         .arg(csv)
         .stdout(std::process::Stdio::null())
         .stderr(std::process::Stdio::null())
@@ -543,24 +533,7 @@ fn csv_through_a_link_and_to_stdout() {
 /// itself and `N_0` of the solve at rest (total 1.4 on Fig. 7's chain: the kernel's value).
 #[test]
 fn zero_steps_report_the_initial_state() {
-    let out = rollchain(&[
-        "simulate",
-        "--cylinders",
-        "4",
-        "--mu",
-        "0.4",
-        "--mu-plane",
-        "0.3",
-        "--total",
-        "1.4",
-        "--dt",
-        "0.01",
-        "--steps",
-        "0",
-        "--omega0",
-        "0.5,0,0,0",
-        "--json",
-    ]);
+    let out = rollchain(&fig7(&["--steps", "0", "--omega0", "0.5,0,0,0", "--json"]));
     assert!(out.status.success());
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["omega_mean"], serde_json::json!([0.5, 0.0, 0.0, 0.0]));
@@ -578,7 +551,7 @@ fn zero_steps_report_the_initial_state() {
 /// empty when it is not a terminal (no progress bar).
 #[test]
 fn plain_text_and_json_output() {
-    let sim = rollchain(&FIG7[..FIG7.len() - 1]);
+    let sim = rollchain(&fig7(&FIG7_TAIL[..2]));
     assert!(sim.status.success());
     let text = String::from_utf8_lossy(&sim.stdout);
     assert!(!text.contains('{'), "{text}");
