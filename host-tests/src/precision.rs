@@ -21,8 +21,8 @@ use std::time::Instant;
 pub struct PrecisionScene {
     /// Short name.
     pub name: &'static str,
-    /// What it is.
-    pub title: &'static str,
+    /// What it shows, beside its parameters ([`Scene::parameters`]).
+    pub note: &'static str,
     /// The scene (its `dt` and `steps` are set per run).
     pub scene: Scene,
     /// Length of the run `t'_end`.
@@ -42,43 +42,43 @@ pub fn scenes() -> Vec<PrecisionScene> {
     vec![
         PrecisionScene {
             name: "fig5",
-            title: "L = 1 spin-up from -1, C = 4, mu' = 0.3",
+            note: "spin-up from ω′ = −1",
             scene: fig5,
             t_end: 6.0,
         },
         PrecisionScene {
             name: "fig6",
-            title: "L = 2 counter-rotation, C = 4, mu = 0.4, mu' = 0.3",
+            note: "counter-rotation",
             scene: Scene::new(2, 0.4, 0.3, 4.0, 0.1, 1),
             t_end: 15.0,
         },
         PrecisionScene {
             name: "fig7_1.4",
-            title: "L = 4, C = 1.4, mu = 0.4, mu' = 0.3",
+            note: "steady ++-+",
             scene: Scene::new(4, 0.4, 0.3, 1.4, 0.1, 1),
             t_end: 60.0,
         },
         PrecisionScene {
             name: "fig7_1.6",
-            title: "L = 4, C = 1.6, mu = 0.4, mu' = 0.3",
+            note: "steady +-+-",
             scene: Scene::new(4, 0.4, 0.3, 1.6, 0.1, 1),
             t_end: 60.0,
         },
         PrecisionScene {
             name: "fig8",
-            title: "L = 4, C = 1.58 + 0.2 cos(0.2 t'), two periods",
+            note: "two periods",
             scene: fig8,
             t_end: 2.0 * std::f64::consts::TAU / 0.2,
         },
         PrecisionScene {
             name: "fig10",
-            title: "L = 8, C = 1.8 + 0.1 cos(0.005 t'), mu = mu' = 0.2, one period",
+            note: "one period",
             scene: fig10,
             t_end: std::f64::consts::TAU / 5e-3,
         },
         PrecisionScene {
             name: "L64",
-            title: "L = 64, C = 10, mu = 0.05, mu' = 0.1",
+            note: "long chain",
             scene: Scene::new(64, 0.05, 0.1, 10.0, 0.1, 1),
             t_end: 50.0,
         },
@@ -501,19 +501,41 @@ pub fn write(out: &std::path::Path, ms: &[Measurement], eps: f64) -> Result<Stri
     let mut panels = Vec::new();
     for ps in scenes() {
         let mut series = Vec::new();
-        for st in steppers(eps) {
-            let pts: Vec<(f64, f64)> = ms
+        // a stepper keeps its style (colour) in every panel; each point is labelled by its dt
+        for (style, st) in steppers(eps).iter().enumerate() {
+            let runs: Vec<&Measurement> = ms
                 .iter()
                 .filter(|m| m.scene == ps.name && m.stepper == st.name() && m.status == "ok")
-                .map(|m| (m.run_time, m.err_mean))
-                .filter(|(t, _)| *t > 0.0)
+                .filter(|m| m.run_time > 0.0)
                 .collect();
-            if !pts.is_empty() {
-                series.push((st.name().to_string(), pts));
+            if !runs.is_empty() {
+                let mut s = crate::plot::Series::new(
+                    st.name(),
+                    runs.iter().map(|m| (m.run_time, m.err_mean)).collect(),
+                    style,
+                );
+                s.notes = runs.iter().map(|m| format!("{}", m.dt)).collect();
+                series.push(s);
             }
         }
-        panels.push((format!("{}: {}", ps.name, ps.title), series));
+        let t_end = ps.t_end;
+        panels.push((
+            format!(
+                "{} ({}, t′_{{end}} = {t_end:.0}): {}",
+                ps.name,
+                ps.note,
+                ps.scene.parameters()
+            ),
+            series,
+        ));
     }
-    crate::plot::work_precision(&out.join("precision.svg"), &panels, 1e-17)?;
+    let heading = crate::plot::Heading {
+        title: "Work-precision: time-averaged error against run time".into(),
+        subtitle: vec![format!(
+            "error of ω′ against the exact event-driven reference; points labelled by Δt′; \
+             regularised steppers: ramp law, ε = {eps}; errors below 10⁻¹⁷ drawn at 10⁻¹⁷ (exact)"
+        )],
+    };
+    crate::plot::work_precision(&out.join("precision.svg"), &heading, &panels, 1e-17)?;
     Ok(md)
 }

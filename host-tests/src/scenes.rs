@@ -10,7 +10,7 @@ use crate::oracle;
 use crate::plot;
 use crate::run::{csv_header, csv_row, run, write_csv_atomic, Sample, Summary};
 use crate::sim::Scene;
-use rollchain::Control;
+use rollchain::{Compression, Control};
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -92,7 +92,48 @@ impl Recorded {
     pub fn omega_series(&self, i: usize) -> Vec<(f64, f64)> {
         self.samples.iter().map(|s| (s.t, s.omega[i])).collect()
     }
-    fn write(&self, out: &Path, name: &str, title: &str) -> Result<(), String> {
+    /// Panel of `ω′_i` for the 0-based `cylinders` (style `i`: one colour per cylinder in
+    /// every figure).
+    fn omega_panel(&self, cylinders: impl Iterator<Item = usize>) -> plot::Panel {
+        let series: Vec<plot::Series> = cylinders
+            .map(|i| plot::Series::new(format!("ω′{}", subscript(i + 1)), self.omega_series(i), i))
+            .collect();
+        let y_label = match series.as_slice() {
+            [one] => format!("{} = ω{} R / v_p", one.label, &one.label["ω′".len()..]),
+            _ => "ω′ = ω R / v_p".into(),
+        };
+        plot::Panel {
+            y_label,
+            series,
+            weight: 3,
+            y_range: None,
+        }
+    }
+    /// The drive `C(t′)` as a panel (none for a constant compression).
+    fn drive_panel(&self) -> Result<Option<plot::Panel>, String> {
+        if self.scene.amplitude == 0.0 {
+            return Ok(None);
+        }
+        let drive = self.scene.drive().map_err(|e| e.to_string())?;
+        let points = self.samples.iter().map(|s| (s.t, drive.at(s.t))).collect();
+        Ok(Some(plot::Panel {
+            y_label: format!("{} (m g)", self.scene.controlled_force()),
+            series: vec![plot::Series::new("drive", points, 6)],
+            weight: 1,
+            y_range: None,
+        }))
+    }
+    /// A column of `ω′_i` for `cylinders` over the drive.
+    fn column(
+        &self,
+        heading: String,
+        cylinders: impl Iterator<Item = usize>,
+    ) -> Result<plot::Column, String> {
+        let mut panels = vec![self.omega_panel(cylinders)];
+        panels.extend(self.drive_panel()?);
+        Ok(plot::Column { heading, panels })
+    }
+    fn write(&self, out: &Path, name: &str, figure: &str) -> Result<(), String> {
         let rows: Vec<Vec<f64>> = self.samples.iter().map(csv_row).collect();
         write_csv_atomic(
             &out.join(format!("{name}.csv")),
@@ -100,28 +141,90 @@ impl Recorded {
             &rows,
         )
         .map_err(|e| e.to_string())?;
-        let series: Vec<plot::Series> = (0..self.scene.cylinders)
-            .map(|i| (format!("ω′{}", subscript(i + 1)), self.omega_series(i)))
-            .collect();
+        let l = self.scene.cylinders;
+        let column = if l <= SHARED_PANEL {
+            self.column(String::new(), 0..l)?
+        } else {
+            // one panel per cylinder: identical curves (cylinders 4, 6, 8 of Fig. 10) hide
+            // nothing, and on one scale
+            let all = self.omega_panel(0..l);
+            let (lo, hi) = all
+                .series
+                .iter()
+                .flat_map(|s| &s.points)
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                    (lo.min(p.1), hi.max(p.1))
+                });
+            let pad = 0.06 * (hi - lo);
+            let mut panels: Vec<plot::Panel> = all
+                .series
+                .into_iter()
+                .map(|s| plot::Panel {
+                    y_label: s.label.clone(),
+                    series: vec![s],
+                    weight: 2,
+                    y_range: Some((lo - pad, hi + pad)),
+                })
+                .collect();
+            // the last panel also holds the time axis
+            panels.extend(self.drive_panel()?.map(|p| plot::Panel { weight: 3, ..p }));
+            plot::Column {
+                heading: String::new(),
+                panels,
+            }
+        };
+        let height = match column.panels.len() {
+            1 => 560,
+            2 => 700,
+            n => 160 + 90 * n as u32,
+        };
         plot::lines(
             &out.join(format!("{name}.svg")),
-            title,
-            "t′ = t g / v_p",
-            "ω′ = ω R / v_p",
-            &series,
+            &heading(figure, &self.scene, Vec::new()),
+            T_LABEL,
+            &[column],
+            (960, height),
         )
     }
-    fn write_polar(&self, out: &Path, name: &str, title: &str) -> Result<(), String> {
+    fn write_polar(&self, out: &Path, name: &str, figure: &str) -> Result<(), String> {
         let angles: Vec<Vec<(f64, f64)>> = (0..self.scene.cylinders)
             .map(|i| self.samples.iter().map(|s| (s.t, s.theta[i])).collect())
             .collect();
+        let t_end = self.summary.t_end;
+        let turns = 4.0;
+        let note = vec![
+            format!(
+                "radius t′ / t′_{{end}} (t′_{{end}} = {t_end:.0}); polar angle 2π·{turns} θ′ / t′_{{end}} anticlockwise, θ′ = ∫ω′ dt′: \
+                 {turns} turns when rolling with the plane (ω′ = 1)"
+            ),
+            "grey circles: t′ = t′_{end} (solid), t′_{end} / 2 (dashed); grey ray: θ′ = 0".into(),
+        ];
         plot::polar(
             &out.join(format!("{name}_polar.svg")),
-            title,
-            self.summary.t_end,
-            4.0,
+            &heading(figure, &self.scene, note),
+            t_end,
+            turns,
             &angles,
         )
+    }
+}
+
+/// Largest chain whose `ω′_i` share one panel; longer chains get one panel per cylinder.
+const SHARED_PANEL: usize = 4;
+
+/// The time axis of every line figure.
+const T_LABEL: &str = "t′ = t g / v_p";
+
+/// Figure heading: `figure: parameters`, then the numerics and reduced units, then `extra`.
+fn heading(figure: &str, s: &Scene, extra: Vec<String>) -> plot::Heading {
+    let mut subtitle = vec![format!(
+        "{}; reduced units: t′ = t g / v_p, ω′ = ω R / v_p, forces in m g",
+        s.numerics()
+    )];
+    subtitle.extend(extra);
+    plot::Heading {
+        title: format!("{figure}: {}", s.parameters()),
+        subtitle,
     }
 }
 
@@ -193,11 +296,7 @@ pub fn quasi_static_mean(s: &Scene, t_from: f64) -> Vec<f64> {
 
 fn fig5(out: &Path, rows: &mut Vec<Row>) -> Result<(), String> {
     let r = record(fig5_scene(), 2000)?;
-    r.write(
-        out,
-        "fig5",
-        "Fig. 5: L = 1, N0 + N1 = 4, mu' = 0.3, mu'' = 0",
-    )?;
+    r.write(out, "fig5", "Fig. 5")?;
     let s = &r.scene;
     let before: Vec<(f64, f64)> = r
         .omega_series(0)
@@ -222,11 +321,7 @@ fn fig5(out: &Path, rows: &mut Vec<Row>) -> Result<(), String> {
 
 fn fig6(out: &Path, rows: &mut Vec<Row>) -> Result<(), String> {
     let r = record(fig6_scene(), 3000)?;
-    r.write(
-        out,
-        "fig6",
-        "Fig. 6: L = 2, N0 + NL = 4, mu = 0.4, mu' = 0.3",
-    )?;
+    r.write(out, "fig6", "Fig. 6")?;
     let window: Vec<(f64, f64)> = r
         .omega_series(0)
         .into_iter()
@@ -251,11 +346,7 @@ fn fig7(out: &Path, rows: &mut Vec<Row>) -> Result<(), String> {
     for (c, paper) in [(1.4, "++-+"), (1.6, "+-+-")] {
         let r = record(fig7_scene(c), 3000)?;
         let name = format!("fig7_{}", if c < 1.5 { "1.4" } else { "1.6" });
-        r.write(
-            out,
-            &name,
-            &format!("Fig. 7: L = 4, N0 + NL = {c}, mu = 0.4, mu' = 0.3"),
-        )?;
+        r.write(out, &name, "Fig. 7")?;
         let pred = oracle::steady_pattern(4, &r.scene.coefficients(), Control::Total, c)
             .map_err(|e| e.to_string())?
             .ok_or("fig7: no prediction")?;
@@ -282,7 +373,8 @@ fn fig7(out: &Path, rows: &mut Vec<Row>) -> Result<(), String> {
 
 fn fig8(out: &Path, rows: &mut Vec<Row>) -> Result<(), String> {
     for mean in [1.5, 1.58] {
-        let mut series = Vec::new();
+        let mut columns = Vec::new();
+        let mut title = None;
         for w in [0.02, 0.2, 2.0] {
             let r = record(fig8_scene(mean, w), 4000)?;
             let name = format!("fig8_{mean}_w{w}");
@@ -312,21 +404,21 @@ fn fig8(out: &Path, rows: &mut Vec<Row>) -> Result<(), String> {
                 &rows_csv,
             )
             .map_err(|e| e.to_string())?;
-            series.push((format!("2 pi nu = {w}"), r.omega_series(1)));
+            columns.push(r.column(format!("2πν = {w}"), 1..2)?);
             if mean == 1.58 && w == 0.02 {
-                r.write_polar(
-                    out,
-                    "fig9",
-                    "Fig. 9: L = 4, 1.58 + 0.2 cos(0.02 t'), polar angle-time",
-                )?;
+                r.write_polar(out, "fig9", "Fig. 9")?;
             }
+            // one title for the three frequencies
+            let mut h = heading("Fig. 8", &r.scene, Vec::new());
+            h.title = h.title.replace(&format!("cos({w} t′)"), "cos(2πν t′)");
+            title = Some(h);
         }
         plot::lines(
             &out.join(format!("fig8_{mean}.svg")),
-            &format!("Fig. 8: omega'_2, L = 4, {mean} + 0.2 cos(2 pi nu t')"),
-            "t′ = t g / v_p",
-            "ω′₂ = ω₂ R / v_p",
-            &series,
+            &title.unwrap_or_default(),
+            T_LABEL,
+            &columns,
+            (1380, 640),
         )?;
     }
     Ok(())
@@ -414,12 +506,9 @@ pub fn switch_time(
 /// against the time per period the drive spends where that pattern is predicted.
 fn fig10_11(out: &Path, rows: &mut Vec<Row>, w: f64, name: &str) -> Result<(), String> {
     let r = record(fig10_scene(w), 5000)?;
-    r.write_polar(
-        out,
-        name,
-        &format!("{name}: L = 8, mu = mu' = 0.2, 1.8 + 0.1 cos({w} t'), polar angle-time"),
-    )?;
-    r.write(out, name, &format!("{name}: L = 8, 1.8 + 0.1 cos({w} t')"))?;
+    let figure = format!("Fig. {}", &name[3..]);
+    r.write_polar(out, name, &figure)?;
+    r.write(out, name, &figure)?;
     let t_end = r.summary.t_end;
     let measured: Vec<f64> = r.summary.theta.iter().map(|th| th / t_end).collect();
     let qs = quasi_static_mean(&r.scene, 0.0);

@@ -199,6 +199,55 @@ impl Scene {
         }
     }
 
+    /// The physical parameters in one line, as figure titles give them:
+    /// `L = 4, μ = 0.4, μ′ = 0.3, μ″ = 0, N_0 + N_L = 1.58 + 0.2 cos(0.02 t′)` (forces in
+    /// units of m g; `_X` is a subscript in [`crate::plot`]).
+    pub fn parameters(&self) -> String {
+        let force = self.controlled_force();
+        let drive = if self.amplitude == 0.0 {
+            format!("{}", self.compression)
+        } else {
+            format!(
+                "{} + {} cos({} t′)",
+                self.compression, self.amplitude, self.angular_frequency
+            )
+        };
+        format!(
+            "L = {}, μ = {}, μ′ = {}, μ″ = {}, {force} = {drive}",
+            self.cylinders, self.mu, self.mu_plane, self.mu_wall
+        )
+    }
+
+    /// The force the compression sets: `N_0 + N_L` or `N_0`.
+    pub fn controlled_force(&self) -> &'static str {
+        match self.control {
+            Control::Total => "N_0 + N_L",
+            Control::Left => "N_0",
+        }
+    }
+
+    /// The numerics in one line: stepper, time step and start (`sign stepper, Δt′ = 0.01,
+    /// from rest`).
+    pub fn numerics(&self) -> String {
+        let start = if self.omega0.iter().all(|&w| w == 0.0) {
+            "from rest".to_string()
+        } else {
+            let w: Vec<String> = self.omega0.iter().map(|w| format!("{w}")).collect();
+            match w.as_slice() {
+                [one] => format!("from ω′ = {one}"),
+                _ => format!("from ω′ = ({})", w.join(", ")),
+            }
+        };
+        let stepper = match self.stepper {
+            StepperChoice::Regularized { epsilon, .. }
+            | StepperChoice::RegularizedImplicit { epsilon, .. } => {
+                format!("{} stepper (ε = {epsilon})", self.stepper.name())
+            }
+            _ => format!("{} stepper", self.stepper.name()),
+        };
+        format!("{stepper}, Δt′ = {}, {start}", self.dt)
+    }
+
     /// The compression drive of this scene.
     pub fn drive(&self) -> Result<Drive, rollchain::ParamError> {
         if self.amplitude == 0.0 {
