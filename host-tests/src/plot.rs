@@ -4,7 +4,7 @@
 //! declared at its output size (the `viewBox` keeps the drawing), so coordinates, which
 //! plotters rounds to whole drawing units, keep `1 / SCALE` px. Every curve is decimated to
 //! that resolution before it is drawn ([`decimate`], tolerance `TOLERANCE` px). In any text,
-//! `_X` and `_{XY}` are set as subscripts (`N_L`, `t′_{end}`).
+//! `_X` and `_{XY}` are set as subscripts (`N_L`, `t′_{end}`), and `\_` is an underscore.
 
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
@@ -211,6 +211,10 @@ fn subscript_text(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
     let mut chars = text.chars();
     while let Some(c) = chars.next() {
+        if c == '\\' && chars.clone().next() == Some('_') {
+            out.push(chars.next().unwrap_or('_'));
+            continue;
+        }
         if c != '_' {
             out.push(c);
             continue;
@@ -650,6 +654,7 @@ fn log_panel(area: &Area, title: &str, series: &[Series], floor: f64) -> Result<
             .map_err(err)?;
     }
     // points (and their labels) on top of every line
+    let mut placed: Vec<(i32, i32, i32, i32)> = Vec::new();
     for s in series {
         let colour = PALETTE[s.style % PALETTE.len()];
         let pts = clamped(s);
@@ -662,18 +667,33 @@ fn log_panel(area: &Area, title: &str, series: &[Series], floor: f64) -> Result<
         let style = font(10.5)
             .color(&colour)
             .pos(Pos::new(HPos::Left, VPos::Bottom));
-        chart
-            .draw_series(pts.iter().zip(&s.notes).map(|(&p, note)| {
+        // a label that would overlap one already drawn is left out (earlier series first)
+        let mut shown = Vec::new();
+        for (&p, note) in pts.iter().zip(&s.notes) {
+            let (x, y) = chart.backend_coord(&p);
+            let w = (0.6 * 10.5 * note.chars().count() as f64 * SCALE as f64) as i32;
+            let b = (x + px(4.0) as i32, y - px(16.0) as i32, w, px(13.0) as i32);
+            if placed.iter().any(|o| overlap(o, &b)) {
+                continue;
+            }
+            placed.push(b);
+            shown.push(
                 EmptyElement::at(p)
                     + Text::new(
                         note.clone(),
                         (px(4.0) as i32, -(px(3.0) as i32)),
                         style.clone(),
-                    )
-            }))
-            .map_err(err)?;
+                    ),
+            );
+        }
+        chart.draw_series(shown).map_err(err)?;
     }
     Ok(())
+}
+
+/// Whether boxes `(x, y, width, height)` overlap.
+fn overlap(a: &(i32, i32, i32, i32), b: &(i32, i32, i32, i32)) -> bool {
+    a.0 < b.0 + b.2 && b.0 < a.0 + a.2 && a.1 < b.1 + b.3 && b.1 < a.1 + a.3
 }
 
 #[cfg(test)]
@@ -731,9 +751,9 @@ mod tests {
     /// `_X` and `_{XY}` in text become subscripts; markup outside text is left alone.
     #[test]
     fn subscripts_only_in_text() {
-        let svg = "<svg a_b=\"1\"><text x=\"1\">\nN_L + t′_{end}\n</text><line a_b=\"2\"/></svg>";
+        let svg = "<svg a_b=\"1\"><text x=\"1\">\nN_L + t′_{end} fig7\\_1.4\n</text><line a_b=\"2\"/></svg>";
         let out = subscripts(svg);
-        assert!(out.contains("N<tspan baseline-shift=\"sub\" font-size=\"75%\">L</tspan> + t′<tspan baseline-shift=\"sub\" font-size=\"75%\">end</tspan>"), "{out}");
+        assert!(out.contains("N<tspan baseline-shift=\"sub\" font-size=\"75%\">L</tspan> + t′<tspan baseline-shift=\"sub\" font-size=\"75%\">end</tspan> fig7_1.4"), "{out}");
         assert!(
             out.contains("<svg a_b=\"1\">") && out.contains("<line a_b=\"2\"/>"),
             "{out}"

@@ -522,7 +522,7 @@ pub fn write(out: &std::path::Path, ms: &[Measurement], eps: f64) -> Result<Stri
         panels.push((
             format!(
                 "{} ({}, t′_{{end}} = {t_end:.0}): {}",
-                ps.name,
+                ps.name.replace('_', "\\_"),
                 ps.note,
                 ps.scene.parameters()
             ),

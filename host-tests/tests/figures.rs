@@ -54,7 +54,9 @@ fn figure(dir: &Path, name: &str) -> (String, Vec<String>) {
             !s.contains("omega") && !s.contains("mu'"),
             "{name}: ASCII Greek in {s:?}"
         );
-        assert!(!s.contains('_'), "{name}: unset subscript in {s:?}");
+        // the one literal underscore: the scene names fig7_1.4, fig7_1.6
+        let bare = s.replace("fig7_1.", "");
+        assert!(!bare.contains('_'), "{name}: unset subscript in {s:?}");
         assert!(
             s != "-0" && !s.starts_with("-0 "),
             "{name}: negative zero tick"
@@ -208,8 +210,19 @@ fn precision_figure_carries_its_labels() {
     let (n01, n001) = drawn.clone().fold((0, 0), |(a, b), m| {
         (a + (m.dt == 0.1) as usize, b + (m.dt == 0.01) as usize)
     });
-    assert_eq!(t.iter().filter(|s| *s == "0.1").count(), n01);
-    assert_eq!(t.iter().filter(|s| *s == "0.01").count(), n001);
+    // a label is left out only where it would overlap another: every panel shows each dt
+    // (the sign stepper's points, labelled first, are a decade apart)
+    let shown = |dt: &str| t.iter().filter(|s| *s == dt).count();
+    assert!(
+        (2..=n01).contains(&shown("0.1")),
+        "{} of {n01}",
+        shown("0.1")
+    );
+    assert!(
+        (2..=n001).contains(&shown("0.01")),
+        "{} of {n001}",
+        shown("0.01")
+    );
     let worst = drawn.map(|m| m.err_mean).fold(0.0, f64::max);
     // the highest y tick (`10ⁿ` or `m·10ⁿ`; y ticks are the right-aligned texts)
     let svg = std::fs::read_to_string(dir.join(name)).unwrap();
