@@ -118,12 +118,20 @@ proptest! {
     /// but for the residual mean acceleration `r` of the window (at most `2 band / T_w`), which
     /// (13) turns into an error `mu r / (2 (1 - mu))` per cylinder, amplified by
     /// q = (1+mu)/(1-mu) per cylinder along the phase.
+    ///
+    /// The compression is drawn from the set where the oracle predicts a phase I of at least
+    /// three cylinders with a transient (`phase1_excesses`), not rejected after the draw: over
+    /// `mu` in [0.11, 0.25] and `mu'` in [0.22, 0.4] that set is never empty (a scan of the
+    /// oracle; outside, `mu > 0.3` or small `mu'` leave it empty).
     #[test]
     fn phase1_forces_grow_geometrically(
-        mu in 0.1..0.3f64,
-        mu_plane in 0.15..0.3f64,
-        excess in 0.05..0.3f64,
+        mu in 0.11..0.25f64,
+        mu_plane in 0.22..0.4f64,
+        pick in 0.0..1.0f64,
     ) {
+        let excesses = phase1_excesses(mu, mu_plane);
+        prop_assert!(!excesses.is_empty(), "no phase-I compression at mu {mu}, mu' {mu_plane}");
+        let excess = excesses[((pick * excesses.len() as f64) as usize).min(excesses.len() - 1)];
         phase1_forces_grow_geometrically_case(mu, mu_plane, excess)?;
     }
 }
@@ -244,21 +252,46 @@ fn counter_rotating_array_accelerates_as_eq17_case(
     Ok(())
 }
 
+/// Chain length of the phase-I property.
+const PHASE1_L: usize = 8;
+
+/// Excesses `C - L mu'` on a grid of 0.005 in (0, 1.5] at which the oracle predicts a steady
+/// phase I of at least three cylinders reached through a transient (`|a| > 0.01`).
+fn phase1_excesses(mu: f64, mu_plane: f64) -> Vec<f64> {
+    let l = PHASE1_L;
+    (1..=300)
+        .map(|k| 0.005 * k as f64)
+        .filter(|e| {
+            let c = l as f64 * mu_plane + e;
+            let s = Scene::new(l, mu, mu_plane, c, 0.005, 0);
+            oracle::steady_pattern(l, &s.coefficients(), Control::Total, c)
+                .unwrap()
+                .is_some_and(|p| p.leading_plus >= 3 && p.transient.accel.abs() > 0.01)
+        })
+        .collect()
+}
+
 fn phase1_forces_grow_geometrically_case(
     mu: f64,
     mu_plane: f64,
     excess: f64,
 ) -> Result<(), TestCaseError> {
-    let l = 8;
+    let l = PHASE1_L;
     let c = l as f64 * mu_plane + excess;
     let s = Scene::new(l, mu, mu_plane, c, 0.005, 0);
-    let pred = oracle::steady_pattern(l, &s.coefficients(), Control::Total, c).unwrap();
-    prop_assume!(pred
-        .as_ref()
-        .is_some_and(|p| p.leading_plus >= 3 && p.transient.accel.abs() > 0.01));
-    let pred = pred.unwrap();
+    let pred = oracle::steady_pattern(l, &s.coefficients(), Control::Total, c)
+        .unwrap()
+        .filter(|p| p.leading_plus >= 3 && p.transient.accel.abs() > 0.01);
+    let pred = pred.ok_or_else(|| TestCaseError::fail(format!("C = {c}: no phase I of 3")))?;
     let band = chatter(&s, c);
-    let steady = steady_state(&s, band)?;
+    // where the sign ansatz lifts off in its chatter, the stick-capturing stepper (no
+    // chatter: its steady state is exact to round-off) takes the same scene
+    let steady = match steady_state(&s, band) {
+        Err(TestCaseError::Reject(_)) => {
+            steady_state(&s.clone().with_stepper(StepperChoice::Implicit), 1e-9)?
+        }
+        other => other?,
+    };
     let q = (1.0 + mu) / (1.0 - mu);
     let per = mu * steady.residual / (2.0 * (1.0 - mu)) + 1e-12;
     let n0 = steady.normal_mean[0];
