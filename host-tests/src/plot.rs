@@ -272,19 +272,26 @@ fn banner<'a>(area: &Area<'a>, text: &str, size: f64, grey: bool) -> Result<Area
     Ok(rest)
 }
 
-/// Height of [`headed`]'s lines, px.
+/// Title and subtitle font sizes, px; space above and below the heading, px.
+const TITLE: f64 = 17.0;
+const SUBTITLE: f64 = 12.5;
+const ABOVE: f64 = 6.0;
+const BELOW: f64 = 4.0;
+
+/// Height of [`headed`]'s lines, px (a [`banner`] is 1.6 font sizes).
 fn heading_height(heading: &Heading) -> u32 {
-    (10.0 + 1.6 * 17.0 + 1.6 * 12.5 * heading.subtitle.len() as f64).ceil() as u32
+    let lines = 1.6 * (TITLE + SUBTITLE * heading.subtitle.len() as f64);
+    (ABOVE + BELOW + lines).ceil() as u32
 }
 
 /// The heading's lines at the top of `root`; returns the rest.
 fn headed<'a>(root: &Area<'a>, heading: &Heading) -> Result<Area<'a>, String> {
-    let root = root.margin(px(6.0), 0, 0, 0);
-    let mut body = banner(&root, &heading.title, 17.0, false)?;
+    let root = root.margin(px(ABOVE), 0, 0, 0);
+    let mut body = banner(&root, &heading.title, TITLE, false)?;
     for line in &heading.subtitle {
-        body = banner(&body, line, 12.5, true)?;
+        body = banner(&body, line, SUBTITLE, true)?;
     }
-    Ok(body.margin(px(4.0), 0, 0, 0))
+    Ok(body.margin(px(BELOW), 0, 0, 0))
 }
 
 /// Smallest and largest `x` and `y` over `series` (a unit range where they coincide).
