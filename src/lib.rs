@@ -12,6 +12,7 @@ mod implicit;
 mod params;
 mod regularized;
 mod steppers;
+mod tolerance;
 mod units;
 
 pub use chain::{Angles, Chain, NoAngles, Rotation};

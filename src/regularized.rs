@@ -27,6 +27,7 @@ use crate::float::Float;
 use crate::forces::{admissibility, ForceSink};
 use crate::params::{Control, Params, Walls};
 use crate::steppers::{StepContext, Stepper};
+use crate::tolerance::{ulps, NEWTON_ULPS};
 
 /// A regularisation `reg(x)` of `sgn(x)`: odd, increasing, `|reg| <= 1`, slope at most 1.
 pub trait Law<F: Float>: Copy + core::fmt::Debug + Default {
@@ -147,7 +148,7 @@ impl<F: Float, G: Law<F>> Regularized<F, G> {
     ) -> Result<Option<[F; L]>, StepError> {
         let z = F::ZERO;
         let mup = p.mu_plane();
-        let tol = F::EPSILON * F::from_f64(8.0);
+        let tol = ulps::<F>(NEWTON_ULPS);
         let residual = |w: &[F; L], x: &mut RegForces<F, L>, g: &mut [F; L]| -> F {
             reg_forces::<F, W, G, L>(p, control, c, inv_eps, w, x);
             let mut norm = F::ZERO;

@@ -1,0 +1,172 @@
+//! Events inside a step: the first zero crossing of a moving contact's relative velocity
+//! (`first_crossing`), contacts that reach rest together (`simultaneous`), and the snap of a
+//! contact that comes to rest (`Rest::snap`).
+
+use super::*;
+
+/// A contact that comes to rest: plane contact of cylinder `j` (0-based) or contact `k`.
+#[derive(Clone, Copy)]
+pub(super) enum Rest {
+    Plane(usize),
+    Contact(usize),
+}
+
+impl Rest {
+    /// Sets the contact's relative velocity to exactly zero (the split's linear estimate of the
+    /// instant leaves a residue of the drive's curvature, which a stick target `u / h` over a
+    /// short remainder `h` would amplify). The correction moves whole clusters of cylinders
+    /// locked by stuck contacts (their internal velocities stay exact), and never a cluster held
+    /// by a stuck plane or wall contact when the other side can move instead.
+    pub(super) fn snap<F: Float, W: Walls<F>, const L: usize>(
+        self,
+        p: &Params<F, W>,
+        m: &Implicit<L>,
+        w: &mut [F; L],
+    ) {
+        // Cluster [a, b] of cylinder j, and whether a stuck ground holds it.
+        let span = |j: usize| {
+            let stuck = |k: usize| p.mu() != F::ZERO && m.contact[k] == STUCK;
+            let (mut a, mut b) = (j, j);
+            while a > 0 && stuck(a) {
+                a -= 1;
+            }
+            while b + 1 < L && stuck(b + 1) {
+                b += 1;
+            }
+            let mut held = (a..=b).any(|k| p.mu_plane() != F::ZERO && m.plane[k] == STUCK);
+            held |= a == 0 && p.mu_wall() != F::ZERO && m.contact[0] == STUCK;
+            held |= b == L - 1 && p.mu_wall() != F::ZERO && m.right == STUCK;
+            (a, b, held)
+        };
+        // Sets cylinder j to v and its cluster alternately around it.
+        let set = |w: &mut [F; L], j: usize, v: F| {
+            let (a, b, _) = span(j);
+            for k in a..=b {
+                w[k] = if (k + j) % 2 == 0 { v } else { -v };
+            }
+        };
+        match self {
+            Rest::Plane(j) => set(w, j, F::ONE),
+            Rest::Contact(0) => set(w, 0, F::ZERO),
+            Rest::Contact(k) if k == L => set(w, L - 1, F::ZERO),
+            Rest::Contact(k) => {
+                let (_, _, left_held) = span(k - 1);
+                let (_, _, right_held) = span(k);
+                if left_held {
+                    let v = -w[k - 1];
+                    set(w, k, v);
+                } else if right_held {
+                    let v = -w[k];
+                    set(w, k - 1, v);
+                } else {
+                    let d = F::HALF * (w[k - 1] + w[k]);
+                    let v = w[k - 1] - d;
+                    set(w, k - 1, v);
+                    set(w, k, -v);
+                }
+            }
+        }
+    }
+}
+
+/// The moving contacts whose velocity, linear from `w0` to `w1`, reaches zero at `theta`
+/// (within `1e-9` of it, relative).
+pub(super) fn simultaneous<F: Float, W: Walls<F>, const L: usize>(
+    p: &Params<F, W>,
+    m: &Implicit<L>,
+    w0: &[F; L],
+    w1: &[F; L],
+    theta: F,
+) -> impl Iterator<Item = Rest> {
+    let near = F::from_f64(1e-9) * (F::ONE + theta);
+    let hit = |sigma: i8, u0: F, u1: F| {
+        if sigma == STUCK {
+            return false;
+        }
+        let s = F::from_f64(sigma as f64);
+        let (a, b) = (s * u0, s * u1);
+        a > F::ZERO && b < F::ZERO && (a / (a - b) - theta).abs() <= near
+    };
+    let mut planes = [false; L];
+    let mut contacts = [false; L];
+    let mut right = false;
+    for j in 0..L {
+        planes[j] = p.mu_plane() != F::ZERO && hit(m.plane[j], F::ONE - w0[j], F::ONE - w1[j]);
+    }
+    for k in 0..L {
+        let (mu, u0, u1) = if k == 0 {
+            (p.mu_wall(), w0[0], w1[0])
+        } else {
+            (p.mu(), w0[k - 1] + w0[k], w1[k - 1] + w1[k])
+        };
+        contacts[k] = mu != F::ZERO && hit(m.contact[k], u0, u1);
+    }
+    if p.mu_wall() != F::ZERO {
+        right = hit(m.right, w0[L - 1], w1[L - 1]);
+    }
+    (0..L)
+        .filter(move |&j| planes[j])
+        .map(Rest::Plane)
+        .chain((0..L).filter(move |&k| contacts[k]).map(Rest::Contact))
+        .chain(right.then_some(Rest::Contact(L)))
+}
+
+/// The earliest fraction `theta` in (0, 1) of the step at which a sliding contact's relative
+/// velocity, linear in time from `w0` to `w1`, reaches zero.
+pub(super) fn first_crossing<F: Float, W: Walls<F>, const L: usize>(
+    p: &Params<F, W>,
+    m: &Implicit<L>,
+    w0: &[F; L],
+    w1: &[F; L],
+) -> Option<(F, Rest)> {
+    let eps = ulps::<F>(SWEEP_ULPS);
+    let mut best: Option<(F, Rest)> = None;
+    let mut consider = |which: Rest, sigma: i8, u0: F, u1: F, scale: F| {
+        if sigma == STUCK {
+            return;
+        }
+        let s = F::from_f64(sigma as f64);
+        let (a, b) = (s * u0, s * u1);
+        let tol = eps * scale;
+        if a > tol && b < -tol {
+            let theta = a / (a - b);
+            if theta < F::ONE && best.map_or(true, |(x, _)| theta < x) {
+                best = Some((theta, which));
+            }
+        }
+    };
+    if p.mu_plane() != F::ZERO {
+        for j in 0..L {
+            consider(
+                Rest::Plane(j),
+                m.plane[j],
+                F::ONE - w0[j],
+                F::ONE - w1[j],
+                F::ONE + w0[j].abs() + w1[j].abs(),
+            );
+        }
+    }
+    let scale = |k: usize| {
+        let mut s = F::ONE;
+        for j in k.saturating_sub(1)..(k + 1).min(L) {
+            s += w0[j].abs() + w1[j].abs();
+        }
+        s
+    };
+    if p.mu_wall() != F::ZERO {
+        consider(Rest::Contact(0), m.contact[0], w0[0], w1[0], scale(0));
+        consider(Rest::Contact(L), m.right, w0[L - 1], w1[L - 1], scale(L));
+    }
+    if p.mu() != F::ZERO {
+        for k in 1..L {
+            consider(
+                Rest::Contact(k),
+                m.contact[k],
+                w0[k - 1] + w0[k],
+                w1[k - 1] + w1[k],
+                scale(k),
+            );
+        }
+    }
+    best
+}

@@ -1,0 +1,287 @@
+//! The stick-capturing implicit step (Moreau-Jean): velocities at the end of the step, each
+//! contact either sliding with `T = -mu sgn(v_rel^+) N` or sticking with `v_rel^+ = 0` and
+//! `|T| <= mu N` (the paper's generalised Coulomb law (2)/(3), Sec. III A).
+//!
+//! # The per-step problem
+//!
+//! With `a_i = (omega'^+_i - omega'_i) / dt` the step's mean acceleration and the forces the
+//! step's mean forces (impulses over `dt`), the equations are the paper's (8)-(10):
+//! `N_i = N_{i-1} + S_i`, `R_i = 1 - T_i + T_{i-1}`, `a_i = 2 (T_{i-1} + T_i + S_i)`, the control
+//! (`N_0 + N_L = C` or `N_0 = C`, with `C` the schedule's mean over the step), and one law per
+//! contact: sliding `T_k = -mu_k sigma_k N_k`, `S_i = mu' s_i R_i`, or sticking, which
+//! replaces the force law by the velocity condition (`omega'^+_i = 1` on the plane,
+//! `omega'^+_k + omega'^+_{k+1} = 0` between cylinders, `omega'^+ = 0` at a wall).
+//!
+//! For given contact states the problem is linear. It is solved in one sweep along the chain,
+//! each quantity carried as an affine function of `N_0` and at most one further unknown `lambda`
+//! (the tangential force of the latest stuck contact of the current cluster of cylinders
+//! locked together by stuck contacts; re-parametrising at every stuck contact keeps the sweep
+//! stable where the forces of Eq. (16) grow like `((1 + mu')/(1 - mu'))^k`), followed by one
+//! back-substitution pass: O(L), no division but one per stuck contact and cluster end.
+//!
+//! # Hyperstatic clusters (Sec. III B 2)
+//!
+//! A cluster locked to the plane or a wall at `g >= 2` contacts (a "ground" each) has `g - 1`
+//! redundant velocity conditions, and its forces are not unique. Selection rule: scanning from
+//! the left, the first ground of a cluster imposes its velocity; every later ground keeps
+//! `v_rel^+ = 0` (it holds automatically) but carries the force at the edge of its friction
+//! cone, `S_i = mu' q_i R_i` (or `T_L = -mu'' q N_L` at the right wall), with the saturation sign
+//! `q` of the sliding motion it had before it stuck (continuity of the force at the sticking
+//! event). If that leaves a stuck contact of the cluster outside its cone, or one of its
+//! reactions negative, the saturation sign of the redundant ground nearest to the violation is
+//! flipped (each ground at most once per step) before any contact is released.
+//!
+//! # Iteration
+//!
+//! The states start from the previous step's (warm start; the common step is one solve).
+//! Contacts that move at the start of the step slide with the sign of their velocity; for those
+//! at rest, a sliding contact whose new relative velocity has the wrong sign sticks and a stuck
+//! contact whose force leaves the cone slides against it, until nothing changes (at most
+//! `max_iterations` solves, otherwise [`StepError::NoConvergence`]).
+//!
+//! # Events inside the step
+//!
+//! If a moving contact's velocity, linear in time for fixed states, reaches zero inside the step,
+//! the step is split there: the states hold up to that instant (one more solve over the
+//! fraction, with the schedule's mean over it), and the rest of the step starts again from the
+//! new state (at most `2 L + 2` splits, then one unsplit implicit step). At constant compression
+//! the step is therefore exact to round-off whatever `dt`; with a drive, releases (a stuck force
+//! leaving its cone as `C` changes) are taken at the start of the step.
+
+// Index loops over the chain read like the equations (i-1, i, i+1); NaN-catching
+// negated comparisons are deliberate.
+#![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
+
+use crate::drives::Compression;
+use crate::error::StepError;
+use crate::float::Float;
+use crate::forces::{admissibility, ForceSink};
+use crate::params::{Control, Params, Walls};
+use crate::steppers::{StepContext, Stepper};
+use crate::tolerance::{ulps, PIVOT_ULPS, SWEEP_ULPS};
+
+/// Contact state code: stuck (sliding contacts store the sign of their relative velocity).
+const STUCK: i8 = 0;
+
+mod events;
+mod states;
+mod sweep;
+
+use events::{first_crossing, simultaneous};
+use states::implicit_solve;
+use sweep::{solve_states, Solution};
+
+/// Stick-capturing implicit stepper (Moreau-Jean), holding the contact states of the last step
+/// for the warm start. Create with [`Implicit::new`] (or `Default`, 8 + 4 L iterations at most).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Implicit<const L: usize> {
+    /// Plane contacts: sign of `1 - omega'_i` when sliding, 0 when stuck.
+    plane: [i8; L],
+    /// Saturation sign of each plane contact (sign of its force when it is a redundant ground).
+    plane_q: [i8; L],
+    /// Contacts `k = 0..L-1` (0 = left wall): sign of the relative velocity, 0 when stuck.
+    contact: [i8; L],
+    /// Right wall contact `k = L`.
+    right: i8,
+    /// Saturation sign of the right wall.
+    right_q: i8,
+    /// States have been guessed from the velocities once.
+    started: bool,
+    max_iterations: u16,
+}
+
+impl<const L: usize> Default for Implicit<L> {
+    fn default() -> Self {
+        Self::new(8 + 4 * L.min(4000) as u16)
+    }
+}
+
+impl<const L: usize> Implicit<L> {
+    /// An implicit stepper that gives up after `max_iterations` solves per step (at least 1).
+    pub fn new(max_iterations: u16) -> Self {
+        Self {
+            plane: [1; L],
+            plane_q: [1; L],
+            contact: [1; L],
+            right: 1,
+            right_q: 1,
+            started: false,
+            max_iterations: max_iterations.max(1),
+        }
+    }
+
+    /// Contact states of the last step: `(plane, contacts 0..L-1, right wall)`, each the sign
+    /// of the sliding velocity or 0 when stuck.
+    pub fn states(&self) -> ([i8; L], [i8; L], i8) {
+        (self.plane, self.contact, self.right)
+    }
+
+    /// Saturation signs `(plane, right wall)`: the sign a stuck contact's force takes when it is
+    /// a redundant ground of a hyperstatic cluster (see the module docs).
+    pub fn saturation(&self) -> ([i8; L], i8) {
+        (self.plane_q, self.right_q)
+    }
+
+    /// Guesses the states from the velocities: sliding with the sign of the relative velocity,
+    /// stuck where it is zero.
+    fn guess<F: Float>(&mut self, omega: &[F; L]) {
+        for j in 0..L {
+            self.plane[j] = (F::ONE - omega[j]).sgn();
+            self.plane_q[j] = 1;
+            let u = if j == 0 {
+                omega[0]
+            } else {
+                omega[j - 1] + omega[j]
+            };
+            self.contact[j] = u.sgn();
+        }
+        self.right = omega[L - 1].sgn();
+        self.right_q = if self.right == 0 { 1 } else { self.right };
+    }
+}
+
+/// Contacts whose state is fixed by their velocity at the start of a (sub-)step.
+struct Frozen<const L: usize> {
+    plane: [bool; L],
+    contact: [bool; L],
+    right: bool,
+}
+
+impl<const L: usize> Implicit<L> {
+    /// Sets every contact that moves at `w` (beyond round-off) to slide with the sign of its
+    /// velocity, and returns which ones these are.
+    fn freeze<F: Float>(&mut self, w: &[F; L]) -> Frozen<L> {
+        let eps = ulps::<F>(SWEEP_ULPS);
+        let mut f = Frozen {
+            plane: [false; L],
+            contact: [false; L],
+            right: false,
+        };
+        let moving = |u: F, scale: F| u.abs() > eps * scale;
+        for j in 0..L {
+            let u = F::ONE - w[j];
+            if moving(u, F::ONE + w[j].abs()) {
+                if self.plane[j] == STUCK {
+                    self.plane_q[j] = u.sgn();
+                }
+                self.plane[j] = u.sgn();
+                f.plane[j] = true;
+            }
+        }
+        for k in 0..L {
+            let (u, scale) = if k == 0 {
+                (w[0], F::ONE + w[0].abs())
+            } else {
+                (w[k - 1] + w[k], F::ONE + w[k - 1].abs() + w[k].abs())
+            };
+            if moving(u, scale) {
+                self.contact[k] = u.sgn();
+                f.contact[k] = true;
+            }
+        }
+        let u = w[L - 1];
+        if moving(u, F::ONE + u.abs()) {
+            if self.right == STUCK {
+                self.right_q = u.sgn();
+            }
+            self.right = u.sgn();
+            f.right = true;
+        }
+        f
+    }
+}
+
+impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
+    fn advance<S: Compression<F>, W: Walls<F>, K: ForceSink<F, L>>(
+        &mut self,
+        ctx: &StepContext<'_, F, W>,
+        schedule: &S,
+        old: &[F; L],
+        new: &mut [F; L],
+        sink: &mut K,
+    ) -> Result<(), StepError> {
+        let p = ctx.params;
+        let mut m = *self;
+        if !m.started {
+            m.guess(old);
+            m.started = true;
+        }
+        let start = ctx.time;
+        let end = start + ctx.dt;
+        let mut t = start;
+        let mut h = ctx.dt;
+        let mut w = *old;
+        let mut x = Solution::zero();
+        let mut c;
+        // Each split consumes one change of contact state, so 2 L + 2 splits cover a step
+        // in which every contact changes once.
+        let max_split = 2 * L + 2;
+        let mut split = 0;
+        loop {
+            c = schedule.mean_over(t, t + h);
+            if !c.is_finite() {
+                return Err(StepError::NotFinite {
+                    quantity: "compression",
+                    index: 0,
+                    time: start.to_f64(),
+                });
+            }
+            let last = split >= max_split;
+            // Contacts that move at the start slide with the sign of their velocity; the
+            // states of those at rest come from the iteration.
+            let frozen = m.freeze(&w);
+            solve_states(p, ctx.control, c, h, &w, &m, &mut x).map_err(|d| d.at(t))?;
+            let mut trial = m;
+            x = implicit_solve(
+                p,
+                ctx.control,
+                c,
+                h,
+                &w,
+                &mut trial,
+                start,
+                x,
+                if last { None } else { Some(&frozen) },
+            )?;
+            if !last {
+                if let Some((theta, which)) = first_crossing(p, &trial, &w, &x.omega) {
+                    let full = x.omega;
+                    // A moving contact comes to rest inside the step: advance to that instant
+                    // with the current states, then go on from there.
+                    let h1 = h * theta;
+                    let c1 = schedule.mean_over(t, t + h1);
+                    solve_states(p, ctx.control, c1, h1, &w, &trial, &mut x)
+                        .map_err(|d| d.at(t))?;
+                    m = trial;
+                    let before = w;
+                    w = x.omega;
+                    // Every moving contact that reaches rest at the same instant (to round-off
+                    // of theta) is set to rest exactly.
+                    which.snap(p, &m, &mut w);
+                    for other in simultaneous(p, &m, &before, &full, theta) {
+                        other.snap(p, &m, &mut w);
+                    }
+                    t += h1;
+                    h = end - t;
+                    split += 1;
+                    if h > F::ZERO {
+                        continue;
+                    }
+                    break;
+                }
+            }
+            x.admissible(c, start)?;
+            m = trial;
+            w = x.omega;
+            break;
+        }
+        sink.left_wall(x.n0, x.t0, c);
+        let inv_dt = F::ONE / ctx.dt;
+        for j in 0..L {
+            sink.cylinder(j, x.n[j], x.t[j], x.r[j], x.s[j], (w[j] - old[j]) * inv_dt);
+        }
+        *new = w;
+        *self = m;
+        Ok(())
+    }
+}

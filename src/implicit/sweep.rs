@@ -1,0 +1,444 @@
+//! The linear sweep for given contact states: each quantity an affine form in `N_0` and the
+//! current cluster's `lambda` (`Aff`, `subst`, `eliminate`), one pass along the chain and one
+//! back-substitution.
+
+use super::*;
+
+/// Affine form `c0 + c1 N_0 + c2 lambda`.
+pub(super) type Aff<F> = [F; 3];
+
+#[inline(always)]
+pub(super) fn cst<F: Float>(c: F) -> Aff<F> {
+    [c, F::ZERO, F::ZERO]
+}
+#[inline(always)]
+pub(super) fn add<F: Float>(a: Aff<F>, b: Aff<F>) -> Aff<F> {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+#[inline(always)]
+pub(super) fn sub<F: Float>(a: Aff<F>, b: Aff<F>) -> Aff<F> {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+#[inline(always)]
+pub(super) fn mul<F: Float>(k: F, a: Aff<F>) -> Aff<F> {
+    [k * a[0], k * a[1], k * a[2]]
+}
+/// Substitutes `lambda = e0 + e1 N_0 + e2 lambda'` (`lambda'` the next generation).
+#[inline(always)]
+pub(super) fn subst<F: Float>(a: Aff<F>, e: [F; 3]) -> Aff<F> {
+    [a[0] + a[2] * e[0], a[1] + a[2] * e[1], a[2] * e[2]]
+}
+
+/// No generation.
+pub(super) const NONE: usize = usize::MAX;
+
+/// Eliminates the current `lambda` with the equation `r = 0` (`r` affine in `lambda`), and
+/// substitutes it in `carried`.
+pub(super) fn eliminate<F: Float, const L: usize>(
+    r: Aff<F>,
+    lam: &mut Option<usize>,
+    carried: &mut [&mut Aff<F>],
+    cyl: usize,
+    elim: &mut [[F; 3]; L],
+) -> Result<(), Degenerate> {
+    let g = lam.ok_or(Degenerate(cyl))?;
+    let e = [-r[0] / r[2], -r[1] / r[2], F::ZERO];
+    if r[2] == F::ZERO || !e[0].is_finite() || !e[1].is_finite() {
+        return Err(Degenerate(cyl));
+    }
+    elim[g] = e;
+    for v in carried.iter_mut() {
+        **v = subst(**v, e);
+    }
+    *lam = None;
+    Ok(())
+}
+
+/// A degenerate pivot of the per-step solve (cylinder, 1-based).
+pub(super) struct Degenerate(usize);
+
+impl Degenerate {
+    /// The step error of this pivot, in the step at `time`.
+    pub(super) fn at<F: Float>(self, time: F) -> StepError {
+        StepError::Degenerate {
+            cylinder: self.0,
+            time: time.to_f64(),
+        }
+    }
+}
+
+/// The solution of one linear solve.
+pub(super) struct Solution<F, const L: usize> {
+    pub(super) n0: F,
+    pub(super) t0: F,
+    pub(super) n: [F; L],
+    pub(super) t: [F; L],
+    pub(super) s: [F; L],
+    pub(super) r: [F; L],
+    pub(super) a: [F; L],
+    /// New angular velocities, exact on locked clusters.
+    pub(super) omega: [F; L],
+    /// First cylinder (0-based) of the cluster of each cylinder.
+    pub(super) cluster: [usize; L],
+    /// Plane contact `j` is a redundant ground (saturated).
+    pub(super) sat_plane: [bool; L],
+    /// The right wall is a redundant ground (saturated).
+    pub(super) sat_right: bool,
+}
+
+/// Solves the linear problem for the states in `m`.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn solve_states<F: Float, W: Walls<F>, const L: usize>(
+    p: &Params<F, W>,
+    control: Control,
+    c: F,
+    dt: F,
+    omega: &[F; L],
+    m: &Implicit<L>,
+    x: &mut Solution<F, L>,
+) -> Result<(), Degenerate> {
+    let inv_dt = F::ONE / dt;
+    let mu = p.mu();
+    let mup = p.mu_plane();
+    let muw = p.mu_wall();
+    let z = F::ZERO;
+    let tiny = ulps::<F>(PIVOT_ULPS);
+
+    // Per cylinder: S, N, T, a as affine forms, and the generation of their lambda.
+    let mut ss = [[z; 3]; L];
+    let mut nn = [[z; 3]; L];
+    let mut tt = [[z; 3]; L];
+    let mut aa = [[z; 3]; L];
+    let mut gen = [usize::MAX; L];
+    // Each lambda generation (indexed by its contact k, lambda_k = T_k) is resolved as
+    // lambda_k = e0 + e1 N_0 + e2 lambda_next: eliminated by an equation (e2 = 0) or, inside a
+    // cluster, replaced by the next stuck contact's force. That re-parametrisation keeps the
+    // sweep stable: forwards, T grows like ((1 + mu')/(1 - mu'))^k along a counter-rotating
+    // cluster (the paper's Eq. (16)); the back-substitution runs the decaying way.
+    let mut elim = [[z; 3]; L];
+    let mut next = [NONE; L];
+    let mut used = [false; L];
+
+    let mut lam: Option<usize> = None;
+
+    // Left wall: N_0 = nu.
+    let mut nl: Aff<F> = [z, F::ONE, z];
+    let mut tl: Aff<F>;
+    let mut pend: Option<Aff<F>> = None;
+    let mut grounded = false;
+    let left_free = muw == z;
+    if left_free || m.contact[0] != STUCK {
+        tl = [z, -muw * F::from_f64(m.contact[0] as f64), z];
+    } else {
+        tl = [z, z, F::ONE];
+        lam = Some(0);
+        used[0] = true;
+        pend = Some(cst(-omega[0] * inv_dt));
+        grounded = true;
+    }
+    let t0_form: Aff<F> = tl;
+
+    let mut start = 0usize;
+    for j in 0..L {
+        if pend.is_none() {
+            start = j;
+        }
+        x.cluster[j] = start;
+        x.sat_plane[j] = false;
+        let last = j == L - 1;
+        let mu_r = if last { muw } else { mu };
+        let cmode = if last { m.right } else { m.contact[j + 1] };
+        let right_free = mu_r == z;
+
+        let mut a_known = pend;
+        let mut grounded_now = grounded && pend.is_some();
+        // Plane law (mu' s) or a stick target.
+        let mut pl: Option<F> = None;
+        if mup == z {
+            pl = Some(z);
+        } else if m.plane[j] != STUCK {
+            pl = Some(mup * F::from_f64(m.plane[j] as f64));
+        } else {
+            let target = cst((F::ONE - omega[j]) * inv_dt);
+            match a_known {
+                None => {
+                    a_known = Some(target);
+                    grounded_now = true;
+                }
+                Some(pa) if !grounded_now => {
+                    let r = sub(pa, target);
+                    let mut carried = [&mut nl, &mut tl];
+                    eliminate(r, &mut lam, &mut carried, j + 1, &mut elim)?;
+                    a_known = Some(target);
+                    grounded_now = true;
+                }
+                Some(_) => {
+                    x.sat_plane[j] = true;
+                    pl = Some(mup * F::from_f64(m.plane_q[j] as f64));
+                }
+            }
+        }
+        // Contact law `T = -m N` (Some(m)) or stuck (None).
+        let mut cl: Option<F> = if right_free {
+            Some(z)
+        } else if cmode != STUCK {
+            Some(mu_r * F::from_f64(cmode as f64))
+        } else {
+            None
+        };
+        if last {
+            x.sat_right = false;
+        }
+        if last && cl.is_none() {
+            // Right wall stuck: omega'^+_L = 0.
+            let target = cst(-omega[j] * inv_dt);
+            match a_known {
+                None => {
+                    a_known = Some(target);
+                    grounded_now = true;
+                }
+                Some(pa) if !grounded_now => {
+                    let r = sub(pa, target);
+                    let mut carried = [&mut nl, &mut tl];
+                    eliminate(r, &mut lam, &mut carried, j + 1, &mut elim)?;
+                    a_known = Some(target);
+                    grounded_now = true;
+                }
+                Some(_) => {
+                    x.sat_right = true;
+                    cl = Some(muw * F::from_f64(m.right_q as f64));
+                }
+            }
+        }
+
+        let (s, n, t, a);
+        match (a_known, pl, cl) {
+            (Some(ak), Some(pl), Some(mc)) => {
+                // Over-determined by one: the cluster ends here and fixes its lambda.
+                let mut s1 = mul(
+                    pl / (F::ONE - pl * mc),
+                    add(cst(F::ONE), add(mul(mc, nl), tl)),
+                );
+                let mut n1 = add(nl, s1);
+                let mut t1 = mul(-mc, n1);
+                let r = sub(mul(F::TWO, add(add(tl, t1), s1)), ak);
+                let mut a1 = ak;
+                let mut carried = [&mut s1, &mut n1, &mut t1, &mut a1, &mut nl, &mut tl];
+                eliminate(r, &mut lam, &mut carried, j + 1, &mut elim)?;
+                s = s1;
+                n = n1;
+                t = t1;
+                a = a1;
+            }
+            (Some(ak), Some(pl), None) => {
+                let piv = F::ONE - pl;
+                if !(piv.abs() > tiny) {
+                    return Err(Degenerate(j + 1));
+                }
+                let t1 = mul(
+                    F::ONE / piv,
+                    sub(sub(mul(F::HALF, ak), mul(F::ONE + pl, tl)), cst(pl)),
+                );
+                let mut ak = ak;
+                match lam {
+                    Some(g) if t1[2] != F::ZERO && !last => {
+                        // lambda_g = (T_k - t0 - t1 N_0) / t2, T_k the next generation.
+                        let e = [-t1[0] / t1[2], -t1[1] / t1[2], F::ONE / t1[2]];
+                        if !(e[0].is_finite() && e[1].is_finite() && e[2].is_finite()) {
+                            return Err(Degenerate(j + 1));
+                        }
+                        elim[g] = e;
+                        next[g] = j + 1;
+                        used[j + 1] = true;
+                        lam = Some(j + 1);
+                        tl = subst(tl, e);
+                        nl = subst(nl, e);
+                        ak = subst(ak, e);
+                        t = [z, z, F::ONE];
+                    }
+                    _ => t = t1,
+                }
+                s = mul(pl, add(sub(cst(F::ONE), t), tl));
+                n = add(nl, s);
+                a = ak;
+            }
+            (Some(ak), None, Some(mc)) => {
+                let piv = F::ONE - mc;
+                if !(piv.abs() > tiny) {
+                    return Err(Degenerate(j + 1));
+                }
+                s = mul(F::ONE / piv, add(sub(mul(F::HALF, ak), tl), mul(mc, nl)));
+                n = add(nl, s);
+                t = mul(-mc, n);
+                a = ak;
+            }
+            (Some(ak), None, None) => {
+                if lam.is_some() {
+                    return Err(Degenerate(j + 1));
+                }
+                lam = Some(j + 1);
+                used[j + 1] = true;
+                t = [z, z, F::ONE];
+                s = sub(sub(mul(F::HALF, ak), tl), t);
+                n = add(nl, s);
+                a = ak;
+            }
+            (None, Some(pl), Some(mc)) => {
+                s = mul(
+                    pl / (F::ONE - pl * mc),
+                    add(cst(F::ONE), add(mul(mc, nl), tl)),
+                );
+                n = add(nl, s);
+                t = mul(-mc, n);
+                a = mul(F::TWO, add(add(tl, t), s));
+            }
+            (None, Some(pl), None) => {
+                if lam.is_some() {
+                    return Err(Degenerate(j + 1));
+                }
+                lam = Some(j + 1);
+                used[j + 1] = true;
+                t = [z, z, F::ONE];
+                s = mul(pl, add(sub(cst(F::ONE), t), tl));
+                n = add(nl, s);
+                a = mul(F::TWO, add(add(tl, t), s));
+            }
+            (None, None, _) => return Err(Degenerate(j + 1)),
+        }
+        ss[j] = s;
+        nn[j] = n;
+        tt[j] = t;
+        aa[j] = a;
+        gen[j] = lam.unwrap_or(usize::MAX);
+        nl = n;
+        tl = t;
+        if cl.is_none() && !last {
+            let u = omega[j] + omega[j + 1];
+            pend = Some(sub(cst(-u * inv_dt), a));
+            grounded = grounded_now;
+        } else {
+            pend = None;
+            grounded = false;
+            if lam.is_some() {
+                return Err(Degenerate(j + 1));
+            }
+        }
+    }
+
+    // Control closes the chain: N_L = n0 + n1 nu.
+    let nlast = nn[L - 1];
+    let nu = match control {
+        Control::Total => {
+            let den = F::ONE + nlast[1];
+            if !(den.abs() > tiny) {
+                return Err(Degenerate(L));
+            }
+            (c - nlast[0]) / den
+        }
+        Control::Left => c,
+    };
+    // Back-substitution of the generations, last first.
+    let mut lam_val = [z; L];
+    for g in (0..L).rev() {
+        if used[g] {
+            let e = elim[g];
+            let tail = if next[g] == NONE {
+                z
+            } else {
+                e[2] * lam_val[next[g]]
+            };
+            lam_val[g] = e[0] + e[1] * nu + tail;
+        }
+    }
+    let val = |f: Aff<F>, g: usize| -> F {
+        let l = if g == NONE || f[2] == F::ZERO {
+            F::ZERO
+        } else {
+            lam_val[g]
+        };
+        f[0] + f[1] * nu + f[2] * l
+    };
+    x.n0 = nu;
+    x.t0 = val(t0_form, 0);
+    let mut t_prev = x.t0;
+    for j in 0..L {
+        let g = gen[j];
+        x.s[j] = val(ss[j], g);
+        x.n[j] = val(nn[j], g);
+        x.t[j] = val(tt[j], g);
+        x.a[j] = val(aa[j], g);
+        x.r[j] = F::ONE - x.t[j] + t_prev;
+        t_prev = x.t[j];
+        x.omega[j] = omega[j] + dt * x.a[j];
+    }
+    // Locked clusters take their exact velocities: +-1 from a stuck plane contact, 0 from a
+    // stuck wall, alternating signs along the cluster.
+    let mut j = 0;
+    while j < L {
+        let a0 = j;
+        let mut b = j;
+        while b + 1 < L && x.cluster[b + 1] == a0 {
+            b += 1;
+        }
+        let mut v0: Option<F> = None;
+        if a0 == 0 && !left_free && m.contact[0] == STUCK {
+            v0 = Some(F::ZERO);
+        }
+        if v0.is_none() {
+            for k in a0..=b {
+                if mup != z && m.plane[k] == STUCK && !x.sat_plane[k] {
+                    let sign = if (k - a0) % 2 == 0 { F::ONE } else { -F::ONE };
+                    v0 = Some(sign);
+                    break;
+                }
+            }
+        }
+        if v0.is_none() && b == L - 1 && muw != z && m.right == STUCK && !x.sat_right {
+            v0 = Some(F::ZERO);
+        }
+        let mut v = v0.unwrap_or(x.omega[a0]);
+        for k in a0..=b {
+            x.omega[k] = v;
+            v = -v;
+        }
+        j = b + 1;
+    }
+    Ok(())
+}
+
+impl<F: Float, const L: usize> Solution<F, L> {
+    /// Admissibility of an accepted solve: every normal force and plane reaction `>= 0` (to
+    /// round-off).
+    pub(super) fn admissible(&self, c: F, t: F) -> Result<(), StepError> {
+        let slack = ulps::<F>(SWEEP_ULPS);
+        admissibility(self.n0, &self.n, &self.r, c, slack, t)
+    }
+
+    pub(super) fn zero() -> Self {
+        let z = F::ZERO;
+        Solution {
+            n0: z,
+            t0: z,
+            n: [z; L],
+            t: [z; L],
+            s: [z; L],
+            r: [z; L],
+            a: [z; L],
+            omega: [z; L],
+            cluster: [0; L],
+            sat_plane: [false; L],
+            sat_right: false,
+        }
+    }
+}
+
+impl<F: Float, const L: usize> Solution<F, L> {
+    /// `T_k`, contact `k = 0..L-1`.
+    pub(super) fn t_at(&self, k: usize) -> F {
+        if k == 0 {
+            self.t0
+        } else {
+            self.t[k - 1]
+        }
+    }
+}
