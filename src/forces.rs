@@ -409,6 +409,19 @@ pub(crate) fn diagnose<F: Float, W: Walls<F>, const L: usize>(
     }
 }
 
+/// Relative velocity of contact `k` (units of `v_p`, the walls do not rotate):
+/// `u_0 = omega'_1`, `u_k = omega'_k + omega'_{k+1}`, `u_L = omega'_L` (the right wall).
+#[inline(always)]
+pub(crate) fn u_at<F: Float, const L: usize>(omega: &[F; L], k: usize) -> F {
+    if k == 0 {
+        omega[0]
+    } else if k == L {
+        omega[L - 1]
+    } else {
+        omega[k - 1] + omega[k]
+    }
+}
+
 /// Admissibility of a force solution: the first `N_k < -slack (1 + |N_k| + |C|)` (the chain
 /// opens), else the first `R_i < -slack (1 + |R_i| + |C|)` (a cylinder lifts off). `slack` is
 /// the round-off allowance relative to the forces (0 for a strict check). Shared by the

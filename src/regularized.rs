@@ -24,6 +24,7 @@
 use crate::drives::Compression;
 use crate::error::StepError;
 use crate::float::Float;
+use crate::forces::u_at;
 use crate::forces::{admissibility, ForceSink};
 use crate::params::{Control, Params, Walls};
 use crate::steppers::{StepContext, Stepper};
@@ -251,19 +252,6 @@ struct RegForces<F, const L: usize> {
     r: [F; L],
     s: [F; L],
     a: [F; L],
-}
-
-/// Contact velocities: `u_0 = omega_1`, `u_k = omega_k + omega_{k+1}`, `u_L = omega_L`, by
-/// `k`; `u(L)` is the right wall.
-#[inline(always)]
-fn u_at<F: Float, const L: usize>(omega: &[F; L], k: usize) -> F {
-    if k == 0 {
-        omega[0]
-    } else if k == L {
-        omega[L - 1]
-    } else {
-        omega[k - 1] + omega[k]
-    }
 }
 
 /// The regularised forces and accelerations at `omega`.

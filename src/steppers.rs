@@ -11,6 +11,7 @@
 use crate::drives::Compression;
 use crate::error::StepError;
 use crate::float::Float;
+use crate::forces::u_at;
 use crate::forces::{diagnose, solve, ForceSink, Update};
 use crate::params::{Control, Params, Walls};
 
@@ -106,12 +107,7 @@ fn sign_failure<F: Float, W: Walls<F>, S: Compression<F>, const L: usize>(
         let band = F::TWO * ctx.dt * a_max;
         let j = cylinder - 1;
         let near_rest = |u: F| u.abs() <= band;
-        let left = if j == 0 { old[0] } else { old[j - 1] + old[j] };
-        let right = if j + 1 == L {
-            old[j]
-        } else {
-            old[j] + old[j + 1]
-        };
+        let (left, right) = (u_at(old, j), u_at(old, j + 1));
         let chatter = near_rest(left) || near_rest(right) || near_rest(F::ONE - old[j]);
         let mut implicit = crate::Implicit::<L>::default();
         let mut new = *old;

@@ -59,7 +59,7 @@ impl Rest {
                     let v = -w[k];
                     set(w, k - 1, v);
                 } else {
-                    let d = F::HALF * (w[k - 1] + w[k]);
+                    let d = F::HALF * u_at(w, k);
                     let v = w[k - 1] - d;
                     set(w, k - 1, v);
                     set(w, k, -v);
@@ -94,11 +94,8 @@ pub(super) fn simultaneous<F: Float, W: Walls<F>, const L: usize>(
         planes[j] = p.mu_plane() != F::ZERO && hit(m.plane[j], F::ONE - w0[j], F::ONE - w1[j]);
     }
     for k in 0..L {
-        let (mu, u0, u1) = if k == 0 {
-            (p.mu_wall(), w0[0], w1[0])
-        } else {
-            (p.mu(), w0[k - 1] + w0[k], w1[k - 1] + w1[k])
-        };
+        let mu = if k == 0 { p.mu_wall() } else { p.mu() };
+        let (u0, u1) = (u_at(w0, k), u_at(w1, k));
         contacts[k] = mu != F::ZERO && hit(m.contact[k], u0, u1);
     }
     if p.mu_wall() != F::ZERO {
@@ -162,8 +159,8 @@ pub(super) fn first_crossing<F: Float, W: Walls<F>, const L: usize>(
             consider(
                 Rest::Contact(k),
                 m.contact[k],
-                w0[k - 1] + w0[k],
-                w1[k - 1] + w1[k],
+                u_at(w0, k),
+                u_at(w1, k),
                 scale(k),
             );
         }

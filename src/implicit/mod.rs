@@ -55,7 +55,7 @@
 use crate::drives::Compression;
 use crate::error::StepError;
 use crate::float::Float;
-use crate::forces::{admissibility, ForceSink};
+use crate::forces::{admissibility, u_at, ForceSink};
 use crate::params::{Control, Params, Walls};
 use crate::steppers::{StepContext, Stepper};
 use crate::tolerance::{ulps, PIVOT_ULPS, SWEEP_ULPS};
@@ -128,12 +128,7 @@ impl<const L: usize> Implicit<L> {
         for j in 0..L {
             self.plane[j] = (F::ONE - omega[j]).sgn();
             self.plane_q[j] = 1;
-            let u = if j == 0 {
-                omega[0]
-            } else {
-                omega[j - 1] + omega[j]
-            };
-            self.contact[j] = u.sgn();
+            self.contact[j] = u_at(omega, j).sgn();
         }
         self.right = omega[L - 1].sgn();
         self.right_q = if self.right == 0 { 1 } else { self.right };
@@ -169,11 +164,12 @@ impl<const L: usize> Implicit<L> {
             }
         }
         for k in 0..L {
-            let (u, scale) = if k == 0 {
-                (w[0], F::ONE + w[0].abs())
+            let scale = if k == 0 {
+                F::ONE + w[0].abs()
             } else {
-                (w[k - 1] + w[k], F::ONE + w[k - 1].abs() + w[k].abs())
+                F::ONE + w[k - 1].abs() + w[k].abs()
             };
+            let u = u_at(w, k);
             if moving(u, scale) {
                 self.contact[k] = u.sgn();
                 f.contact[k] = true;

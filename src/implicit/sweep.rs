@@ -313,7 +313,7 @@ pub(super) fn solve_states<F: Float, W: Walls<F>, const L: usize>(
         nl = n;
         tl = t;
         if cl.is_none() && !last {
-            let u = omega[j] + omega[j + 1];
+            let u = u_at(omega, j + 1);
             pend = Some(sub(cst(-u * inv_dt), a));
             grounded = grounded_now;
         } else {
