@@ -73,6 +73,11 @@ use sweep::{solve_states, Solution};
 
 /// Stick-capturing implicit stepper (Moreau-Jean), holding the contact states of the last step
 /// for the warm start. Create with [`Implicit::new`] (or `Default`, 8 + 4 L iterations at most).
+/// `L = 0` does not compile:
+///
+/// ```compile_fail
+/// let _ = rollchain::Implicit::<0>::new(8);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Implicit<const L: usize> {
     /// Plane contacts: sign of `1 - omega'_i` when sliding, 0 when stuck.
@@ -97,8 +102,12 @@ impl<const L: usize> Default for Implicit<L> {
 }
 
 impl<const L: usize> Implicit<L> {
+    const NONEMPTY: () = assert!(L > 0, "a chain needs at least one cylinder (L >= 1)");
+
     /// An implicit stepper that gives up after `max_iterations` solves per step (at least 1).
     pub fn new(max_iterations: u16) -> Self {
+        #[allow(clippy::let_unit_value)]
+        let () = Self::NONEMPTY;
         Self {
             plane: [1; L],
             plane_q: [1; L],
