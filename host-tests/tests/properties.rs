@@ -279,10 +279,13 @@ fn phase1_forces_grow_geometrically_case(
     let l = PHASE1_L;
     let c = l as f64 * mu_plane + excess;
     let s = Scene::new(l, mu, mu_plane, c, 0.005, 0);
-    let pred = oracle::steady_pattern(l, &s.coefficients(), Control::Total, c)
-        .unwrap()
-        .filter(|p| p.leading_plus >= 3 && p.transient.accel.abs() > 0.01);
-    let pred = pred.ok_or_else(|| TestCaseError::fail(format!("C = {c}: no phase I of 3")))?;
+    let pred = oracle::steady_pattern(l, &s.coefficients(), Control::Total, c).unwrap();
+    // never true of a generated draw (the compression comes from `phase1_excesses`); the
+    // recorded counterexamples from before that generator still meet it
+    prop_assume!(pred
+        .as_ref()
+        .is_some_and(|p| p.leading_plus >= 3 && p.transient.accel.abs() > 0.01));
+    let pred = pred.unwrap();
     let band = chatter(&s, c);
     // where the sign ansatz lifts off in its chatter, the stick-capturing stepper (no
     // chatter: its steady state is exact to round-off) takes the same scene

@@ -86,6 +86,252 @@ pub(super) struct Solution<F, const L: usize> {
     pub(super) sat_right: bool,
 }
 
+/// The sweep's forms along the chain: per cylinder `S`, `N`, `T`, `a` as affine forms and the
+/// generation of their `lambda`; how each generation is resolved; and the forms of the contact
+/// left of the current cylinder.
+struct Sweep<F, const L: usize> {
+    ss: [Aff<F>; L],
+    nn: [Aff<F>; L],
+    tt: [Aff<F>; L],
+    aa: [Aff<F>; L],
+    gen: [usize; L],
+    // Each lambda generation (indexed by its contact k, lambda_k = T_k) is resolved as
+    // lambda_k = e0 + e1 N_0 + e2 lambda_next: eliminated by an equation (e2 = 0) or, inside a
+    // cluster, replaced by the next stuck contact's force. That re-parametrisation keeps the
+    // sweep stable: forwards, T grows like ((1 + mu')/(1 - mu'))^k along a counter-rotating
+    // cluster (the paper's Eq. (16)); the back-substitution runs the decaying way.
+    elim: [[F; 3]; L],
+    next: [usize; L],
+    used: [bool; L],
+    /// The current generation.
+    lam: Option<usize>,
+    /// `N` and `T` of the contact left of the current cylinder.
+    nl: Aff<F>,
+    tl: Aff<F>,
+}
+
+impl<F: Float, const L: usize> Sweep<F, L> {
+    /// At the left wall: `N_0 = nu`, `T_0` still to set.
+    fn new() -> Self {
+        let z = F::ZERO;
+        Sweep {
+            ss: [[z; 3]; L],
+            nn: [[z; 3]; L],
+            tt: [[z; 3]; L],
+            aa: [[z; 3]; L],
+            gen: [NONE; L],
+            elim: [[z; 3]; L],
+            next: [NONE; L],
+            used: [false; L],
+            lam: None,
+            nl: [z, F::ONE, z],
+            tl: [z; 3],
+        }
+    }
+
+    /// A stuck ground (plane or right wall) of cylinder `cyl` (1-based) whose velocity
+    /// condition makes the acceleration `target`. The cluster's first ground imposes it (and
+    /// eliminates the pending `lambda` if the cluster's acceleration is already known); a later
+    /// ground is redundant: `true`, and the caller saturates its force (module docs).
+    fn ground(
+        &mut self,
+        target: Aff<F>,
+        a_known: &mut Option<Aff<F>>,
+        grounded: &mut bool,
+        cyl: usize,
+    ) -> Result<bool, Degenerate> {
+        match *a_known {
+            None => {}
+            Some(pa) if !*grounded => {
+                let r = sub(pa, target);
+                let mut carried = [&mut self.nl, &mut self.tl];
+                eliminate(r, &mut self.lam, &mut carried, cyl, &mut self.elim)?;
+            }
+            Some(_) => return Ok(true),
+        }
+        *a_known = Some(target);
+        *grounded = true;
+        Ok(false)
+    }
+
+    /// Cylinder `j`'s `(S, N, T, a)` from what is known of it: its acceleration `a_known` (from
+    /// a stuck contact or ground), its plane law `S = pl R` and its right contact's law
+    /// `T = -mc N` (`None`: stuck).
+    fn cylinder(
+        &mut self,
+        j: usize,
+        a_known: Option<Aff<F>>,
+        pl: Option<F>,
+        cl: Option<F>,
+    ) -> Result<[Aff<F>; 4], Degenerate> {
+        let z = F::ZERO;
+        let tiny = ulps::<F>(PIVOT_ULPS);
+        let last = j == L - 1;
+        let (nl, tl) = (self.nl, self.tl);
+        let (s, n, t, a);
+        match (a_known, pl, cl) {
+            (Some(ak), Some(pl), Some(mc)) => {
+                // Over-determined by one: the cluster ends here and fixes its lambda.
+                let mut s1 = mul(
+                    pl / (F::ONE - pl * mc),
+                    add(cst(F::ONE), add(mul(mc, nl), tl)),
+                );
+                let mut n1 = add(nl, s1);
+                let mut t1 = mul(-mc, n1);
+                let r = sub(mul(F::TWO, add(add(tl, t1), s1)), ak);
+                let mut a1 = ak;
+                let mut carried = [
+                    &mut s1,
+                    &mut n1,
+                    &mut t1,
+                    &mut a1,
+                    &mut self.nl,
+                    &mut self.tl,
+                ];
+                eliminate(r, &mut self.lam, &mut carried, j + 1, &mut self.elim)?;
+                s = s1;
+                n = n1;
+                t = t1;
+                a = a1;
+            }
+            (Some(ak), Some(pl), None) => {
+                let piv = F::ONE - pl;
+                if !(piv.abs() > tiny) {
+                    return Err(Degenerate(j + 1));
+                }
+                let t1 = mul(
+                    F::ONE / piv,
+                    sub(sub(mul(F::HALF, ak), mul(F::ONE + pl, tl)), cst(pl)),
+                );
+                let mut ak = ak;
+                match self.lam {
+                    Some(g) if t1[2] != F::ZERO && !last => {
+                        // lambda_g = (T_k - t0 - t1 N_0) / t2, T_k the next generation.
+                        let e = [-t1[0] / t1[2], -t1[1] / t1[2], F::ONE / t1[2]];
+                        if !(e[0].is_finite() && e[1].is_finite() && e[2].is_finite()) {
+                            return Err(Degenerate(j + 1));
+                        }
+                        self.elim[g] = e;
+                        self.next[g] = j + 1;
+                        self.used[j + 1] = true;
+                        self.lam = Some(j + 1);
+                        self.tl = subst(self.tl, e);
+                        self.nl = subst(self.nl, e);
+                        ak = subst(ak, e);
+                        t = [z, z, F::ONE];
+                    }
+                    _ => t = t1,
+                }
+                s = mul(pl, add(sub(cst(F::ONE), t), self.tl));
+                n = add(self.nl, s);
+                a = ak;
+            }
+            (Some(ak), None, Some(mc)) => {
+                let piv = F::ONE - mc;
+                if !(piv.abs() > tiny) {
+                    return Err(Degenerate(j + 1));
+                }
+                s = mul(F::ONE / piv, add(sub(mul(F::HALF, ak), tl), mul(mc, nl)));
+                n = add(nl, s);
+                t = mul(-mc, n);
+                a = ak;
+            }
+            (Some(ak), None, None) => {
+                t = self.open(j)?;
+                s = sub(sub(mul(F::HALF, ak), tl), t);
+                n = add(nl, s);
+                a = ak;
+            }
+            (None, Some(pl), Some(mc)) => {
+                s = mul(
+                    pl / (F::ONE - pl * mc),
+                    add(cst(F::ONE), add(mul(mc, nl), tl)),
+                );
+                n = add(nl, s);
+                t = mul(-mc, n);
+                a = mul(F::TWO, add(add(tl, t), s));
+            }
+            (None, Some(pl), None) => {
+                t = self.open(j)?;
+                s = mul(pl, add(sub(cst(F::ONE), t), tl));
+                n = add(nl, s);
+                a = mul(F::TWO, add(add(tl, t), s));
+            }
+            (None, None, _) => return Err(Degenerate(j + 1)),
+        }
+        Ok([s, n, t, a])
+    }
+
+    /// Opens a generation at the stuck contact right of cylinder `j`: its force `T = lambda`.
+    fn open(&mut self, j: usize) -> Result<Aff<F>, Degenerate> {
+        if self.lam.is_some() {
+            return Err(Degenerate(j + 1));
+        }
+        self.lam = Some(j + 1);
+        self.used[j + 1] = true;
+        Ok([F::ZERO, F::ZERO, F::ONE])
+    }
+
+    /// Closes the chain with the control (`N_0 + N_L = c` or `N_0 = c`), back-substitutes the
+    /// generations, last first, and evaluates every force, acceleration and new velocity.
+    fn evaluate(
+        &self,
+        control: Control,
+        c: F,
+        dt: F,
+        t0_form: Aff<F>,
+        omega: &[F; L],
+        x: &mut Solution<F, L>,
+    ) -> Result<(), Degenerate> {
+        // N_L = n0 + n1 nu.
+        let nlast = self.nn[L - 1];
+        let nu = match control {
+            Control::Total => {
+                let den = F::ONE + nlast[1];
+                if !(den.abs() > ulps::<F>(PIVOT_ULPS)) {
+                    return Err(Degenerate(L));
+                }
+                (c - nlast[0]) / den
+            }
+            Control::Left => c,
+        };
+        let mut lam_val = [F::ZERO; L];
+        for g in (0..L).rev() {
+            if self.used[g] {
+                let e = self.elim[g];
+                let tail = if self.next[g] == NONE {
+                    F::ZERO
+                } else {
+                    e[2] * lam_val[self.next[g]]
+                };
+                lam_val[g] = e[0] + e[1] * nu + tail;
+            }
+        }
+        let val = |f: Aff<F>, g: usize| -> F {
+            let l = if g == NONE || f[2] == F::ZERO {
+                F::ZERO
+            } else {
+                lam_val[g]
+            };
+            f[0] + f[1] * nu + f[2] * l
+        };
+        x.n0 = nu;
+        x.t0 = val(t0_form, 0);
+        let mut t_prev = x.t0;
+        for j in 0..L {
+            let g = self.gen[j];
+            x.s[j] = val(self.ss[j], g);
+            x.n[j] = val(self.nn[j], g);
+            x.t[j] = val(self.tt[j], g);
+            x.a[j] = val(self.aa[j], g);
+            x.r[j] = F::ONE - x.t[j] + t_prev;
+            t_prev = x.t[j];
+            x.omega[j] = omega[j] + dt * x.a[j];
+        }
+        Ok(())
+    }
+}
+
 /// Solves the linear problem for the states in `m`.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn solve_states<F: Float, W: Walls<F>, const L: usize>(
@@ -102,41 +348,22 @@ pub(super) fn solve_states<F: Float, W: Walls<F>, const L: usize>(
     let mup = p.mu_plane();
     let muw = p.mu_wall();
     let z = F::ZERO;
-    let tiny = ulps::<F>(PIVOT_ULPS);
+    let mut sw = Sweep::<F, L>::new();
 
-    // Per cylinder: S, N, T, a as affine forms, and the generation of their lambda.
-    let mut ss = [[z; 3]; L];
-    let mut nn = [[z; 3]; L];
-    let mut tt = [[z; 3]; L];
-    let mut aa = [[z; 3]; L];
-    let mut gen = [usize::MAX; L];
-    // Each lambda generation (indexed by its contact k, lambda_k = T_k) is resolved as
-    // lambda_k = e0 + e1 N_0 + e2 lambda_next: eliminated by an equation (e2 = 0) or, inside a
-    // cluster, replaced by the next stuck contact's force. That re-parametrisation keeps the
-    // sweep stable: forwards, T grows like ((1 + mu')/(1 - mu'))^k along a counter-rotating
-    // cluster (the paper's Eq. (16)); the back-substitution runs the decaying way.
-    let mut elim = [[z; 3]; L];
-    let mut next = [NONE; L];
-    let mut used = [false; L];
-
-    let mut lam: Option<usize> = None;
-
-    // Left wall: N_0 = nu.
-    let mut nl: Aff<F> = [z, F::ONE, z];
-    let mut tl: Aff<F>;
+    // Left wall: N_0 = nu; a stuck left wall opens the first generation.
     let mut pend: Option<Aff<F>> = None;
     let mut grounded = false;
     let left_free = muw == z;
     if left_free || m.contact[0] != STUCK {
-        tl = [z, -muw * F::from_f64(m.contact[0] as f64), z];
+        sw.tl = [z, -muw * F::from_f64(m.contact[0] as f64), z];
     } else {
-        tl = [z, z, F::ONE];
-        lam = Some(0);
-        used[0] = true;
+        sw.tl = [z, z, F::ONE];
+        sw.lam = Some(0);
+        sw.used[0] = true;
         pend = Some(cst(-omega[0] * inv_dt));
         grounded = true;
     }
-    let t0_form: Aff<F> = tl;
+    let t0_form: Aff<F> = sw.tl;
 
     let mut start = 0usize;
     for j in 0..L {
@@ -148,7 +375,6 @@ pub(super) fn solve_states<F: Float, W: Walls<F>, const L: usize>(
         let last = j == L - 1;
         let mu_r = if last { muw } else { mu };
         let cmode = if last { m.right } else { m.contact[j + 1] };
-        let right_free = mu_r == z;
 
         let mut a_known = pend;
         let mut grounded_now = grounded && pend.is_some();
@@ -160,26 +386,13 @@ pub(super) fn solve_states<F: Float, W: Walls<F>, const L: usize>(
             pl = Some(mup * F::from_f64(m.plane[j] as f64));
         } else {
             let target = cst((F::ONE - omega[j]) * inv_dt);
-            match a_known {
-                None => {
-                    a_known = Some(target);
-                    grounded_now = true;
-                }
-                Some(pa) if !grounded_now => {
-                    let r = sub(pa, target);
-                    let mut carried = [&mut nl, &mut tl];
-                    eliminate(r, &mut lam, &mut carried, j + 1, &mut elim)?;
-                    a_known = Some(target);
-                    grounded_now = true;
-                }
-                Some(_) => {
-                    x.sat_plane[j] = true;
-                    pl = Some(mup * F::from_f64(m.plane_q[j] as f64));
-                }
+            if sw.ground(target, &mut a_known, &mut grounded_now, j + 1)? {
+                x.sat_plane[j] = true;
+                pl = Some(mup * F::from_f64(m.plane_q[j] as f64));
             }
         }
         // Contact law `T = -m N` (Some(m)) or stuck (None).
-        let mut cl: Option<F> = if right_free {
+        let mut cl: Option<F> = if mu_r == z {
             Some(z)
         } else if cmode != STUCK {
             Some(mu_r * F::from_f64(cmode as f64))
@@ -192,126 +405,20 @@ pub(super) fn solve_states<F: Float, W: Walls<F>, const L: usize>(
         if last && cl.is_none() {
             // Right wall stuck: omega'^+_L = 0.
             let target = cst(-omega[j] * inv_dt);
-            match a_known {
-                None => {
-                    a_known = Some(target);
-                    grounded_now = true;
-                }
-                Some(pa) if !grounded_now => {
-                    let r = sub(pa, target);
-                    let mut carried = [&mut nl, &mut tl];
-                    eliminate(r, &mut lam, &mut carried, j + 1, &mut elim)?;
-                    a_known = Some(target);
-                    grounded_now = true;
-                }
-                Some(_) => {
-                    x.sat_right = true;
-                    cl = Some(muw * F::from_f64(m.right_q as f64));
-                }
+            if sw.ground(target, &mut a_known, &mut grounded_now, j + 1)? {
+                x.sat_right = true;
+                cl = Some(muw * F::from_f64(m.right_q as f64));
             }
         }
 
-        let (s, n, t, a);
-        match (a_known, pl, cl) {
-            (Some(ak), Some(pl), Some(mc)) => {
-                // Over-determined by one: the cluster ends here and fixes its lambda.
-                let mut s1 = mul(
-                    pl / (F::ONE - pl * mc),
-                    add(cst(F::ONE), add(mul(mc, nl), tl)),
-                );
-                let mut n1 = add(nl, s1);
-                let mut t1 = mul(-mc, n1);
-                let r = sub(mul(F::TWO, add(add(tl, t1), s1)), ak);
-                let mut a1 = ak;
-                let mut carried = [&mut s1, &mut n1, &mut t1, &mut a1, &mut nl, &mut tl];
-                eliminate(r, &mut lam, &mut carried, j + 1, &mut elim)?;
-                s = s1;
-                n = n1;
-                t = t1;
-                a = a1;
-            }
-            (Some(ak), Some(pl), None) => {
-                let piv = F::ONE - pl;
-                if !(piv.abs() > tiny) {
-                    return Err(Degenerate(j + 1));
-                }
-                let t1 = mul(
-                    F::ONE / piv,
-                    sub(sub(mul(F::HALF, ak), mul(F::ONE + pl, tl)), cst(pl)),
-                );
-                let mut ak = ak;
-                match lam {
-                    Some(g) if t1[2] != F::ZERO && !last => {
-                        // lambda_g = (T_k - t0 - t1 N_0) / t2, T_k the next generation.
-                        let e = [-t1[0] / t1[2], -t1[1] / t1[2], F::ONE / t1[2]];
-                        if !(e[0].is_finite() && e[1].is_finite() && e[2].is_finite()) {
-                            return Err(Degenerate(j + 1));
-                        }
-                        elim[g] = e;
-                        next[g] = j + 1;
-                        used[j + 1] = true;
-                        lam = Some(j + 1);
-                        tl = subst(tl, e);
-                        nl = subst(nl, e);
-                        ak = subst(ak, e);
-                        t = [z, z, F::ONE];
-                    }
-                    _ => t = t1,
-                }
-                s = mul(pl, add(sub(cst(F::ONE), t), tl));
-                n = add(nl, s);
-                a = ak;
-            }
-            (Some(ak), None, Some(mc)) => {
-                let piv = F::ONE - mc;
-                if !(piv.abs() > tiny) {
-                    return Err(Degenerate(j + 1));
-                }
-                s = mul(F::ONE / piv, add(sub(mul(F::HALF, ak), tl), mul(mc, nl)));
-                n = add(nl, s);
-                t = mul(-mc, n);
-                a = ak;
-            }
-            (Some(ak), None, None) => {
-                if lam.is_some() {
-                    return Err(Degenerate(j + 1));
-                }
-                lam = Some(j + 1);
-                used[j + 1] = true;
-                t = [z, z, F::ONE];
-                s = sub(sub(mul(F::HALF, ak), tl), t);
-                n = add(nl, s);
-                a = ak;
-            }
-            (None, Some(pl), Some(mc)) => {
-                s = mul(
-                    pl / (F::ONE - pl * mc),
-                    add(cst(F::ONE), add(mul(mc, nl), tl)),
-                );
-                n = add(nl, s);
-                t = mul(-mc, n);
-                a = mul(F::TWO, add(add(tl, t), s));
-            }
-            (None, Some(pl), None) => {
-                if lam.is_some() {
-                    return Err(Degenerate(j + 1));
-                }
-                lam = Some(j + 1);
-                used[j + 1] = true;
-                t = [z, z, F::ONE];
-                s = mul(pl, add(sub(cst(F::ONE), t), tl));
-                n = add(nl, s);
-                a = mul(F::TWO, add(add(tl, t), s));
-            }
-            (None, None, _) => return Err(Degenerate(j + 1)),
-        }
-        ss[j] = s;
-        nn[j] = n;
-        tt[j] = t;
-        aa[j] = a;
-        gen[j] = lam.unwrap_or(usize::MAX);
-        nl = n;
-        tl = t;
+        let [s, n, t, a] = sw.cylinder(j, a_known, pl, cl)?;
+        sw.ss[j] = s;
+        sw.nn[j] = n;
+        sw.tt[j] = t;
+        sw.aa[j] = a;
+        sw.gen[j] = sw.lam.unwrap_or(NONE);
+        sw.nl = n;
+        sw.tl = t;
         if cl.is_none() && !last {
             let u = u_at(omega, j + 1);
             pend = Some(sub(cst(-u * inv_dt), a));
@@ -319,60 +426,24 @@ pub(super) fn solve_states<F: Float, W: Walls<F>, const L: usize>(
         } else {
             pend = None;
             grounded = false;
-            if lam.is_some() {
+            if sw.lam.is_some() {
                 return Err(Degenerate(j + 1));
             }
         }
     }
+    sw.evaluate(control, c, dt, t0_form, omega, x)?;
+    lock_clusters(p, m, x);
+    Ok(())
+}
 
-    // Control closes the chain: N_L = n0 + n1 nu.
-    let nlast = nn[L - 1];
-    let nu = match control {
-        Control::Total => {
-            let den = F::ONE + nlast[1];
-            if !(den.abs() > tiny) {
-                return Err(Degenerate(L));
-            }
-            (c - nlast[0]) / den
-        }
-        Control::Left => c,
-    };
-    // Back-substitution of the generations, last first.
-    let mut lam_val = [z; L];
-    for g in (0..L).rev() {
-        if used[g] {
-            let e = elim[g];
-            let tail = if next[g] == NONE {
-                z
-            } else {
-                e[2] * lam_val[next[g]]
-            };
-            lam_val[g] = e[0] + e[1] * nu + tail;
-        }
-    }
-    let val = |f: Aff<F>, g: usize| -> F {
-        let l = if g == NONE || f[2] == F::ZERO {
-            F::ZERO
-        } else {
-            lam_val[g]
-        };
-        f[0] + f[1] * nu + f[2] * l
-    };
-    x.n0 = nu;
-    x.t0 = val(t0_form, 0);
-    let mut t_prev = x.t0;
-    for j in 0..L {
-        let g = gen[j];
-        x.s[j] = val(ss[j], g);
-        x.n[j] = val(nn[j], g);
-        x.t[j] = val(tt[j], g);
-        x.a[j] = val(aa[j], g);
-        x.r[j] = F::ONE - x.t[j] + t_prev;
-        t_prev = x.t[j];
-        x.omega[j] = omega[j] + dt * x.a[j];
-    }
-    // Locked clusters take their exact velocities: +-1 from a stuck plane contact, 0 from a
-    // stuck wall, alternating signs along the cluster.
+/// Locked clusters take their exact velocities: `+-1` from a stuck plane contact, 0 from a
+/// stuck wall, alternating signs along the cluster.
+fn lock_clusters<F: Float, W: Walls<F>, const L: usize>(
+    p: &Params<F, W>,
+    m: &Implicit<L>,
+    x: &mut Solution<F, L>,
+) {
+    let (mup, muw, z) = (p.mu_plane(), p.mu_wall(), F::ZERO);
     let mut j = 0;
     while j < L {
         let a0 = j;
@@ -381,7 +452,7 @@ pub(super) fn solve_states<F: Float, W: Walls<F>, const L: usize>(
             b += 1;
         }
         let mut v0: Option<F> = None;
-        if a0 == 0 && !left_free && m.contact[0] == STUCK {
+        if a0 == 0 && muw != z && m.contact[0] == STUCK {
             v0 = Some(F::ZERO);
         }
         if v0.is_none() {
@@ -403,7 +474,6 @@ pub(super) fn solve_states<F: Float, W: Walls<F>, const L: usize>(
         }
         j = b + 1;
     }
-    Ok(())
 }
 
 impl<F: Float, const L: usize> Solution<F, L> {
