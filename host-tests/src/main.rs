@@ -13,7 +13,9 @@ use rollchain_host::run::{
     csv_header, csv_row, remove_partial_files_on_signal, run_with_progress, AtomicCsv, RunError,
 };
 use rollchain_host::scenes::{self, SceneName};
-use rollchain_host::sim::{BuildError, LawChoice, Scene, StepperChoice, MAX_CYLINDERS};
+use rollchain_host::sim::{
+    BuildError, LawChoice, Scene, StepperChoice, StepperKind, MAX_CYLINDERS,
+};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -255,58 +257,31 @@ struct SimulateArgs {
     json: bool,
     /// Stepper: the paper's explicit sign ansatz, the stick-capturing implicit step, or the
     /// regularised law (explicit or implicit).
-    #[arg(long, value_enum, default_value_t = StepperArg::Sign)]
-    stepper: StepperArg,
+    #[arg(long, value_enum, default_value_t = StepperKind::Sign)]
+    stepper: StepperKind,
     /// Regularisation function of the regularised steppers (default ramp).
     #[arg(long, value_enum)]
-    law: Option<LawArg>,
+    law: Option<LawChoice>,
     /// Regularisation velocity eps of the regularised steppers (units of v_p, > 0; default
     /// 1e-3).
     #[arg(long, allow_negative_numbers = true, value_parser = positive_arg)]
     epsilon: Option<f64>,
 }
 
-/// `--stepper` values.
-#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-enum StepperArg {
-    Sign,
-    Implicit,
-    Regularized,
-    RegularizedImplicit,
-}
-
-/// `--law` values.
-#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-enum LawArg {
-    Ramp,
-    Tanh,
-}
-
 /// The stepper; `--law` and `--epsilon` only with a regularised one.
 fn stepper_choice(
-    s: StepperArg,
-    law: Option<LawArg>,
+    s: StepperKind,
+    law: Option<LawChoice>,
     epsilon: Option<f64>,
 ) -> Result<StepperChoice, Failure> {
-    let regularised = matches!(s, StepperArg::Regularized | StepperArg::RegularizedImplicit);
-    if !regularised && (law.is_some() || epsilon.is_some()) {
+    if !s.regularized() && (law.is_some() || epsilon.is_some()) {
         let option = if law.is_some() { "--law" } else { "--epsilon" };
         return Err(Failure::Usage(format!(
             "{option} applies only to --stepper regularized or regularized-implicit (it would do nothing with --stepper {})",
-            clap::ValueEnum::to_possible_value(&s).map_or_else(String::new, |v| v.get_name().to_string())
+            s.name()
         )));
     }
-    let law = match law.unwrap_or(LawArg::Ramp) {
-        LawArg::Ramp => LawChoice::Ramp,
-        LawArg::Tanh => LawChoice::Tanh,
-    };
-    let epsilon = epsilon.unwrap_or(1e-3);
-    Ok(match s {
-        StepperArg::Sign => StepperChoice::Sign,
-        StepperArg::Implicit => StepperChoice::Implicit,
-        StepperArg::Regularized => StepperChoice::Regularized { law, epsilon },
-        StepperArg::RegularizedImplicit => StepperChoice::RegularizedImplicit { law, epsilon },
-    })
+    Ok(s.with(law.unwrap_or(LawChoice::Ramp), epsilon.unwrap_or(1e-3)))
 }
 
 #[derive(Args, Debug)]

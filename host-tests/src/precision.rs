@@ -13,7 +13,7 @@
 #![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 
 use crate::exact::{self, ContactId, Trajectory};
-use crate::sim::{build, LawChoice, Scene, StepperChoice};
+use crate::sim::{build, LawChoice, Scene, StepperChoice, StepperKind};
 use std::time::Instant;
 
 /// One scene of the report.
@@ -87,20 +87,11 @@ pub fn scenes() -> Vec<PrecisionScene> {
 
 /// The steppers of the report (regularised ones with the ramp law and `eps`).
 pub fn steppers(eps: f64) -> Vec<StepperChoice> {
-    vec![
-        StepperChoice::Sign,
-        StepperChoice::Implicit,
-        StepperChoice::Regularized {
-            law: LawChoice::Ramp,
-            epsilon: eps,
-        },
-        StepperChoice::RegularizedImplicit {
-            law: LawChoice::Ramp,
-            epsilon: eps,
-        },
-    ]
+    StepperKind::ALL
+        .iter()
+        .map(|k| k.with(LawChoice::Ramp, eps))
+        .collect()
 }
-
 /// The time steps: 1 down to 1e-4 (four decades), or a shorter ladder.
 pub fn time_steps(quick: bool) -> Vec<f64> {
     if quick {

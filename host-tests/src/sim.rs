@@ -35,8 +35,8 @@ impl Compression<f64> for Drive {
     }
 }
 
-/// The regularisation function of the regularised steppers.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+/// The regularisation function of the regularised steppers (`--law`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum LawChoice {
     /// `clamp(x, -1, 1)`.
@@ -69,15 +69,72 @@ pub enum StepperChoice {
     },
 }
 
+/// A stepper by kind, without its parameters: the one list of the four steppers, which the
+/// CLI's `--stepper`, the precision report and [`StepperChoice`] enumerate.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum StepperKind {
+    /// The paper's explicit sign ansatz.
+    Sign,
+    /// Stick-capturing implicit step.
+    Implicit,
+    /// Explicit regularised law.
+    Regularized,
+    /// Implicit (backward Euler) regularised law.
+    RegularizedImplicit,
+}
+
+impl StepperKind {
+    /// Every kind, in the order of the reports.
+    pub const ALL: [StepperKind; 4] = [
+        StepperKind::Sign,
+        StepperKind::Implicit,
+        StepperKind::Regularized,
+        StepperKind::RegularizedImplicit,
+    ];
+
+    /// The CLI name: `sign`, `implicit`, `regularized`, `regularized-implicit`.
+    pub fn name(self) -> &'static str {
+        match self {
+            StepperKind::Sign => "sign",
+            StepperKind::Implicit => "implicit",
+            StepperKind::Regularized => "regularized",
+            StepperKind::RegularizedImplicit => "regularized-implicit",
+        }
+    }
+
+    /// Whether the stepper takes a law and `eps`.
+    pub fn regularized(self) -> bool {
+        matches!(
+            self,
+            StepperKind::Regularized | StepperKind::RegularizedImplicit
+        )
+    }
+
+    /// The stepper of this kind (a regularised one with `law` and `epsilon`, units of `v_p`).
+    pub fn with(self, law: LawChoice, epsilon: f64) -> StepperChoice {
+        match self {
+            StepperKind::Sign => StepperChoice::Sign,
+            StepperKind::Implicit => StepperChoice::Implicit,
+            StepperKind::Regularized => StepperChoice::Regularized { law, epsilon },
+            StepperKind::RegularizedImplicit => StepperChoice::RegularizedImplicit { law, epsilon },
+        }
+    }
+}
+
 impl StepperChoice {
+    /// Its kind.
+    pub fn kind(&self) -> StepperKind {
+        match self {
+            StepperChoice::Sign => StepperKind::Sign,
+            StepperChoice::Implicit => StepperKind::Implicit,
+            StepperChoice::Regularized { .. } => StepperKind::Regularized,
+            StepperChoice::RegularizedImplicit { .. } => StepperKind::RegularizedImplicit,
+        }
+    }
+
     /// The CLI name: `sign`, `implicit`, `regularized`, `regularized-implicit`.
     pub fn name(&self) -> &'static str {
-        match self {
-            StepperChoice::Sign => "sign",
-            StepperChoice::Implicit => "implicit",
-            StepperChoice::Regularized { .. } => "regularized",
-            StepperChoice::RegularizedImplicit { .. } => "regularized-implicit",
-        }
+        self.kind().name()
     }
 }
 
@@ -417,4 +474,31 @@ pub fn build(scene: &Scene) -> Result<Box<dyn DynChain>, BuildError> {
             l => Err(BuildError::Cylinders(l)),
         }
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The one list of steppers: clap's `--stepper` values, the names, the JSON `kind`, the
+    /// kinds of the choices and the precision report's steppers are `StepperKind::ALL`, in
+    /// order, and every kind builds a chain.
+    #[test]
+    fn every_consumer_covers_every_stepper() {
+        use clap::ValueEnum;
+        assert_eq!(StepperKind::value_variants(), &StepperKind::ALL);
+        for k in StepperKind::ALL {
+            let choice = k.with(LawChoice::Tanh, 0.5);
+            assert_eq!(k.to_possible_value().unwrap().get_name(), k.name());
+            assert_eq!(choice.kind(), k);
+            assert_eq!(serde_json::to_value(choice).unwrap()["kind"], k.name());
+            let scene = Scene::new(2, 0.4, 0.3, 4.0, 0.01, 1).with_stepper(choice);
+            assert!(build(&scene).is_ok(), "{}", k.name());
+        }
+        let report: Vec<StepperKind> = crate::precision::steppers(1e-3)
+            .iter()
+            .map(|s| s.kind())
+            .collect();
+        assert_eq!(report, StepperKind::ALL);
+    }
 }
