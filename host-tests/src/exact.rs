@@ -179,41 +179,6 @@ impl Layout {
     }
 }
 
-/// Gaussian elimination with partial pivoting for two right-hand sides.
-fn gauss2(mut a: Vec<Vec<f64>>, mut b: Vec<[f64; 2]>) -> Option<Vec<[f64; 2]>> {
-    let n = b.len();
-    for col in 0..n {
-        let p = (col..n).max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))?;
-        if a[p][col].abs() < 1e-13 {
-            return None;
-        }
-        a.swap(col, p);
-        b.swap(col, p);
-        let pivot_row = a[col].clone();
-        let pb = b[col];
-        for r in col + 1..n {
-            let f = a[r][col] / pivot_row[col];
-            if f != 0.0 {
-                for (x, p) in a[r][col..].iter_mut().zip(&pivot_row[col..]) {
-                    *x -= f * p;
-                }
-                b[r][0] -= f * pb[0];
-                b[r][1] -= f * pb[1];
-            }
-        }
-    }
-    let mut x = vec![[0.0; 2]; n];
-    for r in (0..n).rev() {
-        let mut s = [0.0; 2];
-        for c in r + 1..n {
-            s[0] += a[r][c] * x[c][0];
-            s[1] += a[r][c] * x[c][1];
-        }
-        x[r] = [(b[r][0] - s[0]) / a[r][r], (b[r][1] - s[1]) / a[r][r]];
-    }
-    Some(x)
-}
-
 /// The event-driven integrator of one scene.
 struct Integrator {
     l: usize,
@@ -356,7 +321,7 @@ impl Integrator {
             Control::Left => a[row][ix.n(0)] = 1.0,
         }
         b[row][1] = 1.0;
-        let x = gauss2(a, b)?;
+        let x = crate::reference::gauss(a, b, |p| p.abs() < 1e-13)?;
         Some(Affine {
             x0: x.iter().map(|v| v[0]).collect(),
             x1: x.iter().map(|v| v[1]).collect(),

@@ -30,31 +30,46 @@ fn sgn(x: f64) -> f64 {
     }
 }
 
-/// Solves `A x = b` in place (partial pivoting). `None` when singular.
-pub fn gauss(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
+/// Solves `A x = b` for `K` right-hand sides at once (Gaussian elimination with partial
+/// pivoting); `None` when a pivot is `singular`.
+pub fn gauss<const K: usize>(
+    mut a: Vec<Vec<f64>>,
+    mut b: Vec<[f64; K]>,
+    singular: impl Fn(f64) -> bool,
+) -> Option<Vec<[f64; K]>> {
     let n = b.len();
     for col in 0..n {
         let p = (col..n).max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))?;
-        if a[p][col] == 0.0 {
+        if singular(a[p][col]) {
             return None;
         }
         a.swap(col, p);
         b.swap(col, p);
+        let pivot_row = a[col].clone();
+        let pb = b[col];
         for r in col + 1..n {
-            let f = a[r][col] / a[col][col];
+            let f = a[r][col] / pivot_row[col];
             if f != 0.0 {
-                let pivot_row = a[col].clone();
                 for (x, p) in a[r][col..].iter_mut().zip(&pivot_row[col..]) {
                     *x -= f * p;
                 }
-                b[r] -= f * b[col];
+                for (x, p) in b[r].iter_mut().zip(pb) {
+                    *x -= f * p;
+                }
             }
         }
     }
-    let mut x = vec![0.0; n];
+    let mut x = vec![[0.0; K]; n];
     for r in (0..n).rev() {
-        let s: f64 = (r + 1..n).map(|c| a[r][c] * x[c]).sum();
-        x[r] = (b[r] - s) / a[r][r];
+        let mut s = [0.0; K];
+        for c in r + 1..n {
+            for (sk, xk) in s.iter_mut().zip(x[c]) {
+                *sk += a[r][c] * xk;
+            }
+        }
+        for k in 0..K {
+            x[r][k] = (b[r][k] - s[k]) / a[r][r];
+        }
     }
     Some(x)
 }
@@ -124,7 +139,10 @@ pub fn solve(
         Control::Left => m[row][n_(0)] = 1.0,
     }
     rhs[row] = c;
-    let x = gauss(m, rhs)?;
+    let x: Vec<f64> = gauss(m, rhs.into_iter().map(|r| [r]).collect(), |p| p == 0.0)?
+        .into_iter()
+        .map(|[v]| v)
+        .collect();
     Some(DenseSolution {
         normal: (0..=l).map(|k| x[n_(k)]).collect(),
         tangential: (0..=l).map(|k| x[t_(k)]).collect(),
