@@ -8,7 +8,7 @@
 
 use crate::oracle;
 use crate::plot;
-use crate::run::{csv_header, csv_row, run, write_csv_atomic, Sample, Summary};
+use crate::run::{csv_header, csv_row, run, write_csv_atomic, RunError, Sample, Summary};
 use crate::sim::Scene;
 use rollchain::{Compression, Control};
 use std::fmt::Write as _;
@@ -77,9 +77,13 @@ pub struct Recorded {
 /// Runs a scene, keeping about `points` samples.
 pub fn record(scene: Scene, points: u64) -> Result<Recorded, String> {
     let every = (scene.steps / points.max(1)).max(1);
+    record_every(scene, every, false).map_err(|e| e.to_string())
+}
+
+/// Runs a scene, keeping a sample every `every` steps, with its forces when `forces`.
+pub fn record_every(scene: Scene, every: u64, forces: bool) -> Result<Recorded, RunError> {
     let mut samples = Vec::new();
-    let summary =
-        run(&scene, every, false, |s| samples.push(s.clone())).map_err(|e| e.to_string())?;
+    let summary = run(&scene, every, forces, |s| samples.push(s.clone()))?;
     Ok(Recorded {
         scene,
         samples,
@@ -91,6 +95,14 @@ impl Recorded {
     /// `(t', omega'_i)` of cylinder `i` (0-based).
     pub fn omega_series(&self, i: usize) -> Vec<(f64, f64)> {
         self.samples.iter().map(|s| (s.t, s.omega[i])).collect()
+    }
+    /// The largest normal force of the recorded forces (m g; 0 without forces).
+    pub fn n_max(&self) -> f64 {
+        self.samples
+            .iter()
+            .filter_map(|s| s.forces.as_ref())
+            .flat_map(|f| f.normal.iter().copied())
+            .fold(0.0, f64::max)
     }
     /// Panel of `ω′_i` for the 0-based `cylinders` (style `i`: one colour per cylinder in
     /// every figure).

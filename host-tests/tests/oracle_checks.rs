@@ -111,7 +111,7 @@ fn erratum_phase1_bound_on_fig7() {
     let r = record(&s);
     // at t' = 15 cylinder 1 rolls, cylinders 2..4 counter-rotate with |omega'| < 1
     let smp = &r.samples[7_500];
-    let band = chatter(&s, r.n_max);
+    let band = chatter(&s, r.n_max());
     assert!((smp.omega[0] - 1.0).abs() <= band);
     assert!(smp.omega[1..].iter().all(|w| w.abs() < 0.9));
     assert!(

@@ -52,11 +52,11 @@ fn fig6_collective_slope() {
         s.steps = (15.0 / dt) as u64;
         let r = record(&s);
         let window: Vec<(f64, f64)> = r
-            .omega(0)
+            .omega_series(0)
             .into_iter()
             .filter(|p| p.1 > 0.3 && p.1 < 0.8)
             .collect();
-        let (measured, tol) = endpoint_slope(&window, chatter(&s, r.n_max));
+        let (measured, tol) = endpoint_slope(&window, chatter(&s, r.n_max()));
         let exact = oracle::two_cylinder_accel(s.mu_plane);
         assert!((exact - 0.18).abs() < 1e-15);
         assert!(
@@ -84,18 +84,18 @@ fn fig7_patterns_and_array_acceleration() {
             assert_eq!(pred.pattern, paper);
             assert_eq!(pred.transient.l1, 1);
             let window: Vec<(f64, f64)> = r
-                .omega(1)
+                .omega_series(1)
                 .into_iter()
                 .filter(|p| p.0 > 5.0 && p.1.abs() > 0.2 && p.1.abs() < 0.8)
                 .collect();
-            let (measured, tol) = endpoint_slope(&window, chatter(&s, r.n_max));
+            let (measured, tol) = endpoint_slope(&window, chatter(&s, r.n_max()));
             assert!(
                 (measured - pred.transient.accel).abs() <= tol,
                 "C = {c}, dt {dt}: {measured} vs {} (tol {tol})",
                 pred.transient.accel
             );
             // steady state: every cylinder within the chatter band of +-1
-            let band = chatter(&s, r.n_max);
+            let band = chatter(&s, r.n_max());
             for (i, w) in r.summary.omega_mean.iter().enumerate() {
                 assert!(
                     (w.abs() - 1.0).abs() <= band,

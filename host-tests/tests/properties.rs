@@ -229,7 +229,7 @@ fn counter_rotating_array_accelerates_as_eq17_case(
     let r = r.unwrap();
     // Every step is the exact motion of the array to round-off: the velocity carries at
     // most `roundoff(n)` and the slope over the window twice that over its length.
-    let (measured, tol) = endpoint_slope(&r.omega(0), roundoff(s.steps, l) * (1.0 + c));
+    let (measured, tol) = endpoint_slope(&r.omega_series(0), roundoff(s.steps, l) * (1.0 + c));
     prop_assert!(
         (measured - accel).abs() <= tol,
         "slope {measured} vs Eq. (17) {accel}, tol {tol}"

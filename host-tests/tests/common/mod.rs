@@ -1,7 +1,6 @@
 #![allow(dead_code)]
 //! Shared helpers: a recorded run and the chatter bound that sets the tolerances.
 
-use rollchain_host::run::{run, Sample, Summary};
 use rollchain_host::sim::Scene;
 
 /// Bound on `|d omega'/d t'|` for any sign pattern at compression `c` (total or left):
@@ -50,11 +49,7 @@ pub fn release_allowance(scene: &Scene, reference: &rollchain_host::exact::Traje
         .sum()
 }
 
-pub struct Recorded {
-    pub samples: Vec<Sample>,
-    pub summary: Summary,
-    pub n_max: f64,
-}
+pub use rollchain_host::scenes::Recorded;
 
 /// Runs with forces recorded at every step; panics on a step error.
 pub fn record(scene: &Scene) -> Recorded {
@@ -63,24 +58,7 @@ pub fn record(scene: &Scene) -> Recorded {
 
 /// Runs with forces recorded at every step.
 pub fn try_record(scene: &Scene) -> Result<Recorded, rollchain_host::run::RunError> {
-    let mut samples = Vec::new();
-    let summary = run(scene, 1, true, |s| samples.push(s.clone()))?;
-    let n_max = samples
-        .iter()
-        .filter_map(|s| s.forces.as_ref())
-        .flat_map(|f| f.normal.iter().copied())
-        .fold(0.0, f64::max);
-    Ok(Recorded {
-        samples,
-        summary,
-        n_max,
-    })
-}
-
-impl Recorded {
-    pub fn omega(&self, i: usize) -> Vec<(f64, f64)> {
-        self.samples.iter().map(|s| (s.t, s.omega[i])).collect()
-    }
+    rollchain_host::scenes::record_every(scene.clone(), 1, true)
 }
 
 /// Endpoint slope over the first and last points of `window`, with its chatter error bound
