@@ -314,6 +314,13 @@ fn bounds<'a>(series: impl Iterator<Item = &'a Series>) -> ((f64, f64), (f64, f6
     b
 }
 
+/// The y range of `series` with a margin of 6 % at each end (the default of a [`Panel`]).
+pub fn padded_y_range(series: &[Series]) -> (f64, f64) {
+    let (_, (y0, y1)) = bounds(series.iter());
+    let pad = 0.06 * (y1 - y0);
+    (y0 - pad, y1 + pad)
+}
+
 /// Line figure: `columns` side by side under `heading`, each a stack of panels over one x
 /// axis (`x_label`), `size` px.
 pub fn lines(
@@ -369,11 +376,9 @@ fn draw_panel(
         let entries: Vec<Entry> = panel.series.iter().map(|s| entry(s, true)).collect();
         legend(&key, &entries, false)?;
     }
-    let (y0, y1) = panel.y_range.unwrap_or_else(|| {
-        let (_, (y0, y1)) = bounds(panel.series.iter());
-        let pad = 0.06 * (y1 - y0);
-        (y0 - pad, y1 + pad)
-    });
+    let (y0, y1) = panel
+        .y_range
+        .unwrap_or_else(|| padded_y_range(&panel.series));
     let mut chart = ChartBuilder::on(&area)
         .margin(px(8.0))
         .margin_right(px(10.0))

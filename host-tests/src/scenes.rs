@@ -160,14 +160,7 @@ impl Recorded {
             // one panel per cylinder: identical curves (cylinders 4, 6, 8 of Fig. 10) hide
             // nothing, and on one scale
             let all = self.omega_panel(0..l);
-            let (lo, hi) = all
-                .series
-                .iter()
-                .flat_map(|s| &s.points)
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
-                    (lo.min(p.1), hi.max(p.1))
-                });
-            let pad = 0.06 * (hi - lo);
+            let range = plot::padded_y_range(&all.series);
             let mut panels: Vec<plot::Panel> = all
                 .series
                 .into_iter()
@@ -175,7 +168,7 @@ impl Recorded {
                     y_label: s.label.clone(),
                     series: vec![s],
                     weight: 2,
-                    y_range: Some((lo - pad, hi + pad)),
+                    y_range: Some(range),
                 })
                 .collect();
             // the last panel also holds the time axis

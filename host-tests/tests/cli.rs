@@ -13,6 +13,16 @@ fn rollchain(args: &[&str]) -> std::process::Output {
         .expect("runs")
 }
 
+/// The JSON a successful run printed (fails the test, with the run's stderr, otherwise).
+fn json_of(out: &std::process::Output) -> serde_json::Value {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
 fn tmpdir(name: &str) -> std::path::PathBuf {
     let d = std::env::temp_dir().join(format!("rollchain-cli-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
@@ -47,12 +57,7 @@ const FIG7_TAIL: [&str; 3] = ["--steps", "6000", "--json"];
 #[test]
 fn simulate_json_matches_the_kernel_bitwise() {
     let out = rollchain(&fig7(&FIG7_TAIL));
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = json_of(&out);
     assert_eq!(v["pattern"], "++-+");
     // two leading cylinders roll in the end, but the paper's phase I (the transient) is one
     assert_eq!(v["leading_rolling"], 2);
@@ -534,8 +539,7 @@ fn csv_through_a_link_and_to_stdout() {
 #[test]
 fn zero_steps_report_the_initial_state() {
     let out = rollchain(&fig7(&["--steps", "0", "--omega0", "0.5,0,0,0", "--json"]));
-    assert!(out.status.success());
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = json_of(&out);
     assert_eq!(v["omega_mean"], serde_json::json!([0.5, 0.0, 0.0, 0.0]));
     let mut scene = rollchain_host::sim::Scene::new(4, 0.4, 0.3, 1.4, 0.01, 0);
     scene.omega0 = vec![0.5, 0.0, 0.0, 0.0];
@@ -589,8 +593,7 @@ fn oracle_json() {
         "4",
         "--json",
     ]);
-    assert!(out.status.success());
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = json_of(&out);
     assert_eq!(v["steady_pattern"], "+-+-");
     let ts = v["t_star"].as_f64().unwrap();
     assert_eq!(ts, rollchain_host::oracle::t_star(0.4, 0.3));
@@ -606,7 +609,7 @@ fn oracle_json() {
         "6",
         "--json",
     ]);
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = json_of(&out);
     assert!(v["phase1_bound"].is_number() && v["phase1_length"].is_number());
     // One cylinder: no counter-rotating array, so no Eq. (17) acceleration (and no
     // two-cylinder rate); the one-cylinder rates instead.
@@ -622,7 +625,7 @@ fn oracle_json() {
         "1",
         "--json",
     ]);
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = json_of(&out);
     assert!(v.get("counter_rotating_accel").is_none() && v.get("two_cylinder_accel").is_none());
     assert_eq!(v["one_cylinder_accel_positive"], 2.0 * 0.3);
 }
@@ -696,12 +699,7 @@ fn simulate_with_each_stepper() {
         rollchain(&args)
     };
     let out = run(&["--dt", "0.1", "--steps", "600", "--stepper", "implicit"]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = json_of(&out);
     let omega: Vec<f64> = serde_json::from_value(v["omega"].clone()).unwrap();
     assert_eq!(omega, vec![1.0, -1.0, 1.0, -1.0]);
     assert_eq!(v["stepper"]["kind"], "implicit");
@@ -719,12 +717,7 @@ fn simulate_with_each_stepper() {
             "--epsilon",
             "1e-3",
         ]);
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let v = json_of(&out);
         assert_eq!(v["stepper"]["law"], law);
         assert_eq!(v["stepper"]["epsilon"], 1e-3);
     }
@@ -786,12 +779,7 @@ fn forces_are_the_stepper_s_own() {
             "--forces",
             "--json",
         ]);
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let v = json_of(&out);
         let t1 = v["forces"]["tangential"][1].as_f64().unwrap();
         // The regularised contact creeps inside its band: its force relaxes towards the one
         // that holds it at the rate `4 mu N_1 / eps ~ 660` per time unit and lags it by the

@@ -72,13 +72,10 @@ fn has(t: &[String], name: &str, want: &str) {
     );
 }
 
-/// Samples `scenes` records for a figure file.
-fn points(name: &str) -> u64 {
-    match &name[..4] {
-        "fig5" => 2000,
-        "fig1" => 5000,
-        _ => 3000,
-    }
+/// Samples of a recorded run: the rows of its CSV file in `dir`.
+fn samples(dir: &Path, csv: &str) -> usize {
+    let text = std::fs::read_to_string(dir.join(csv)).unwrap_or_else(|e| panic!("{csv}: {e}"));
+    text.lines().count() - 1
 }
 
 fn title(fig: &str, s: &Scene) -> String {
@@ -134,8 +131,8 @@ fn scene_figures_carry_their_labels() {
         if scene.amplitude > 0.0 {
             has(&t, name, "N0 + NL (m g)");
         }
-        let samples = (scene.steps / (scene.steps / points(name)).max(1)) as usize;
-        assert!(10 * longest_polyline(&svg) < 9 * samples, "{name}");
+        let n = samples(&dir, &name.replace(".svg", ".csv"));
+        assert!(10 * longest_polyline(&svg) < 9 * n, "{name}");
     }
     for mean in [1.5, 1.58] {
         let name = format!("fig8_{mean}.svg");
@@ -155,7 +152,8 @@ fn scene_figures_carry_their_labels() {
             3,
             "{name}"
         );
-        assert!(10 * longest_polyline(&svg) < 9 * 4000, "{name}");
+        let n = samples(&dir, &format!("fig8_{mean}_w0.02.csv"));
+        assert!(10 * longest_polyline(&svg) < 9 * n, "{name}");
     }
     for (name, fig, scene) in [
         ("fig9_polar.svg", "Fig. 9", fig8_scene(1.58, 0.02)),

@@ -74,6 +74,12 @@ impl<const L: usize> Flips<L> {
     }
 }
 
+/// Round-off of a force `tk` compared with `nk` (a cone `|T| <= mu N`, or `R >= 0` with
+/// `tk = 0`) under compression `c`.
+fn force_tol<F: Float>(nk: F, tk: F, c: F) -> F {
+    ulps::<F>(SWEEP_ULPS) * (F::ONE + nk.abs() + tk.abs() + c.abs())
+}
+
 /// Every finite `N`, `T`, `S` and new `omega'` of a solve, or the first that is not.
 fn finite<F: Float, const L: usize>(x: &Solution<F, L>, t: F) -> Result<(), StepError> {
     for j in 0..L {
@@ -118,7 +124,6 @@ fn classify<F: Float, W: Walls<F>, const L: usize>(
     };
     // Velocity tolerance: round-off of omega + dt a.
     let tol_u = |k: usize| eps * (F::ONE + omega[k].abs() + (dt * x.a[k]).abs());
-    let tol_f = |nk: F, tk: F| eps * (F::ONE + nk.abs() + tk.abs() + c.abs());
     // Plane contacts.
     for j in 0..L {
         if mup == z {
@@ -139,7 +144,7 @@ fn classify<F: Float, W: Walls<F>, const L: usize>(
                 v.next.plane[j] = w.sgn();
                 v.changed = true;
             }
-        } else if x.s[j].abs() > mup * x.r[j] + tol_f(x.r[j], x.s[j]) {
+        } else if x.s[j].abs() > mup * x.r[j] + force_tol(x.r[j], x.s[j], c) {
             v.release[j] = true;
         }
     }
@@ -181,7 +186,7 @@ fn classify<F: Float, W: Walls<F>, const L: usize>(
                 v.next.right = u.sgn();
                 v.changed = true;
             }
-        } else if tk.abs() > muk * nk + tol_f(nk, tk) {
+        } else if tk.abs() > muk * nk + force_tol(nk, tk, c) {
             if k == L {
                 v.release_r = true;
             } else {
@@ -202,11 +207,10 @@ fn resolve<F: Float, const L: usize>(
     flips: &mut Flips<L>,
     c: F,
 ) -> bool {
-    let eps = ulps::<F>(SWEEP_ULPS);
     flips.chosen = [false; L];
     flips.chosen_right = false;
     for j in 0..L {
-        if x.r[j] < -(eps * (F::ONE + x.r[j].abs() + c.abs())) {
+        if x.r[j] < -force_tol(x.r[j], F::ZERO, c) {
             flips.try_flip(j, x);
         }
     }
