@@ -126,10 +126,9 @@ fn bench_variants(cr: &mut Criterion) {
     g.finish();
 }
 
-/// One stepper on a chain already run for `warm` steps.
+/// One stepper on a chain already run for `warm` steps, named by its `Stepper::NAME`.
 fn bench_stepper<M: Stepper<f64, L>, const L: usize>(
     g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
-    name: &str,
     p: Params<f64>,
     c: f64,
     dt: f64,
@@ -140,7 +139,9 @@ fn bench_stepper<M: Stepper<f64, L>, const L: usize>(
         .unwrap()
         .with_stepper(m);
     chain.run(warm).unwrap();
-    g.bench_function(name, |bn| bn.iter(|| black_box(&mut chain).step().unwrap()));
+    g.bench_function(M::NAME, |bn| {
+        bn.iter(|| black_box(&mut chain).step().unwrap())
+    });
 }
 
 /// Per-step cost of the steppers: Fig. 7's chain (L = 4, total 1.6, dt = 0.1) in its steady
@@ -148,19 +149,10 @@ fn bench_stepper<M: Stepper<f64, L>, const L: usize>(
 fn bench_steppers(cr: &mut Criterion) {
     let fig7 = Params::new(0.4, 0.3).unwrap();
     let mut g = cr.benchmark_group("steppers/f64/4");
-    bench_stepper::<_, 4>(&mut g, "sign", fig7, 1.6, 0.01, rollchain::Sign, 4000);
+    bench_stepper::<_, 4>(&mut g, fig7, 1.6, 0.01, rollchain::Sign, 4000);
+    bench_stepper::<_, 4>(&mut g, fig7, 1.6, 0.1, Implicit::<4>::default(), 400);
     bench_stepper::<_, 4>(
         &mut g,
-        "implicit",
-        fig7,
-        1.6,
-        0.1,
-        Implicit::<4>::default(),
-        400,
-    );
-    bench_stepper::<_, 4>(
-        &mut g,
-        "regularized_implicit",
         fig7,
         1.6,
         0.1,
@@ -169,7 +161,6 @@ fn bench_steppers(cr: &mut Criterion) {
     );
     bench_stepper::<_, 4>(
         &mut g,
-        "regularized",
         fig7,
         1.6,
         2e-4,
@@ -180,19 +171,10 @@ fn bench_steppers(cr: &mut Criterion) {
     let p = Params::new(0.05, 0.02).unwrap();
     let c = compression::<f64>(64);
     let mut g = cr.benchmark_group("steppers/f64/64");
-    bench_stepper::<_, 64>(&mut g, "sign", p, c, 0.01, rollchain::Sign, 2000);
+    bench_stepper::<_, 64>(&mut g, p, c, 0.01, rollchain::Sign, 2000);
+    bench_stepper::<_, 64>(&mut g, p, c, 0.01, Implicit::<64>::default(), 2000);
     bench_stepper::<_, 64>(
         &mut g,
-        "implicit",
-        p,
-        c,
-        0.01,
-        Implicit::<64>::default(),
-        2000,
-    );
-    bench_stepper::<_, 64>(
-        &mut g,
-        "regularized_implicit",
         p,
         c,
         0.01,

@@ -85,6 +85,29 @@ impl fmt::Display for ParamError {
 
 impl core::error::Error for ParamError {}
 
+/// A quantity of a step that came out NaN or infinite ([`StepError::NotFinite`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Quantity {
+    /// The compression `C(t')` the schedule gave.
+    Compression,
+    /// A normal force `N_k` (index: contact `k = 0..=L`).
+    Normal,
+    /// A tangential force `T_k` (index: contact `k = 0..=L`).
+    Tangential,
+    /// A plane reaction `R_i` (index: cylinder `i`).
+    Reaction,
+    /// A plane tangential force `S_i` (index: cylinder `i`).
+    Plane,
+    /// An acceleration `d omega'_i / d t'` (index: cylinder `i`).
+    Accel,
+    /// A new angular velocity `omega'_i` (index: cylinder `i`).
+    Omega,
+    /// A new angle `theta'_i` (index: cylinder `i`).
+    Theta,
+    /// The new time `t' + dt'` (or the step count overflows).
+    Time,
+}
+
 /// A force solve that is physically inadmissible. The chain's state is left exactly as it was.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum StepError {
@@ -155,11 +178,11 @@ pub enum StepError {
     /// A force, the compression, the new angular velocity, a new angle or the new time is NaN
     /// or infinite.
     NotFinite {
-        /// Which quantity: `"compression"`, `"N"` (index: contact `k = 0..=L`), `"R"`,
-        /// `"omega"`, `"theta"` (index: cylinder `i = 1..=L`), `"time"` (index 0).
-        quantity: &'static str,
-        /// Contact `k = 0..=L` for `"N"`, cylinder `i = 1..=L` (1-based, as in the paper) for
-        /// the others, 0 where no index applies.
+        /// Which quantity.
+        quantity: Quantity,
+        /// Contact `k = 0..=L` for [`Quantity::Normal`] and [`Quantity::Tangential`],
+        /// cylinder `i = 1..=L` (1-based, as in the paper) for the per-cylinder quantities, 0
+        /// where no index applies ([`Quantity::Compression`], [`Quantity::Time`]).
         index: usize,
         /// Reduced time `t'` at the start of the step.
         time: f64,
@@ -227,12 +250,17 @@ impl fmt::Display for StepError {
                 time,
             } => {
                 write!(f, "non-finite ")?;
+                let k = index;
                 match quantity {
-                    "N" => write!(f, "normal force N_{index} (contact {index})")?,
-                    "compression" | "time" => write!(f, "{quantity}")?,
-                    "omega" => write!(f, "omega' of cylinder {index}")?,
-                    "theta" => write!(f, "angle theta' of cylinder {index}")?,
-                    q => write!(f, "{q} of cylinder {index}")?,
+                    Quantity::Compression => write!(f, "compression")?,
+                    Quantity::Normal => write!(f, "normal force N_{k} (contact {k})")?,
+                    Quantity::Tangential => write!(f, "tangential force T_{k} (contact {k})")?,
+                    Quantity::Reaction => write!(f, "plane reaction R_{k} of cylinder {k}")?,
+                    Quantity::Plane => write!(f, "plane force S_{k} of cylinder {k}")?,
+                    Quantity::Accel => write!(f, "acceleration of cylinder {k}")?,
+                    Quantity::Omega => write!(f, "omega' of cylinder {k}")?,
+                    Quantity::Theta => write!(f, "angle theta' of cylinder {k}")?,
+                    Quantity::Time => write!(f, "time")?,
                 }
                 write!(f, " in the step from t' = {}", Num(time))
             }

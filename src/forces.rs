@@ -19,9 +19,10 @@
 //! cylinder type, tabulated in [`crate::Params`] and looked up by the three signs, so the
 //! per-cylinder loops have no division.
 
-use crate::error::StepError;
+use crate::error::{Quantity, StepError};
 use crate::float::Float;
 use crate::params::{sign_slot, Control, Params, Recurrence, Walls};
+use crate::steppers::StepContext;
 
 /// Receives the forces of a solve: the left wall first, then every cylinder once, in an
 /// unspecified order (the solve works from both ends). `()` discards them at no cost; [`Forces`]
@@ -81,6 +82,91 @@ impl<F: Float, const L: usize> Default for Forces<F, L> {
 }
 
 impl<F: Float, const L: usize> Forces<F, L> {
+    /// Reports the record to `sink`: the left wall, then cylinders `0..L` in order.
+    #[inline(always)]
+    pub(crate) fn report<K: ForceSink<F, L>>(&self, sink: &mut K) {
+        sink.left_wall(self.n_left, self.t_left, self.compression);
+        for j in 0..L {
+            let (n, t, r) = (self.normal[j], self.tangential[j], self.reaction[j]);
+            sink.cylinder(j, n, t, r, self.plane[j], self.accel[j]);
+        }
+    }
+
+    /// The first NaN or infinite entry, in the order: the compression; contacts `k = 0..=L`
+    /// (`N_k`, then `T_k`); cylinders `i = 1..=L` (`R_i`, `S_i`, then the acceleration).
+    pub fn first_non_finite(&self) -> Option<(Quantity, usize)> {
+        if !self.compression.is_finite() {
+            return Some((Quantity::Compression, 0));
+        }
+        for k in 0..=L {
+            let (n, t) = (self.normal_at(k), self.tangential_at(k));
+            if !n.unwrap_or(F::ZERO).is_finite() {
+                return Some((Quantity::Normal, k));
+            }
+            if !t.unwrap_or(F::ZERO).is_finite() {
+                return Some((Quantity::Tangential, k));
+            }
+        }
+        for j in 0..L {
+            let cylinder = [
+                (Quantity::Reaction, self.reaction[j]),
+                (Quantity::Plane, self.plane[j]),
+                (Quantity::Accel, self.accel[j]),
+            ];
+            if let Some(&(q, _)) = cylinder.iter().find(|(_, v)| !v.is_finite()) {
+                return Some((q, j + 1));
+            }
+        }
+        None
+    }
+
+    /// [`Forces::first_non_finite`] as the step error at `time`, then the first non-finite
+    /// new angular velocity of `omega`.
+    pub(crate) fn finite(&self, omega: &[F; L], time: F) -> Result<(), StepError> {
+        let bad = self.first_non_finite().or_else(|| {
+            let j = omega.iter().position(|w| !w.is_finite())?;
+            Some((Quantity::Omega, j + 1))
+        });
+        match bad {
+            None => Ok(()),
+            Some((quantity, index)) => Err(StepError::NotFinite {
+                quantity,
+                index,
+                time: time.to_f64(),
+            }),
+        }
+    }
+
+    /// Admissibility: the first `N_k < -slack (1 + |N_k| + |C|)` (the chain opens), else the
+    /// first `R_i < -slack (1 + |R_i| + |C|)` (a cylinder lifts off). `slack` is the round-off
+    /// allowance relative to the forces (0 for a strict check).
+    pub(crate) fn admissible(&self, slack: F, time: F) -> Result<(), StepError> {
+        let tol = |v: F| slack * (F::ONE + v.abs() + self.compression.abs());
+        let time = time.to_f64();
+        for k in 0..=L {
+            let n = self.normal_at(k).unwrap_or(F::ZERO);
+            if n < -tol(n) {
+                let normal = n.to_f64();
+                return Err(StepError::ChainOpens {
+                    contact: k,
+                    normal,
+                    time,
+                });
+            }
+        }
+        for (j, &r) in self.reaction.iter().enumerate() {
+            if r < -tol(r) {
+                let reaction = r.to_f64();
+                return Err(StepError::LiftsOff {
+                    cylinder: j + 1,
+                    reaction,
+                    time,
+                });
+            }
+        }
+        Ok(())
+    }
+
     /// `N_k` for contact `k = 0..=L`; `None` past the right wall.
     pub fn normal_at(&self, k: usize) -> Option<F> {
         if k == 0 {
@@ -234,14 +320,13 @@ impl Carried {
 /// overlaps with them.
 #[inline(always)]
 pub(crate) fn solve<F: Float, W: Walls<F>, K: ForceSink<F, L>, const L: usize>(
-    p: &Params<F, W>,
-    control: Control,
+    ctx: &StepContext<'_, F, W>,
     c: F,
     omega: &[F; L],
-    update: &Update<F>,
     sink: &mut K,
     out: &mut [F; L],
 ) -> bool {
+    let (p, update) = (ctx.params, ctx.update);
     // Pass 1.
     let (mut a, mut b, mut cr, mut d) = (F::ONE, F::ZERO, F::ONE, F::ZERO);
     let mut carried = Carried::start(omega);
@@ -260,7 +345,7 @@ pub(crate) fn solve<F: Float, W: Walls<F>, K: ForceSink<F, L>, const L: usize>(
     });
     // Closure: a N_0 + b = cr N_L + d with N_0 + N_L = C (total) or N_0 = C (left).
     // (Two divisions side by side rather than N_L = C - N_0, so that neither end waits.)
-    let (n0, n_last) = match control {
+    let (n0, n_last) = match ctx.control {
         Control::Total => {
             let den = a + cr;
             ((cr * c + (d - b)) / den, (a * c + (b - d)) / den)
@@ -346,66 +431,48 @@ pub(crate) fn solve<F: Float, W: Walls<F>, K: ForceSink<F, L>, const L: usize>(
     (min_n >= F::ZERO) & (min_r >= F::ZERO) & (nan == F::ZERO)
 }
 
-/// Names the first violation of a solve that failed (cold path: recomputes with a [`Forces`]).
+/// [`solve`], with the failure named by [`diagnose`]: the sign ansatz's forces at `omega`.
+#[inline(always)]
+pub(crate) fn solve_checked<F: Float, W: Walls<F>, K: ForceSink<F, L>, const L: usize>(
+    ctx: &StepContext<'_, F, W>,
+    c: F,
+    omega: &[F; L],
+    sink: &mut K,
+    out: &mut [F; L],
+) -> Result<(), StepError> {
+    if solve(ctx, c, omega, sink, out) {
+        Ok(())
+    } else {
+        Err(diagnose(ctx, c, omega))
+    }
+}
+
+/// Names the first violation of a solve that failed (cold path: recomputes with a
+/// [`Forces`]): a non-finite compression, force or new `omega'`, else the first negative
+/// `N_k` or `R_i` ([`Forces::admissible`], strict).
 #[cold]
 #[inline(never)]
 pub(crate) fn diagnose<F: Float, W: Walls<F>, const L: usize>(
-    p: &Params<F, W>,
-    control: Control,
+    ctx: &StepContext<'_, F, W>,
     c: F,
     omega: &[F; L],
-    update: &Update<F>,
-    time: F,
 ) -> StepError {
-    let time = time.to_f64();
-    if !c.is_finite() {
-        return StepError::NotFinite {
-            quantity: "compression",
-            index: 0,
-            time,
-        };
-    }
     let mut f = Forces::default();
     let mut next = *omega;
-    solve(p, control, c, omega, update, &mut f, &mut next);
-    for k in 0..=L {
-        let n = f.normal_at(k).unwrap_or(F::ZERO);
-        if !n.is_finite() {
-            return StepError::NotFinite {
-                quantity: "N",
-                index: k,
-                time,
-            };
-        }
-        if n < F::ZERO {
-            return StepError::ChainOpens {
-                contact: k,
-                normal: n.to_f64(),
-                time,
-            };
-        }
+    if c.is_finite() {
+        solve(ctx, c, omega, &mut f, &mut next);
+    } else {
+        f.compression = c;
     }
-    for (j, &r) in f.reaction.iter().enumerate() {
-        if !r.is_finite() {
-            return StepError::NotFinite {
-                quantity: "R",
-                index: j + 1,
-                time,
-            };
-        }
-        if r < F::ZERO {
-            return StepError::LiftsOff {
-                cylinder: j + 1,
-                reaction: r.to_f64(),
-                time,
-            };
-        }
-    }
-    let index = next.iter().position(|w| !w.is_finite()).unwrap_or(0) + 1;
-    StepError::NotFinite {
-        quantity: "omega",
-        index,
-        time,
+    let checked = f.finite(&next, ctx.time);
+    match checked.and_then(|()| f.admissible(F::ZERO, ctx.time)) {
+        Err(e) => e,
+        // unreachable for a failed solve; named as the new velocities then
+        Ok(()) => StepError::NotFinite {
+            quantity: Quantity::Omega,
+            index: 1,
+            time: ctx.time.to_f64(),
+        },
     }
 }
 
@@ -420,45 +487,4 @@ pub(crate) fn u_at<F: Float, const L: usize>(omega: &[F; L], k: usize) -> F {
     } else {
         omega[k - 1] + omega[k]
     }
-}
-
-/// Admissibility of a force solution: the first `N_k < -slack (1 + |N_k| + |C|)` (the chain
-/// opens), else the first `R_i < -slack (1 + |R_i| + |C|)` (a cylinder lifts off). `slack` is
-/// the round-off allowance relative to the forces (0 for a strict check). Shared by the
-/// implicit and regularised steppers.
-pub(crate) fn admissibility<F: Float, const L: usize>(
-    n_left: F,
-    normal: &[F; L],
-    reaction: &[F; L],
-    compression: F,
-    slack: F,
-    time: F,
-) -> Result<(), StepError> {
-    let tol = |v: F| slack * (F::ONE + v.abs() + compression.abs());
-    if n_left < -tol(n_left) {
-        return Err(StepError::ChainOpens {
-            contact: 0,
-            normal: n_left.to_f64(),
-            time: time.to_f64(),
-        });
-    }
-    for (j, &n) in normal.iter().enumerate() {
-        if n < -tol(n) {
-            return Err(StepError::ChainOpens {
-                contact: j + 1,
-                normal: n.to_f64(),
-                time: time.to_f64(),
-            });
-        }
-    }
-    for (j, &r) in reaction.iter().enumerate() {
-        if r < -tol(r) {
-            return Err(StepError::LiftsOff {
-                cylinder: j + 1,
-                reaction: r.to_f64(),
-                time: time.to_f64(),
-            });
-        }
-    }
-    Ok(())
 }

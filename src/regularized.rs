@@ -6,12 +6,14 @@
 //! `[-1, 1]`: `N_i (1 - mu' r_i mu_r r_r) = N_{i-1} (1 - mu' r_i mu_l r_l) + mu' r_i`, solved
 //! forwards as `N_i = A_i N_0 + B_i` and closed by the control (one division per cylinder).
 //!
-//! * Explicit ([`Regularized::explicit`]): forward Euler. With normals frozen, the Jacobian of
+//! The scheme is a type: [`Forward`] or [`Backward`] (zero-sized and a `u16`).
+//!
+//! * Explicit ([`Regularized::explicit`], [`Forward`]): forward Euler. With normals frozen, the Jacobian of
 //!   the accelerations is symmetric tridiagonal with Gershgorin radius
 //!   `(2 / eps) (2 mu_l N_{i-1} + 2 mu_r N_i + mu' R_i)` on row `i`, so the step is stable for
 //!   `dt <= eps / max_i (2 mu_l N_{i-1} + 2 mu_r N_i + mu' R_i)`; a larger `dt` fails with
 //!   [`StepError::Unstable`] before anything changes.
-//! * Implicit ([`Regularized::implicit`]): backward Euler `omega^+ = omega + dt a(omega^+, C)`
+//! * Implicit ([`Regularized::implicit`], [`Backward`]): backward Euler `omega^+ = omega + dt a(omega^+, C)`
 //!   (`C` the schedule's mean over the step), by Newton's method on the tridiagonal
 //!   frozen-normal Jacobian (Thomas algorithm, O(L)), the normals updated every iteration, so
 //!   the fixed point is the exact backward-Euler solution. Unconditionally stable; gives up
@@ -22,10 +24,10 @@
 #![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 
 use crate::drives::Compression;
+use crate::error::Quantity;
 use crate::error::StepError;
 use crate::float::Float;
-use crate::forces::u_at;
-use crate::forces::{admissibility, ForceSink};
+use crate::forces::{u_at, ForceSink, Forces};
 use crate::params::{Control, Params, Walls};
 use crate::steppers::{StepContext, Stepper};
 use crate::tolerance::{ulps, NEWTON_ULPS};
@@ -97,64 +99,104 @@ impl<F: Float> Law<F> for Tanh {
     }
 }
 
-/// Regularised-law stepper, explicit or implicit, with law `G`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Regularized<F, G = Ramp> {
-    eps: F,
-    implicit: bool,
+/// The explicit scheme: forward Euler, within its stability bound (zero-sized).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Forward;
+
+/// The implicit scheme: backward Euler by Newton's method, at most `max_iterations` (60)
+/// iterations per sub-step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Backward {
     max_iterations: u16,
-    law: G,
 }
 
-impl<F: Float, G: Law<F>> Regularized<F, G> {
-    fn make(eps: F, implicit: bool) -> Result<Self, crate::ParamError> {
+impl Default for Backward {
+    fn default() -> Self {
+        Backward { max_iterations: 60 }
+    }
+}
+
+/// Regularised-law stepper with law `G` and scheme `E` ([`Forward`] or [`Backward`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Regularized<F, G = Ramp, E = Forward> {
+    eps: F,
+    law: G,
+    scheme: E,
+}
+
+impl<F: Float, G: Law<F>, E: Default> Regularized<F, G, E> {
+    fn make(eps: F) -> Result<Self, crate::ParamError> {
         Ok(Self {
             eps: crate::params::positive("epsilon", eps)?,
-            implicit,
-            max_iterations: 60,
             law: G::default(),
+            scheme: E::default(),
         })
-    }
-    /// Explicit (forward Euler) step with regularisation velocity `eps > 0` (units of `v_p`).
-    pub fn explicit(eps: F) -> Result<Self, crate::ParamError> {
-        Self::make(eps, false)
-    }
-    /// Implicit (backward Euler, Newton) step with regularisation velocity `eps > 0`.
-    pub fn implicit(eps: F) -> Result<Self, crate::ParamError> {
-        Self::make(eps, true)
     }
     /// The regularisation velocity `eps`.
     pub fn epsilon(&self) -> F {
         self.eps
     }
-    /// `true` for the backward-Euler variant.
-    pub fn is_implicit(&self) -> bool {
-        self.implicit
+}
+
+impl<F: Float, G: Law<F>> Regularized<F, G, Forward> {
+    /// Explicit (forward Euler) step with regularisation velocity `eps > 0` (units of `v_p`).
+    pub fn explicit(eps: F) -> Result<Self, crate::ParamError> {
+        Self::make(eps)
     }
-    /// One backward-Euler step of size `h` from `old` by Newton's method: the true residual
+
+    /// Implicit (backward Euler, Newton) step with regularisation velocity `eps > 0`. (Here,
+    /// where the default scheme puts it, so that `Regularized::<f32, Tanh>::implicit(eps)`
+    /// names it; it returns the [`Backward`] type.)
+    pub fn implicit(eps: F) -> Result<Regularized<F, G, Backward>, crate::ParamError> {
+        Regularized::make(eps)
+    }
+
+    /// The explicit step's stability bound at the forces `x`:
+    /// `eps / max_i (2 mu_l N_{i-1} + 2 mu_r N_i + mu' R_i)` (infinite when all are zero).
+    fn bound<W: Walls<F>, const L: usize>(&self, p: &Params<F, W>, x: &Forces<F, L>) -> F {
+        let mut worst = F::ZERO;
+        let mut nl = x.n_left;
+        for j in 0..L {
+            let mu_l = if j == 0 { p.mu_wall() } else { p.mu() };
+            let mu_r = if j == L - 1 { p.mu_wall() } else { p.mu() };
+            let k = F::TWO * mu_l * nl.abs()
+                + F::TWO * mu_r * x.normal[j].abs()
+                + p.mu_plane() * x.reaction[j].abs();
+            if k > worst {
+                worst = k;
+            }
+            nl = x.normal[j];
+        }
+        if worst > F::ZERO {
+            self.eps / worst
+        } else {
+            F::MAX
+        }
+    }
+}
+
+impl<F: Float, G: Law<F>> Regularized<F, G, Backward> {
+    /// One backward-Euler step of size `h` under compression `c` from `old` by Newton's method: the true residual
     /// `g(w) = w - old - h a(w)` (normals recomputed at every iterate), the frozen-normal
     /// tridiagonal Jacobian (Thomas algorithm) and a backtracking line search on `|g|^2`.
     /// `Ok(None)` when it does not converge in `max_iterations`.
-    #[allow(clippy::too_many_arguments)]
     fn newton<W: Walls<F>, const L: usize>(
         &self,
-        p: &Params<F, W>,
-        control: Control,
-        c: F,
-        h: F,
-        inv_eps: F,
+        ctx: &StepContext<'_, F, W>,
+        (c, h): (F, F),
         old: &[F; L],
-        x: &mut RegForces<F, L>,
-        t: F,
+        x: &mut Forces<F, L>,
     ) -> Result<Option<[F; L]>, StepError> {
+        let (p, control, t) = (ctx.params, ctx.control, ctx.time);
+        let inv_eps = F::ONE / self.eps;
         let z = F::ZERO;
         let mup = p.mu_plane();
         let tol = ulps::<F>(NEWTON_ULPS);
-        let residual = |w: &[F; L], x: &mut RegForces<F, L>, g: &mut [F; L]| -> F {
+        let residual = |w: &[F; L], x: &mut Forces<F, L>, g: &mut [F; L]| -> F {
             reg_forces::<F, W, G, L>(p, control, c, inv_eps, w, x);
             let mut norm = F::ZERO;
             for j in 0..L {
-                g[j] = w[j] - old[j] - h * x.a[j];
+                g[j] = w[j] - old[j] - h * x.accel[j];
                 norm += g[j] * g[j];
             }
             norm
@@ -162,20 +204,22 @@ impl<F: Float, G: Law<F>> Regularized<F, G> {
         let mut w = *old;
         let mut g = [z; L];
         let mut norm = residual(&w, x, &mut g);
-        for _ in 0..self.max_iterations {
+        for _ in 0..self.scheme.max_iterations {
             check(x, &w, t)?;
             let mut d = [z; L];
             let mut e = [z; L];
-            let mut nl = x.n0;
+            let mut nl = x.n_left;
             for j in 0..L {
                 let mu_l = if j == 0 { p.mu_wall() } else { p.mu() };
                 let mu_r = if j == L - 1 { p.mu_wall() } else { p.mu() };
                 let kl = F::TWO * mu_l * nl * G::slope(u_at(&w, j) * inv_eps) * inv_eps;
-                let kr = F::TWO * mu_r * x.n[j] * G::slope(u_at(&w, j + 1) * inv_eps) * inv_eps;
-                let kp = F::TWO * mup * x.r[j] * G::slope((F::ONE - w[j]) * inv_eps) * inv_eps;
+                let kr =
+                    F::TWO * mu_r * x.normal[j] * G::slope(u_at(&w, j + 1) * inv_eps) * inv_eps;
+                let kp =
+                    F::TWO * mup * x.reaction[j] * G::slope((F::ONE - w[j]) * inv_eps) * inv_eps;
                 d[j] = F::ONE + h * (kl + kr + kp);
                 e[j] = if j + 1 < L { h * kr } else { z };
-                nl = x.n[j];
+                nl = x.normal[j];
             }
             let delta = thomas(&d, &e, &g);
             let (mut big, mut scale) = (z, F::ONE);
@@ -218,40 +262,6 @@ impl<F: Float, G: Law<F>> Regularized<F, G> {
         }
         Ok(None)
     }
-
-    /// The explicit step's stability bound at the forces `x`:
-    /// `eps / max_i (2 mu_l N_{i-1} + 2 mu_r N_i + mu' R_i)` (infinite when all are zero).
-    fn bound<W: Walls<F>, const L: usize>(&self, p: &Params<F, W>, x: &RegForces<F, L>) -> F {
-        let mut worst = F::ZERO;
-        let mut nl = x.n0;
-        for j in 0..L {
-            let mu_l = if j == 0 { p.mu_wall() } else { p.mu() };
-            let mu_r = if j == L - 1 { p.mu_wall() } else { p.mu() };
-            let k = F::TWO * mu_l * nl.abs()
-                + F::TWO * mu_r * x.n[j].abs()
-                + p.mu_plane() * x.r[j].abs();
-            if k > worst {
-                worst = k;
-            }
-            nl = x.n[j];
-        }
-        if worst > F::ZERO {
-            self.eps / worst
-        } else {
-            F::MAX
-        }
-    }
-}
-
-/// Forces of the regularised law at one state.
-struct RegForces<F, const L: usize> {
-    n0: F,
-    t0: F,
-    n: [F; L],
-    t: [F; L],
-    r: [F; L],
-    s: [F; L],
-    a: [F; L],
 }
 
 /// The regularised forces and accelerations at `omega`.
@@ -261,7 +271,7 @@ fn reg_forces<F: Float, W: Walls<F>, G: Law<F>, const L: usize>(
     c: F,
     inv_eps: F,
     omega: &[F; L],
-    x: &mut RegForces<F, L>,
+    x: &mut Forces<F, L>,
 ) {
     let mup = p.mu_plane();
     let mu_k = |k: usize| {
@@ -282,66 +292,59 @@ fn reg_forces<F: Float, W: Walls<F>, G: Law<F>, const L: usize>(
         let g = sp / den;
         ca = f * ca;
         cb = f * cb + g;
-        x.n[j] = ca;
-        x.t[j] = cb;
+        x.normal[j] = ca;
+        x.tangential[j] = cb;
         ml = mr;
     }
     let nu = match control {
         Control::Total => (c - cb) / (F::ONE + ca),
         Control::Left => c,
     };
-    x.n0 = nu;
-    x.t0 = -mu_k(0) * G::reg(u_at(omega, 0) * inv_eps) * nu;
-    let mut tl = x.t0;
+    x.compression = c;
+    x.n_left = nu;
+    x.t_left = -mu_k(0) * G::reg(u_at(omega, 0) * inv_eps) * nu;
+    let mut tl = x.t_left;
     for j in 0..L {
-        let n = x.n[j] * nu + x.t[j];
+        let n = x.normal[j] * nu + x.tangential[j];
         let t = -mu_k(j + 1) * G::reg(u_at(omega, j + 1) * inv_eps) * n;
         let r = F::ONE - t + tl;
         let s = mup * G::reg((F::ONE - omega[j]) * inv_eps) * r;
-        x.n[j] = n;
-        x.t[j] = t;
-        x.r[j] = r;
-        x.s[j] = s;
-        x.a[j] = F::TWO * (tl + t + s);
+        x.normal[j] = n;
+        x.tangential[j] = t;
+        x.reaction[j] = r;
+        x.plane[j] = s;
+        x.accel[j] = F::TWO * (tl + t + s);
         tl = t;
     }
 }
 
-/// Admissibility and finiteness of regularised forces.
+/// Finiteness (forces, then the velocities `omega`) and strict admissibility of regularised
+/// forces.
 fn check<F: Float, const L: usize>(
-    x: &RegForces<F, L>,
+    x: &Forces<F, L>,
     omega: &[F; L],
     t: F,
 ) -> Result<(), StepError> {
-    let time = t.to_f64();
-    if !x.n0.is_finite() {
-        return Err(StepError::NotFinite {
-            quantity: "N",
-            index: 0,
-            time,
-        });
-    }
-    for j in 0..L {
-        if !(x.n[j].is_finite() && x.r[j].is_finite() && x.a[j].is_finite()) {
-            return Err(StepError::NotFinite {
-                quantity: "N",
-                index: j + 1,
-                time,
-            });
-        }
-        if !omega[j].is_finite() {
-            return Err(StepError::NotFinite {
-                quantity: "omega",
-                index: j + 1,
-                time,
-            });
-        }
-    }
-    // The compression does not enter a strict check.
-    admissibility(x.n0, &x.n, &x.r, F::ZERO, F::ZERO, t)
+    x.finite(omega, t)?;
+    x.admissible(F::ZERO, t)
 }
 
-impl<F: Float, G: Law<F>, const L: usize> Stepper<F, L> for Regularized<F, G> {
+/// The compression the step uses, `c` unless it is not finite.
+fn finite_compression<F: Float>(c: F, t: F) -> Result<F, StepError> {
+    if c.is_finite() {
+        Ok(c)
+    } else {
+        Err(StepError::NotFinite {
+            quantity: Quantity::Compression,
+            index: 0,
+            time: t.to_f64(),
+        })
+    }
+}
+
+impl<F: Float, G: Law<F>, const L: usize> Stepper<F, L> for Regularized<F, G, Forward> {
+    const NAME: &'static str = "regularized";
+
     fn advance<S: Compression<F>, W: Walls<F>, K: ForceSink<F, L>>(
         &mut self,
         ctx: &StepContext<'_, F, W>,
@@ -350,83 +353,70 @@ impl<F: Float, G: Law<F>, const L: usize> Stepper<F, L> for Regularized<F, G> {
         new: &mut [F; L],
         sink: &mut K,
     ) -> Result<(), StepError> {
-        let p = ctx.params;
-        let dt = ctx.dt;
-        let t = ctx.time;
-        let inv_eps = F::ONE / self.eps;
-        let z = F::ZERO;
-        let mut x = RegForces {
-            n0: z,
-            t0: z,
-            n: [z; L],
-            t: [z; L],
-            r: [z; L],
-            s: [z; L],
-            a: [z; L],
-        };
-        let c = if self.implicit {
-            schedule.mean_over(t, t + dt)
-        } else {
-            schedule.at(t)
-        };
-        if !c.is_finite() {
-            return Err(StepError::NotFinite {
-                quantity: "compression",
-                index: 0,
+        let (dt, t) = (ctx.dt, ctx.time);
+        let c = finite_compression(schedule.at(t), t)?;
+        let mut x = Forces::default();
+        reg_forces::<F, W, G, L>(ctx.params, ctx.control, c, F::ONE / self.eps, old, &mut x);
+        check(&x, old, t)?;
+        let limit = self.bound(ctx.params, &x);
+        if dt > limit {
+            return Err(StepError::Unstable {
+                dt: dt.to_f64(),
+                limit: limit.to_f64(),
                 time: t.to_f64(),
             });
         }
-        if !self.implicit {
-            reg_forces::<F, W, G, L>(p, ctx.control, c, inv_eps, old, &mut x);
-            check(&x, old, t)?;
-            let limit = self.bound(p, &x);
-            if dt > limit {
-                return Err(StepError::Unstable {
-                    dt: dt.to_f64(),
-                    limit: limit.to_f64(),
-                    time: t.to_f64(),
-                });
-            }
-            let mut next = *old;
-            for j in 0..L {
-                next[j] = old[j] + dt * x.a[j];
-            }
-            check(&x, &next, t)?;
-            report(&x, c, sink);
-            *new = next;
-            return Ok(());
+        let mut next = *old;
+        for j in 0..L {
+            next[j] = old[j] + dt * x.accel[j];
         }
-        // Backward Euler; a step whose Newton iteration fails is retried as 2, 4, ... up to
-        // 64 backward-Euler sub-steps.
-        let mut w;
+        check(&x, &next, t)?;
+        x.report(sink);
+        *new = next;
+        Ok(())
+    }
+}
+
+impl<F: Float, G: Law<F>, const L: usize> Stepper<F, L> for Regularized<F, G, Backward> {
+    const NAME: &'static str = "regularized-implicit";
+
+    /// Backward Euler over the step; a step whose Newton iteration fails is retried as 2, 4,
+    /// ... up to 64 backward-Euler sub-steps.
+    fn advance<S: Compression<F>, W: Walls<F>, K: ForceSink<F, L>>(
+        &mut self,
+        ctx: &StepContext<'_, F, W>,
+        schedule: &S,
+        old: &[F; L],
+        new: &mut [F; L],
+        sink: &mut K,
+    ) -> Result<(), StepError> {
+        let (dt, t) = (ctx.dt, ctx.time);
+        let c = finite_compression(schedule.mean_over(t, t + dt), t)?;
+        let mut x = Forces::default();
         let mut pieces = 1u32;
         while pieces <= 64 {
             let h = dt / F::from_u64(pieces as u64);
-            let mut ok = true;
-            w = *old;
+            let mut w = Some(*old);
             for k in 0..pieces {
                 let t0 = t + h * F::from_u64(k as u64);
                 let ck = schedule.mean_over(t0, t0 + h);
-                match self.newton(p, ctx.control, ck, h, inv_eps, &w, &mut x, t)? {
-                    Some(next) => w = next,
-                    None => {
-                        ok = false;
-                        break;
-                    }
-                }
+                let Some(from) = w else { break };
+                w = self.newton(ctx, (ck, h), &from, &mut x)?;
             }
-            if ok {
+            if let Some(w) = w {
                 for j in 0..L {
-                    x.a[j] = (w[j] - old[j]) / dt;
+                    x.accel[j] = (w[j] - old[j]) / dt;
                 }
-                report(&x, c, sink);
+                // the record's compression is the step's mean
+                x.compression = c;
+                x.report(sink);
                 *new = w;
                 return Ok(());
             }
             pieces *= 2;
         }
         Err(StepError::NewtonFails {
-            iterations: self.max_iterations as u32,
+            iterations: self.scheme.max_iterations as u32,
             time: t.to_f64(),
         })
     }
@@ -452,11 +442,4 @@ fn thomas<F: Float, const L: usize>(d: &[F; L], e: &[F; L], g: &[F; L]) -> [F; L
         delta[j] = dp[j] - cp[j] * delta[j + 1];
     }
     delta
-}
-
-fn report<F: Float, K: ForceSink<F, L>, const L: usize>(x: &RegForces<F, L>, c: F, sink: &mut K) {
-    sink.left_wall(x.n0, x.t0, c);
-    for j in 0..L {
-        sink.cylinder(j, x.n[j], x.t[j], x.r[j], x.s[j], x.a[j]);
-    }
 }

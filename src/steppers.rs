@@ -11,8 +11,7 @@
 use crate::drives::Compression;
 use crate::error::StepError;
 use crate::float::Float;
-use crate::forces::u_at;
-use crate::forces::{diagnose, solve, ForceSink, Update};
+use crate::forces::{solve, solve_checked, u_at, ForceSink, Forces, Update};
 use crate::params::{Control, Params, Walls};
 
 /// What a stepper sees of the chain for one step.
@@ -30,6 +29,9 @@ pub struct StepContext<'a, F: Float, W: Walls<F>> {
 /// A time-stepping scheme. Implemented by [`Sign`], [`crate::Implicit`] and
 /// [`crate::Regularized`]; the context's fields are private to the kernel.
 pub trait Stepper<F: Float, const L: usize>: Clone + core::fmt::Debug {
+    /// The scheme's name, as the benchmarks and the `rollchain` program's `--stepper` give it.
+    const NAME: &'static str;
+
     /// Writes the angular velocities at `t'_n + dt` into `new` (which holds a copy of `old` on
     /// entry) and reports the step's forces to `sink`. On error the stepper's own state is
     /// unchanged (the chain restores `new`).
@@ -49,6 +51,8 @@ pub trait Stepper<F: Float, const L: usize>: Clone + core::fmt::Debug {
 pub struct Sign;
 
 impl<F: Float, const L: usize> Stepper<F, L> for Sign {
+    const NAME: &'static str = "sign";
+
     #[inline(always)]
     fn advance<S: Compression<F>, W: Walls<F>, K: ForceSink<F, L>>(
         &mut self,
@@ -59,69 +63,57 @@ impl<F: Float, const L: usize> Stepper<F, L> for Sign {
         sink: &mut K,
     ) -> Result<(), StepError> {
         let c = schedule.at(ctx.time);
-        if solve(ctx.params, ctx.control, c, old, ctx.update, sink, new) {
-            Ok(())
-        } else {
-            Err(sign_failure(ctx, schedule, old, c))
-        }
+        solve_checked(ctx, c, old, sink, new).map_err(|e| chatter(ctx, schedule, old, c, e))
     }
 }
 
-/// The sign stepper's failure: the first violation, and [`StepError::ChatterLiftOff`] when a
-/// lift-off comes from the ansatz's chatter: either the stick-capturing step is admissible at
-/// this state, or a contact of the lifting cylinder is within one step of rest,
-/// `|v_rel| <= 2 dt max_i |a_i|` (its sign, and so its force `+-mu N`, is the ansatz's
-/// artefact; this also covers states the chatter has already led astray).
+/// The sign stepper's failure `e` (the first violation), turned into
+/// [`StepError::ChatterLiftOff`] when a lift-off comes from the ansatz's chatter: either the
+/// stick-capturing step is admissible at this state, or a contact of the lifting cylinder is
+/// within one step of rest, `|v_rel| <= 2 dt max_i |a_i|` (its sign, and so its force
+/// `+-mu N`, is the ansatz's artefact; this also covers states the chatter has already led
+/// astray).
 #[cold]
 #[inline(never)]
-fn sign_failure<F: Float, W: Walls<F>, S: Compression<F>, const L: usize>(
+fn chatter<F: Float, W: Walls<F>, S: Compression<F>, const L: usize>(
     ctx: &StepContext<'_, F, W>,
     schedule: &S,
     old: &[F; L],
     c: F,
+    e: StepError,
 ) -> StepError {
-    let e = diagnose(ctx.params, ctx.control, c, old, ctx.update, ctx.time);
-    if let StepError::LiftsOff {
+    let StepError::LiftsOff {
         cylinder,
         reaction,
         time,
     } = e
+    else {
+        return e;
+    };
+    let mut forces = Forces::<F, L>::default();
+    let mut scratch = *old;
+    let _ = solve(ctx, c, old, &mut forces, &mut scratch);
+    let a_max = forces
+        .accel
+        .iter()
+        .fold(F::ZERO, |m, a| if a.abs() > m { a.abs() } else { m });
+    let band = F::TWO * ctx.dt * a_max;
+    let j = cylinder - 1;
+    let near_rest = |u: F| u.abs() <= band;
+    let (left, right) = (u_at(old, j), u_at(old, j + 1));
+    let chatter = near_rest(left) || near_rest(right) || near_rest(F::ONE - old[j]);
+    let mut implicit = crate::Implicit::<L>::default();
+    let mut new = *old;
+    if chatter
+        || implicit
+            .advance(ctx, schedule, old, &mut new, &mut ())
+            .is_ok()
     {
-        let mut forces = crate::Forces::<F, L>::default();
-        let mut scratch = *old;
-        let _ = solve(
-            ctx.params,
-            ctx.control,
-            c,
-            old,
-            ctx.update,
-            &mut forces,
-            &mut scratch,
-        );
-        let mut a_max = F::ZERO;
-        for a in forces.accel {
-            if a.abs() > a_max {
-                a_max = a.abs();
-            }
-        }
-        let band = F::TWO * ctx.dt * a_max;
-        let j = cylinder - 1;
-        let near_rest = |u: F| u.abs() <= band;
-        let (left, right) = (u_at(old, j), u_at(old, j + 1));
-        let chatter = near_rest(left) || near_rest(right) || near_rest(F::ONE - old[j]);
-        let mut implicit = crate::Implicit::<L>::default();
-        let mut new = *old;
-        if chatter
-            || implicit
-                .advance(ctx, schedule, old, &mut new, &mut ())
-                .is_ok()
-        {
-            return StepError::ChatterLiftOff {
-                cylinder,
-                reaction,
-                time,
-            };
-        }
+        return StepError::ChatterLiftOff {
+            cylinder,
+            reaction,
+            time,
+        };
     }
     e
 }

@@ -2,8 +2,9 @@
 //! `L = 1..=256` (f64, wall friction by value, angles kept), behind a trait object.
 
 use rollchain::{
-    Angles, Chain, Compression, Constant, Control, ForceSink, Forces, Implicit, Oscillating,
-    Params, Ramp, Regularized, Sign, StepContext, StepError, Stepper, Tanh, WallFriction, Walls,
+    Angles, Backward, Chain, Compression, Constant, Control, ForceSink, Forces, Forward, Implicit,
+    Oscillating, Params, Ramp, Regularized, Sign, StepContext, StepError, Stepper, Tanh,
+    WallFriction, Walls,
 };
 
 /// Largest chain length the host programs accept.
@@ -95,10 +96,12 @@ impl StepperKind {
     /// The CLI name: `sign`, `implicit`, `regularized`, `regularized-implicit`.
     pub fn name(self) -> &'static str {
         match self {
-            StepperKind::Sign => "sign",
-            StepperKind::Implicit => "implicit",
-            StepperKind::Regularized => "regularized",
-            StepperKind::RegularizedImplicit => "regularized-implicit",
+            StepperKind::Sign => <Sign as Stepper<f64, 1>>::NAME,
+            StepperKind::Implicit => <Implicit<1> as Stepper<f64, 1>>::NAME,
+            StepperKind::Regularized => <Regularized<f64, Ramp, Forward> as Stepper<f64, 1>>::NAME,
+            StepperKind::RegularizedImplicit => {
+                <Regularized<f64, Ramp, Backward> as Stepper<f64, 1>>::NAME
+            }
         }
     }
 
@@ -145,10 +148,14 @@ pub enum AnyStepper<const L: usize> {
     Sign(Sign),
     /// [`Implicit`].
     Implicit(Box<Implicit<L>>),
-    /// [`Regularized`] with [`Ramp`].
-    Ramp(Regularized<f64, Ramp>),
-    /// [`Regularized`] with [`Tanh`].
-    Tanh(Regularized<f64, Tanh>),
+    /// [`Regularized`] with [`Ramp`], forward Euler.
+    Ramp(Regularized<f64, Ramp, Forward>),
+    /// [`Regularized`] with [`Tanh`], forward Euler.
+    Tanh(Regularized<f64, Tanh, Forward>),
+    /// [`Regularized`] with [`Ramp`], backward Euler.
+    RampImplicit(Regularized<f64, Ramp, Backward>),
+    /// [`Regularized`] with [`Tanh`], backward Euler.
+    TanhImplicit(Regularized<f64, Tanh, Backward>),
 }
 
 impl<const L: usize> AnyStepper<L> {
@@ -156,21 +163,21 @@ impl<const L: usize> AnyStepper<L> {
         Ok(match choice {
             StepperChoice::Sign => AnyStepper::Sign(Sign),
             StepperChoice::Implicit => AnyStepper::Implicit(Box::default()),
-            StepperChoice::Regularized { law, epsilon }
-            | StepperChoice::RegularizedImplicit { law, epsilon } => {
-                let implicit = matches!(choice, StepperChoice::RegularizedImplicit { .. });
-                match (law, implicit) {
-                    (LawChoice::Ramp, false) => AnyStepper::Ramp(Regularized::explicit(epsilon)?),
-                    (LawChoice::Ramp, true) => AnyStepper::Ramp(Regularized::implicit(epsilon)?),
-                    (LawChoice::Tanh, false) => AnyStepper::Tanh(Regularized::explicit(epsilon)?),
-                    (LawChoice::Tanh, true) => AnyStepper::Tanh(Regularized::implicit(epsilon)?),
-                }
-            }
+            StepperChoice::Regularized { law, epsilon } => match law {
+                LawChoice::Ramp => AnyStepper::Ramp(Regularized::explicit(epsilon)?),
+                LawChoice::Tanh => AnyStepper::Tanh(Regularized::explicit(epsilon)?),
+            },
+            StepperChoice::RegularizedImplicit { law, epsilon } => match law {
+                LawChoice::Ramp => AnyStepper::RampImplicit(Regularized::implicit(epsilon)?),
+                LawChoice::Tanh => AnyStepper::TanhImplicit(Regularized::implicit(epsilon)?),
+            },
         })
     }
 }
 
 impl<const L: usize> Stepper<f64, L> for AnyStepper<L> {
+    const NAME: &'static str = "any";
+
     fn advance<S: Compression<f64>, W: Walls<f64>, K: ForceSink<f64, L>>(
         &mut self,
         ctx: &StepContext<'_, f64, W>,
@@ -184,6 +191,8 @@ impl<const L: usize> Stepper<f64, L> for AnyStepper<L> {
             AnyStepper::Implicit(s) => s.advance(ctx, schedule, old, new, sink),
             AnyStepper::Ramp(s) => s.advance(ctx, schedule, old, new, sink),
             AnyStepper::Tanh(s) => s.advance(ctx, schedule, old, new, sink),
+            AnyStepper::RampImplicit(s) => s.advance(ctx, schedule, old, new, sink),
+            AnyStepper::TanhImplicit(s) => s.advance(ctx, schedule, old, new, sink),
         }
     }
 }

@@ -3,7 +3,7 @@
 
 use rollchain::{
     Chain, Compression, Constant, Control, Forces, Frictionless, Oscillating, ParamError,
-    ParamProblem, Params, PiecewiseLinear, SiScales, StepError, WallFriction,
+    ParamProblem, Params, PiecewiseLinear, Quantity, SiScales, StepError, WallFriction,
 };
 
 #[test]
@@ -145,7 +145,7 @@ fn inadmissible_compression_is_reported_at_the_first_step() {
     assert!(matches!(
         chain.step(),
         Err(StepError::NotFinite {
-            quantity: "compression",
+            quantity: Quantity::Compression,
             ..
         })
     ));
@@ -357,7 +357,7 @@ fn overflowing_angles_are_refused_and_leave_the_state_untouched() {
             match chain.step() {
                 Ok(()) => assert!(chain.angles().iter().all(|x| x.is_finite())),
                 Err(StepError::NotFinite {
-                    quantity: "theta",
+                    quantity: Quantity::Theta,
                     index: 1,
                     time,
                 }) => {
@@ -382,7 +382,7 @@ fn overflowing_angles_are_refused_and_leave_the_state_untouched() {
     assert!(matches!(
         chain.step(),
         Err(StepError::NotFinite {
-            quantity: "time",
+            quantity: Quantity::Time,
             index: 0,
             ..
         })
@@ -404,7 +404,7 @@ fn error_messages_are_readable() {
         "inadmissible at t' = 1e300: normal force N_0 = -1e-300 < 0 (the chain opens)"
     );
     let e = StepError::NotFinite {
-        quantity: "omega",
+        quantity: Quantity::Omega,
         index: 1,
         time: 12.5,
     };
@@ -413,7 +413,7 @@ fn error_messages_are_readable() {
         "non-finite omega' of cylinder 1 in the step from t' = 12.5"
     );
     let e = StepError::NotFinite {
-        quantity: "N",
+        quantity: Quantity::Normal,
         index: 0,
         time: 0.0,
     };
@@ -485,4 +485,67 @@ fn regularisation_potentials_are_antiderivatives() {
     }
     check::<Ramp>("ramp");
     check::<Tanh>("tanh");
+}
+
+/// The one finiteness check of a force record: a NaN planted in any entry is the one named,
+/// with its contact (`N`, `T`: `k = 0..=L`) or cylinder (1-based) index, and an earlier entry
+/// (in the documented order) wins over a later one.
+#[test]
+fn forces_name_their_first_non_finite_entry() {
+    const L: usize = 3;
+    let clean = Forces::<f64, L>::default();
+    assert_eq!(clean.first_non_finite(), None);
+    type Plant = fn(&mut Forces<f64, L>, usize);
+    let fields: [(Quantity, Plant, std::ops::RangeInclusive<usize>); 6] = [
+        (Quantity::Normal, |f, k| set_contact(f, k, true), 0..=L),
+        (Quantity::Tangential, |f, k| set_contact(f, k, false), 0..=L),
+        (Quantity::Reaction, |f, i| f.reaction[i - 1] = f64::NAN, 1..=L),
+        (Quantity::Plane, |f, i| f.plane[i - 1] = f64::INFINITY, 1..=L),
+        (Quantity::Accel, |f, i| f.accel[i - 1] = f64::NAN, 1..=L),
+        (Quantity::Compression, |f, _| f.compression = f64::NAN, 0..=0),
+    ];
+    for (q, plant, range) in fields {
+        for index in range {
+            let mut f = clean;
+            plant(&mut f, index);
+            assert_eq!(f.first_non_finite(), Some((q, index)), "{q:?} {index}");
+            // a NaN acceleration of the last cylinder, the last entry, does not hide it
+            f.accel[L - 1] = f64::NAN;
+            assert_eq!(f.first_non_finite(), Some((q, index)), "{q:?} {index} + accel");
+        }
+    }
+}
+
+fn set_contact(f: &mut Forces<f64, 3>, k: usize, normal: bool) {
+    match (k, normal) {
+        (0, true) => f.n_left = f64::NAN,
+        (0, false) => f.t_left = f64::NEG_INFINITY,
+        (k, true) => f.normal[k - 1] = f64::NAN,
+        (k, false) => f.tangential[k - 1] = f64::NAN,
+    }
+}
+
+/// Every quantity's message names its symbol and index.
+#[test]
+fn non_finite_messages_name_the_quantity() {
+    let cases = [
+        (Quantity::Compression, 0, "non-finite compression in"),
+        (Quantity::Normal, 2, "normal force N_2 (contact 2)"),
+        (Quantity::Tangential, 0, "tangential force T_0 (contact 0)"),
+        (Quantity::Reaction, 3, "plane reaction R_3 of cylinder 3"),
+        (Quantity::Plane, 1, "plane force S_1 of cylinder 1"),
+        (Quantity::Accel, 4, "acceleration of cylinder 4"),
+        (Quantity::Omega, 2, "omega' of cylinder 2"),
+        (Quantity::Theta, 5, "angle theta' of cylinder 5"),
+        (Quantity::Time, 0, "non-finite time in"),
+    ];
+    for (quantity, index, text) in cases {
+        let e = StepError::NotFinite {
+            quantity,
+            index,
+            time: 1.5,
+        };
+        let s = e.to_string();
+        assert!(s.contains(text) && s.ends_with("t' = 1.5"), "{s}");
+    }
 }

@@ -8,7 +8,7 @@ mod common;
 
 use rollchain::{
     Chain, Compression, Constant, Control, Float, Forces, Implicit, Oscillating, ParamError,
-    ParamProblem, Params, Ramp, Regularized, StepError, Stepper, Tanh, WallFriction,
+    ParamProblem, Params, Quantity, Ramp, Regularized, StepError, Stepper, Tanh, WallFriction,
 };
 use rollchain_host::exact;
 use rollchain_host::oracle;
@@ -516,7 +516,7 @@ fn refuses_nan<M: Stepper<f64, 2>>(m: M) {
         matches!(
             err,
             Some(StepError::NotFinite {
-                quantity: "compression",
+                quantity: Quantity::Compression,
                 ..
             })
         ),

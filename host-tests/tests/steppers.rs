@@ -468,17 +468,12 @@ fn regularized_explicit_and_implicit_agree() {
     let eps = 1e-2;
     let p = Params::new(0.4, 0.3).unwrap();
     let diff = |dt: f64| {
-        let mk = |implicit: bool| {
-            let st = if implicit {
-                Regularized::<f64, Tanh>::implicit(eps).unwrap()
-            } else {
-                Regularized::<f64, Tanh>::explicit(eps).unwrap()
-            };
-            Chain::<f64, 2>::new(p, Control::Total, Constant::new(4.0).unwrap(), dt)
-                .unwrap()
-                .with_stepper(st)
-        };
-        let (mut a, mut b) = (mk(false), mk(true));
+        let chain = Chain::<f64, 2>::new(p, Control::Total, Constant::new(4.0).unwrap(), dt);
+        let chain = chain.unwrap();
+        let mut a = chain
+            .clone()
+            .with_stepper(Regularized::<f64, Tanh>::explicit(eps).unwrap());
+        let mut b = chain.with_stepper(Regularized::<f64, Tanh>::implicit(eps).unwrap());
         let mut worst = 0.0f64;
         for _ in 0..(2.0 / dt).round() as u64 {
             a.step().unwrap();

@@ -53,12 +53,27 @@
 #![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 
 use crate::drives::Compression;
-use crate::error::StepError;
+use crate::error::{Quantity, StepError};
 use crate::float::Float;
-use crate::forces::{admissibility, u_at, ForceSink};
+use crate::forces::{u_at, ForceSink, Forces};
 use crate::params::{Control, Params, Walls};
 use crate::steppers::{StepContext, Stepper};
 use crate::tolerance::{ulps, PIVOT_ULPS, SWEEP_ULPS};
+
+/// One linear solve's model and interval: the step's context, the compression `c` over the
+/// (sub-)step and its length `h` (reduced time).
+pub(super) struct Interval<'a, F: Float, W: Walls<F>> {
+    pub(super) ctx: &'a StepContext<'a, F, W>,
+    pub(super) c: F,
+    pub(super) h: F,
+}
+
+impl<F: Float, W: Walls<F>> Clone for Interval<'_, F, W> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<F: Float, W: Walls<F>> Copy for Interval<'_, F, W> {}
 
 /// Contact state code: stuck (sliding contacts store the sign of their relative velocity).
 const STUCK: i8 = 0;
@@ -197,6 +212,8 @@ impl<const L: usize> Implicit<L> {
 }
 
 impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
+    const NAME: &'static str = "implicit";
+
     fn advance<S: Compression<F>, W: Walls<F>, K: ForceSink<F, L>>(
         &mut self,
         ctx: &StepContext<'_, F, W>,
@@ -226,7 +243,7 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
             c = schedule.mean_over(t, t + h);
             if !c.is_finite() {
                 return Err(StepError::NotFinite {
-                    quantity: "compression",
+                    quantity: Quantity::Compression,
                     index: 0,
                     time: start.to_f64(),
                 });
@@ -235,19 +252,11 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
             // Contacts that move at the start slide with the sign of their velocity; the
             // states of those at rest come from the iteration.
             let frozen = m.freeze(&w);
-            solve_states(p, ctx.control, c, h, &w, &m, &mut x).map_err(|d| d.at(t))?;
+            let iv = Interval { ctx, c, h };
+            solve_states(iv, &w, &m, &mut x).map_err(|d| d.at(t))?;
             let mut trial = m;
-            x = implicit_solve(
-                p,
-                ctx.control,
-                c,
-                h,
-                &w,
-                &mut trial,
-                start,
-                x,
-                if last { None } else { Some(&frozen) },
-            )?;
+            let frozen = if last { None } else { Some(&frozen) };
+            x = implicit_solve(iv, &w, &mut trial, x, frozen)?;
             if !last {
                 if let Some((theta, which)) = first_crossing(p, &trial, &w, &x.omega) {
                     let full = x.omega;
@@ -255,8 +264,8 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
                     // with the current states, then go on from there.
                     let h1 = h * theta;
                     let c1 = schedule.mean_over(t, t + h1);
-                    solve_states(p, ctx.control, c1, h1, &w, &trial, &mut x)
-                        .map_err(|d| d.at(t))?;
+                    let part = Interval { ctx, c: c1, h: h1 };
+                    solve_states(part, &w, &trial, &mut x).map_err(|d| d.at(t))?;
                     m = trial;
                     let before = w;
                     w = x.omega;
@@ -275,16 +284,18 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
                     break;
                 }
             }
-            x.admissible(c, start)?;
+            x.admissible(start)?;
             m = trial;
             w = x.omega;
             break;
         }
-        sink.left_wall(x.n0, x.t0, c);
+        // The record reports the step's mean acceleration and the last sub-step's compression.
         let inv_dt = F::ONE / ctx.dt;
         for j in 0..L {
-            sink.cylinder(j, x.n[j], x.t[j], x.r[j], x.s[j], (w[j] - old[j]) * inv_dt);
+            x.f.accel[j] = (w[j] - old[j]) * inv_dt;
         }
+        x.f.compression = c;
+        x.f.report(sink);
         *new = w;
         *self = m;
         Ok(())

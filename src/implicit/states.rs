@@ -80,38 +80,24 @@ fn force_tol<F: Float>(nk: F, tk: F, c: F) -> F {
     ulps::<F>(SWEEP_ULPS) * (F::ONE + nk.abs() + tk.abs() + c.abs())
 }
 
-/// Every finite `N`, `T`, `S` and new `omega'` of a solve, or the first that is not.
+/// Every force, acceleration and new `omega'` of a solve finite, or the first that is not
+/// ([`Forces::finite`]).
 fn finite<F: Float, const L: usize>(x: &Solution<F, L>, t: F) -> Result<(), StepError> {
-    for j in 0..L {
-        let fin = x.n[j].is_finite()
-            && x.t[j].is_finite()
-            && x.s[j].is_finite()
-            && x.omega[j].is_finite();
-        if !fin {
-            return Err(StepError::NotFinite {
-                quantity: "omega",
-                index: j + 1,
-                time: t.to_f64(),
-            });
-        }
-    }
-    Ok(())
+    x.f.finite(&x.omega, t)
 }
 
 /// Classifies every contact of the solve `x` of the states `m`: a sliding contact whose new
 /// relative velocity has the wrong sign sticks (unless `frozen` by its motion at the start),
 /// a redundant ground that moves slides, and a stuck contact outside its cone is marked for
 /// release.
-#[allow(clippy::too_many_arguments)]
 fn classify<F: Float, W: Walls<F>, const L: usize>(
-    p: &Params<F, W>,
-    c: F,
-    dt: F,
+    iv: Interval<'_, F, W>,
     omega: &[F; L],
     m: &Implicit<L>,
     x: &Solution<F, L>,
     frozen: Option<&Frozen<L>>,
 ) -> Verdict<L> {
+    let (p, c, dt) = (iv.ctx.params, iv.c, iv.h);
     let (z, mu, mup, muw) = (F::ZERO, p.mu(), p.mu_plane(), p.mu_wall());
     let eps = ulps::<F>(SWEEP_ULPS);
     let mut v = Verdict {
@@ -123,7 +109,7 @@ fn classify<F: Float, W: Walls<F>, const L: usize>(
         release_r: false,
     };
     // Velocity tolerance: round-off of omega + dt a.
-    let tol_u = |k: usize| eps * (F::ONE + omega[k].abs() + (dt * x.a[k]).abs());
+    let tol_u = |k: usize| eps * (F::ONE + omega[k].abs() + (dt * x.f.accel[k]).abs());
     // Plane contacts.
     for j in 0..L {
         if mup == z {
@@ -144,18 +130,20 @@ fn classify<F: Float, W: Walls<F>, const L: usize>(
                 v.next.plane[j] = w.sgn();
                 v.changed = true;
             }
-        } else if x.s[j].abs() > mup * x.r[j] + force_tol(x.r[j], x.s[j], c) {
+        } else if x.f.plane[j].abs()
+            > mup * x.f.reaction[j] + force_tol(x.f.reaction[j], x.f.plane[j], c)
+        {
             v.release[j] = true;
         }
     }
     // Contacts between cylinders and the walls.
     for k in 0..=L {
         let (mode, muk, nk, tk) = if k == 0 {
-            (m.contact[0], muw, x.n0, x.t0)
+            (m.contact[0], muw, x.f.n_left, x.f.t_left)
         } else if k == L {
-            (m.right, muw, x.n[L - 1], x.t[L - 1])
+            (m.right, muw, x.f.normal[L - 1], x.f.tangential[L - 1])
         } else {
-            (m.contact[k], mu, x.n[k - 1], x.t[k - 1])
+            (m.contact[k], mu, x.f.normal[k - 1], x.f.tangential[k - 1])
         };
         if muk == z {
             continue;
@@ -210,14 +198,14 @@ fn resolve<F: Float, const L: usize>(
     flips.chosen = [false; L];
     flips.chosen_right = false;
     for j in 0..L {
-        if x.r[j] < -force_tol(x.r[j], F::ZERO, c) {
+        if x.f.reaction[j] < -force_tol(x.f.reaction[j], F::ZERO, c) {
             flips.try_flip(j, x);
         }
     }
     let mut changed = v.changed;
     for j in 0..L {
         if v.release[j] && !flips.try_flip(j, x) {
-            v.next.plane[j] = x.s[j].sgn();
+            v.next.plane[j] = x.f.plane[j].sgn();
             changed = true;
         }
     }
@@ -229,7 +217,7 @@ fn resolve<F: Float, const L: usize>(
         }
     }
     if v.release_r && !flips.try_flip(L - 1, x) {
-        v.next.right = -x.t[L - 1].sgn();
+        v.next.right = -x.f.tangential[L - 1].sgn();
         changed = true;
     }
     flips.apply(&mut v.next) || changed
@@ -237,18 +225,15 @@ fn resolve<F: Float, const L: usize>(
 
 /// The active-set iteration (see the module docs). On success `m` holds the consistent
 /// states.
-#[allow(clippy::too_many_arguments)]
+/// Errors are dated at the start of the whole step, `iv.ctx.time`.
 pub(super) fn implicit_solve<F: Float, W: Walls<F>, const L: usize>(
-    p: &Params<F, W>,
-    control: Control,
-    c: F,
-    dt: F,
+    iv: Interval<'_, F, W>,
     omega: &[F; L],
     m: &mut Implicit<L>,
-    t: F,
     first: Solution<F, L>,
     frozen: Option<&Frozen<L>>,
 ) -> Result<Solution<F, L>, StepError> {
+    let (c, t) = (iv.c, iv.ctx.time);
     // `first` is the solve of the states in `m`.
     let mut x = first;
     let mut solved = true;
@@ -260,11 +245,11 @@ pub(super) fn implicit_solve<F: Float, W: Walls<F>, const L: usize>(
     };
     for _ in 0..m.max_iterations {
         if !solved {
-            solve_states(p, control, c, dt, omega, m, &mut x).map_err(|d| d.at(t))?;
+            solve_states(iv, omega, m, &mut x).map_err(|d| d.at(t))?;
         }
         solved = false;
         finite(&x, t)?;
-        let mut v = classify(p, c, dt, omega, m, &x, frozen);
+        let mut v = classify(iv, omega, m, &x, frozen);
         // Contacts that stick are settled before any contact is released: a release decided on
         // forces computed with a contact still sliding past rest would be spurious.
         if v.sticking {

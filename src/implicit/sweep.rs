@@ -69,13 +69,8 @@ impl Degenerate {
 
 /// The solution of one linear solve.
 pub(super) struct Solution<F, const L: usize> {
-    pub(super) n0: F,
-    pub(super) t0: F,
-    pub(super) n: [F; L],
-    pub(super) t: [F; L],
-    pub(super) s: [F; L],
-    pub(super) r: [F; L],
-    pub(super) a: [F; L],
+    /// Forces and accelerations of the solve, and its compression.
+    pub(super) f: Forces<F, L>,
     /// New angular velocities, exact on locked clusters.
     pub(super) omega: [F; L],
     /// First cylinder (0-based) of the cluster of each cylinder.
@@ -315,34 +310,32 @@ impl<F: Float, const L: usize> Sweep<F, L> {
             };
             f[0] + f[1] * nu + f[2] * l
         };
-        x.n0 = nu;
-        x.t0 = val(t0_form, 0);
-        let mut t_prev = x.t0;
+        x.f.compression = c;
+        x.f.n_left = nu;
+        x.f.t_left = val(t0_form, 0);
+        let mut t_prev = x.f.t_left;
         for j in 0..L {
             let g = self.gen[j];
-            x.s[j] = val(self.ss[j], g);
-            x.n[j] = val(self.nn[j], g);
-            x.t[j] = val(self.tt[j], g);
-            x.a[j] = val(self.aa[j], g);
-            x.r[j] = F::ONE - x.t[j] + t_prev;
-            t_prev = x.t[j];
-            x.omega[j] = omega[j] + dt * x.a[j];
+            x.f.plane[j] = val(self.ss[j], g);
+            x.f.normal[j] = val(self.nn[j], g);
+            x.f.tangential[j] = val(self.tt[j], g);
+            x.f.accel[j] = val(self.aa[j], g);
+            x.f.reaction[j] = F::ONE - x.f.tangential[j] + t_prev;
+            t_prev = x.f.tangential[j];
+            x.omega[j] = omega[j] + dt * x.f.accel[j];
         }
         Ok(())
     }
 }
 
 /// Solves the linear problem for the states in `m`.
-#[allow(clippy::too_many_arguments)]
 pub(super) fn solve_states<F: Float, W: Walls<F>, const L: usize>(
-    p: &Params<F, W>,
-    control: Control,
-    c: F,
-    dt: F,
+    iv: Interval<'_, F, W>,
     omega: &[F; L],
     m: &Implicit<L>,
     x: &mut Solution<F, L>,
 ) -> Result<(), Degenerate> {
+    let (p, control, c, dt) = (iv.ctx.params, iv.ctx.control, iv.c, iv.h);
     let inv_dt = F::ONE / dt;
     let mu = p.mu();
     let mup = p.mu_plane();
@@ -479,36 +472,22 @@ fn lock_clusters<F: Float, W: Walls<F>, const L: usize>(
 impl<F: Float, const L: usize> Solution<F, L> {
     /// Admissibility of an accepted solve: every normal force and plane reaction `>= 0` (to
     /// round-off).
-    pub(super) fn admissible(&self, c: F, t: F) -> Result<(), StepError> {
-        let slack = ulps::<F>(SWEEP_ULPS);
-        admissibility(self.n0, &self.n, &self.r, c, slack, t)
+    pub(super) fn admissible(&self, t: F) -> Result<(), StepError> {
+        self.f.admissible(ulps::<F>(SWEEP_ULPS), t)
     }
 
     pub(super) fn zero() -> Self {
-        let z = F::ZERO;
         Solution {
-            n0: z,
-            t0: z,
-            n: [z; L],
-            t: [z; L],
-            s: [z; L],
-            r: [z; L],
-            a: [z; L],
-            omega: [z; L],
+            f: Forces::default(),
+            omega: [F::ZERO; L],
             cluster: [0; L],
             sat_plane: [false; L],
             sat_right: false,
         }
     }
-}
 
-impl<F: Float, const L: usize> Solution<F, L> {
     /// `T_k`, contact `k = 0..L-1`.
     pub(super) fn t_at(&self, k: usize) -> F {
-        if k == 0 {
-            self.t0
-        } else {
-            self.t[k - 1]
-        }
+        self.f.tangential_at(k).unwrap_or(F::ZERO)
     }
 }

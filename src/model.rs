@@ -1,0 +1,209 @@
+//! The model of a chain: everything a step reads and does not change, apart from the
+//! [`State`] it advances (as a filter's settings are apart from each channel's state).
+//!
+//! * `Params`: friction coefficients `mu`, `mu'`, the walls' `mu_w` (dimensionless) and
+//!   the force recurrence's tables;
+//! * the control (`N_0 + N_L = C` or `N_0 = C`, forces in units of m g) and its schedule
+//!   `C(t')`;
+//! * the reduced time step `dt' = dt g / v_p` and the explicit update's coefficients scaled
+//!   by it.
+//!
+//! One model steps any number of states ([`Model::step`]): an ensemble of chains that share
+//! their coefficients and drive keeps one model and `K` states.
+
+use crate::drives::{Compression, Constant};
+use crate::error::{ParamError, Quantity, StepError};
+use crate::float::Float;
+use crate::forces::{solve_checked, ForceSink, Forces, Update};
+use crate::params::{positive, Control, Frictionless, Params, Walls};
+use crate::state::{Rotation, State};
+use crate::steppers::{StepContext, Stepper};
+
+/// Coefficients, control, schedule `S` and time step of a chain ([`crate::Chain`] holds one
+/// beside its [`State`]).
+///
+/// ```
+/// use rollchain::{Constant, Control, Model, Params, State};
+/// let model = Model::new(Params::new(0.4, 0.3)?, Control::Total, Constant::new(4.0)?, 0.001)?;
+/// // two chains of two cylinders over one model, from different starts
+/// let mut a = State::<f64, 2>::new();
+/// let mut b = State::<f64, 2>::new().with_omega([1.0, -1.0])?;
+/// for _ in 0..1000 {
+///     model.step(&mut a)?;
+///     model.step(&mut b)?;
+/// }
+/// assert_eq!(model.time(&a), model.time(&b));
+/// # Ok::<(), Box<dyn core::error::Error>>(())
+/// ```
+#[derive(Clone, Debug)]
+pub struct Model<F: Float, S: Compression<F> = Constant<F>, W: Walls<F> = Frictionless> {
+    params: Params<F, W>,
+    control: Control,
+    schedule: S,
+    dt: F,
+    half_dt: F,
+    update: Update<F>,
+}
+
+impl<F: Float, S: Compression<F>, W: Walls<F>> Model<F, S, W> {
+    /// `dt`: reduced time step `dt' > 0`, finite.
+    pub fn new(
+        params: Params<F, W>,
+        control: Control,
+        schedule: S,
+        dt: F,
+    ) -> Result<Self, ParamError> {
+        let dt = positive("dt", dt)?;
+        Ok(Self {
+            params,
+            control,
+            schedule,
+            dt,
+            half_dt: dt * F::HALF,
+            update: Update::new(&params, dt),
+        })
+    }
+
+    /// Reduced time step `dt'`.
+    pub fn dt(&self) -> F {
+        self.dt
+    }
+    /// Friction coefficients.
+    pub fn params(&self) -> &Params<F, W> {
+        &self.params
+    }
+    /// Confinement control.
+    pub fn control(&self) -> Control {
+        self.control
+    }
+    /// Compression schedule.
+    pub fn schedule(&self) -> &S {
+        &self.schedule
+    }
+    /// Reduced time `t' = n dt'` of a state after `n` steps.
+    pub fn time<const L: usize, A: Rotation<F, L>, M: Stepper<F, L>>(
+        &self,
+        state: &State<F, L, A, M>,
+    ) -> F {
+        F::from_u64(state.steps) * self.dt
+    }
+
+    /// What a stepper sees for the step that starts at `time`.
+    #[inline(always)]
+    fn context(&self, time: F) -> StepContext<'_, F, W> {
+        StepContext {
+            params: &self.params,
+            control: self.control,
+            update: &self.update,
+            time,
+            dt: self.dt,
+        }
+    }
+
+    /// The sign ansatz's forces and accelerations at a state and its time, without stepping.
+    pub fn forces<const L: usize, A: Rotation<F, L>, M: Stepper<F, L>>(
+        &self,
+        state: &State<F, L, A, M>,
+    ) -> Result<Forces<F, L>, StepError> {
+        let ctx = self.context(self.time(state));
+        let c = self.schedule.at(ctx.time);
+        let mut f = Forces::default();
+        let mut next = state.omega;
+        solve_checked(&ctx, c, &state.omega, &mut f, &mut next).map(|()| f)
+    }
+
+    /// One step of the state's stepper (for [`crate::Sign`], the explicit step of the paper,
+    /// Sec. III C). On error the state is unchanged.
+    #[inline]
+    pub fn step<const L: usize, A: Rotation<F, L>, M: Stepper<F, L>>(
+        &self,
+        state: &mut State<F, L, A, M>,
+    ) -> Result<(), StepError> {
+        self.step_into(state, &mut ())
+    }
+
+    /// [`Model::step`], also writing the step's forces into `forces` (left unspecified on
+    /// error).
+    #[inline]
+    pub fn step_observed<const L: usize, A: Rotation<F, L>, M: Stepper<F, L>>(
+        &self,
+        state: &mut State<F, L, A, M>,
+        forces: &mut Forces<F, L>,
+    ) -> Result<(), StepError> {
+        self.step_into(state, forces)
+    }
+
+    /// `n` steps, stopping at the first error (the state is that before the failed step).
+    pub fn run<const L: usize, A: Rotation<F, L>, M: Stepper<F, L>>(
+        &self,
+        state: &mut State<F, L, A, M>,
+        n: u64,
+    ) -> Result<(), StepError> {
+        for _ in 0..n {
+            self.step(state)?;
+        }
+        Ok(())
+    }
+
+    /// Chains up to this length keep the new state in a local array (see `step_into`).
+    const IN_REGISTERS: usize = 8;
+
+    #[inline(always)]
+    fn step_into<const L: usize, A: Rotation<F, L>, M: Stepper<F, L>, K: ForceSink<F, L>>(
+        &self,
+        st: &mut State<F, L, A, M>,
+        sink: &mut K,
+    ) -> Result<(), StepError> {
+        let ctx = self.context(self.time(st));
+        // Where the new state is written is a matter of speed only (the arithmetic is the same):
+        // a short chain's new state stays in registers and is stored once; a long chain keeps a
+        // copy of the old state and is updated in place (one copy instead of two).
+        if L <= Self::IN_REGISTERS {
+            let mut next = st.omega;
+            st.stepper
+                .advance(&ctx, &self.schedule, &st.omega, &mut next, sink)?;
+            self.check_finite(st, &st.omega, &next, ctx.time)?;
+            st.angles.advance(&st.omega, &next, self.half_dt);
+            st.omega = next;
+        } else {
+            let old = st.omega;
+            let stepped = st
+                .stepper
+                .advance(&ctx, &self.schedule, &old, &mut st.omega, sink);
+            let checked = stepped.and_then(|()| self.check_finite(st, &old, &st.omega, ctx.time));
+            if let Err(e) = checked {
+                st.omega = old;
+                return Err(e);
+            }
+            st.angles.advance(&old, &st.omega, self.half_dt);
+        }
+        st.steps += 1;
+        Ok(())
+    }
+
+    /// The step's new angles and end time must be finite (the steppers check `omega'` and the
+    /// forces); otherwise the step is refused.
+    #[inline(always)]
+    fn check_finite<const L: usize, A: Rotation<F, L>, M: Stepper<F, L>>(
+        &self,
+        st: &State<F, L, A, M>,
+        old: &[F; L],
+        new: &[F; L],
+        time: F,
+    ) -> Result<(), StepError> {
+        let time_next = F::from_u64(st.steps.wrapping_add(1)) * self.dt;
+        let cylinder = st.angles.first_non_finite(old, new, self.half_dt);
+        if time_next.is_finite() && st.steps < u64::MAX && cylinder.is_none() {
+            return Ok(());
+        }
+        Err(StepError::NotFinite {
+            quantity: if cylinder.is_some() {
+                Quantity::Theta
+            } else {
+                Quantity::Time
+            },
+            index: cylinder.unwrap_or(0),
+            time: time.to_f64(),
+        })
+    }
+}

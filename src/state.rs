@@ -1,0 +1,222 @@
+//! The state of one chain: what a step changes, apart from the [`crate::Model`] it reads.
+//!
+//! * `omega'_i = omega_i R / v_p`, the `L` reduced angular velocities (index `i - 1`);
+//! * the reduced angles `theta'_i = integral of omega'_i dt'` when [`Angles`] is chosen
+//!   (radians: multiply by `v_p^2 / (g R)`, see [`crate::SiScales`]);
+//! * the step count `n` (the time `t' = n dt'` is derived from it, so it never accumulates
+//!   round-off);
+//! * the stepper's own state (the implicit stepper's contact states; nothing for the others).
+//!
+//! Many states can be stepped over one model (an ensemble): [`crate::Model::step`].
+
+use crate::error::ParamError;
+use crate::float::Float;
+use crate::params::finite;
+use crate::steppers::{Sign, Stepper};
+
+/// What the state keeps of the rotation angles, chosen by type.
+pub trait Rotation<F: Float, const L: usize>: Clone + core::fmt::Debug {
+    /// Starting value (all angles zero).
+    fn start() -> Self;
+    /// Advances over one step from `old` to `new` angular velocities.
+    fn advance(&mut self, old: &[F; L], new: &[F; L], half_dt: F);
+    /// The first cylinder (1-based) whose angle [`Rotation::advance`] would make NaN or
+    /// infinite, if any; the step is refused then and nothing changes.
+    fn first_non_finite(&self, old: &[F; L], new: &[F; L], half_dt: F) -> Option<usize>;
+}
+
+/// Angles are not kept (zero-sized, no cost). Default.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct NoAngles;
+
+impl<F: Float, const L: usize> Rotation<F, L> for NoAngles {
+    #[inline(always)]
+    fn start() -> Self {
+        NoAngles
+    }
+    #[inline(always)]
+    fn advance(&mut self, _: &[F; L], _: &[F; L], _: F) {}
+    #[inline(always)]
+    fn first_non_finite(&self, _: &[F; L], _: &[F; L], _: F) -> Option<usize> {
+        None
+    }
+}
+
+/// Reduced rotation angles `theta'_i = integral of omega'_i dt'` (multiply by
+/// `v_p^2 / (g R)` for radians, see [`crate::SiScales`]).
+///
+/// The step holds the acceleration constant over `[t'_n, t'_n + dt]`, so `omega'` is linear in
+/// time there and the trapezoid `theta' += dt (omega'_n + omega'_{n+1}) / 2` is its exact
+/// integral (for the implicit stepper, exact except in a step that it splits at a change of
+/// contact state). The sum is compensated (Neumaier): the rounding error of every addition
+/// is carried in a second array, so `10^7` steps lose no more than a few ulps instead of
+/// `10^7` roundings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Angles<F, const L: usize> {
+    theta: [F; L],
+    carry: [F; L],
+}
+
+impl<F: Float, const L: usize> Angles<F, L> {
+    /// The angles `theta'_i` (index `i - 1`), compensation included.
+    pub fn values(&self) -> [F; L] {
+        let mut v = self.theta;
+        for (x, c) in v.iter_mut().zip(&self.carry) {
+            *x += *c;
+        }
+        v
+    }
+}
+
+impl<F: Float, const L: usize> Rotation<F, L> for Angles<F, L> {
+    fn start() -> Self {
+        Angles {
+            theta: [F::ZERO; L],
+            carry: [F::ZERO; L],
+        }
+    }
+    #[inline(always)]
+    fn advance(&mut self, old: &[F; L], new: &[F; L], half_dt: F) {
+        for j in 0..L {
+            let inc = half_dt * (old[j] + new[j]);
+            let s = self.theta[j] + inc;
+            // Neumaier: the exact rounding error of s = theta + inc.
+            let err = if self.theta[j].abs() >= inc.abs() {
+                (self.theta[j] - s) + inc
+            } else {
+                (inc - s) + self.theta[j]
+            };
+            self.theta[j] = s;
+            self.carry[j] += err;
+        }
+    }
+    #[inline(always)]
+    fn first_non_finite(&self, old: &[F; L], new: &[F; L], half_dt: F) -> Option<usize> {
+        // `advance` is finite iff every `theta + inc` is (the compensation is a difference of
+        // finite numbers of that size).
+        let ok = (0..L).fold(true, |ok, j| {
+            ok & (self.theta[j] + half_dt * (old[j] + new[j])).is_finite()
+        });
+        if ok {
+            None
+        } else {
+            (0..L)
+                .position(|j| !(self.theta[j] + half_dt * (old[j] + new[j])).is_finite())
+                .map(|j| j + 1)
+        }
+    }
+}
+
+/// The state of a chain of `L >= 1` cylinders (`L = 0` does not compile):
+///
+/// ```compile_fail
+/// let _ = rollchain::State::<f64, 0>::new();
+/// ```
+///
+/// * `A`: angle keeping ([`NoAngles`] by default, or [`Angles`]);
+/// * `M`: stepper with its state ([`Sign`] by default, [`crate::Implicit`],
+///   [`crate::Regularized`]).
+#[derive(Clone, Debug)]
+pub struct State<F: Float, const L: usize, A: Rotation<F, L> = NoAngles, M: Stepper<F, L> = Sign> {
+    pub(crate) omega: [F; L],
+    pub(crate) angles: A,
+    pub(crate) steps: u64,
+    pub(crate) stepper: M,
+}
+
+impl<F: Float, const L: usize> State<F, L, NoAngles, Sign> {
+    const NONEMPTY: () = assert!(L > 0, "a chain needs at least one cylinder (L >= 1)");
+
+    /// At rest (`omega' = 0`) at step 0, without angles, with the sign stepper.
+    pub fn new() -> Self {
+        #[allow(clippy::let_unit_value)]
+        let () = Self::NONEMPTY;
+        State {
+            omega: [F::ZERO; L],
+            angles: NoAngles,
+            steps: 0,
+            stepper: Sign,
+        }
+    }
+}
+
+impl<F: Float, const L: usize> Default for State<F, L, NoAngles, Sign> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<F: Float, const L: usize, M: Stepper<F, L>> State<F, L, NoAngles, M> {
+    /// Keep the rotation angles from now on (starting at zero).
+    pub fn with_angles(self) -> State<F, L, Angles<F, L>, M> {
+        let State {
+            omega,
+            steps,
+            stepper,
+            ..
+        } = self;
+        let angles = Angles::start();
+        State {
+            omega,
+            angles,
+            steps,
+            stepper,
+        }
+    }
+}
+
+impl<F: Float, const L: usize, A: Rotation<F, L>> State<F, L, A, Sign> {
+    /// Use another stepper from now on (e.g. [`crate::Implicit`]).
+    pub fn with_stepper<M: Stepper<F, L>>(self, stepper: M) -> State<F, L, A, M> {
+        let State {
+            omega,
+            angles,
+            steps,
+            ..
+        } = self;
+        State {
+            omega,
+            angles,
+            steps,
+            stepper,
+        }
+    }
+}
+
+impl<F: Float, const L: usize, M: Stepper<F, L>> State<F, L, Angles<F, L>, M> {
+    /// Reduced rotation angles `theta'_i` (index `i - 1`), compensated sum.
+    pub fn angles(&self) -> [F; L] {
+        self.angles.values()
+    }
+}
+
+impl<F: Float, const L: usize, A: Rotation<F, L>, M: Stepper<F, L>> State<F, L, A, M> {
+    /// Sets the reduced angular velocities (index `i - 1`); each must be finite. On error the
+    /// state is unchanged.
+    pub fn set_omega(&mut self, omega: [F; L]) -> Result<(), ParamError> {
+        for (j, &w) in omega.iter().enumerate() {
+            finite("omega", w).map_err(|e| e.at(j + 1))?;
+        }
+        self.omega = omega;
+        Ok(())
+    }
+
+    /// Builder form of [`State::set_omega`].
+    pub fn with_omega(mut self, omega: [F; L]) -> Result<Self, ParamError> {
+        self.set_omega(omega)?;
+        Ok(self)
+    }
+
+    /// Reduced angular velocities `omega'_i` (index `i - 1`).
+    pub fn omega(&self) -> &[F; L] {
+        &self.omega
+    }
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+    /// The stepper (with its state, e.g. the implicit stepper's contact states).
+    pub fn stepper(&self) -> &M {
+        &self.stepper
+    }
+}
