@@ -94,7 +94,28 @@ impl<F: Float, const L: usize> Forces<F, L> {
 
     /// The first NaN or infinite entry, in the order: the compression; contacts `k = 0..=L`
     /// (`N_k`, then `T_k`); cylinders `i = 1..=L` (`R_i`, `S_i`, then the acceleration).
+    #[inline]
     pub fn first_non_finite(&self) -> Option<(Quantity, usize)> {
+        // Fast path, one pass without branches (the ordered search runs only on failure):
+        // `x * 0` is 0 for a finite `x` and NaN otherwise, and a sum of zeros is 0.
+        let z = F::ZERO;
+        let mut acc = (self.compression * z + self.n_left * z) + self.t_left * z;
+        for j in 0..L {
+            let contact = self.normal[j] * z + self.tangential[j] * z;
+            let plane = (self.reaction[j] * z + self.plane[j] * z) + self.accel[j] * z;
+            acc += contact + plane;
+        }
+        let ok = acc == z;
+        if ok {
+            None
+        } else {
+            self.scan_non_finite()
+        }
+    }
+
+    /// [`Forces::first_non_finite`]'s ordered search.
+    #[cold]
+    fn scan_non_finite(&self) -> Option<(Quantity, usize)> {
         if !self.compression.is_finite() {
             return Some((Quantity::Compression, 0));
         }
@@ -120,15 +141,11 @@ impl<F: Float, const L: usize> Forces<F, L> {
         None
     }
 
-    /// [`Forces::first_non_finite`] as the step error at `time`, then the first non-finite
-    /// new angular velocity of `omega`.
+    /// [`Forces::first_non_finite`] as the step error at `time`, then [`finite_omega`].
+    #[inline]
     pub(crate) fn finite(&self, omega: &[F; L], time: F) -> Result<(), StepError> {
-        let bad = self.first_non_finite().or_else(|| {
-            let j = omega.iter().position(|w| !w.is_finite())?;
-            Some((Quantity::Omega, j + 1))
-        });
-        match bad {
-            None => Ok(()),
+        match self.first_non_finite() {
+            None => finite_omega(omega, time),
             Some((quantity, index)) => Err(StepError::NotFinite {
                 quantity,
                 index,
@@ -142,25 +159,25 @@ impl<F: Float, const L: usize> Forces<F, L> {
     /// allowance relative to the forces (0 for a strict check).
     pub(crate) fn admissible(&self, slack: F, time: F) -> Result<(), StepError> {
         let tol = |v: F| slack * (F::ONE + v.abs() + self.compression.abs());
-        let time = time.to_f64();
-        for k in 0..=L {
-            let n = self.normal_at(k).unwrap_or(F::ZERO);
+        let opens = |contact: usize, n: F| StepError::ChainOpens {
+            contact,
+            normal: n.to_f64(),
+            time: time.to_f64(),
+        };
+        if self.n_left < -tol(self.n_left) {
+            return Err(opens(0, self.n_left));
+        }
+        for (j, &n) in self.normal.iter().enumerate() {
             if n < -tol(n) {
-                let normal = n.to_f64();
-                return Err(StepError::ChainOpens {
-                    contact: k,
-                    normal,
-                    time,
-                });
+                return Err(opens(j + 1, n));
             }
         }
         for (j, &r) in self.reaction.iter().enumerate() {
             if r < -tol(r) {
-                let reaction = r.to_f64();
                 return Err(StepError::LiftsOff {
                     cylinder: j + 1,
-                    reaction,
-                    time,
+                    reaction: r.to_f64(),
+                    time: time.to_f64(),
                 });
             }
         }
@@ -474,6 +491,23 @@ pub(crate) fn diagnose<F: Float, W: Walls<F>, const L: usize>(
             time: ctx.time.to_f64(),
         },
     }
+}
+
+/// The first non-finite new angular velocity `omega'_i` as the step error at `time`.
+#[inline]
+pub(crate) fn finite_omega<F: Float, const L: usize>(
+    omega: &[F; L],
+    time: F,
+) -> Result<(), StepError> {
+    if omega.iter().fold(true, |ok, w| ok & w.is_finite()) {
+        return Ok(());
+    }
+    let j = omega.iter().position(|w| !w.is_finite()).unwrap_or(0);
+    Err(StepError::NotFinite {
+        quantity: Quantity::Omega,
+        index: j + 1,
+        time: time.to_f64(),
+    })
 }
 
 /// Relative velocity of contact `k` (units of `v_p`, the walls do not rotate):

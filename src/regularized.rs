@@ -27,7 +27,7 @@ use crate::drives::Compression;
 use crate::error::Quantity;
 use crate::error::StepError;
 use crate::float::Float;
-use crate::forces::{u_at, ForceSink, Forces};
+use crate::forces::{finite_omega, u_at, ForceSink, Forces};
 use crate::params::{Control, Params, Walls};
 use crate::steppers::{StepContext, Stepper};
 use crate::tolerance::{ulps, NEWTON_ULPS};
@@ -370,7 +370,8 @@ impl<F: Float, G: Law<F>, const L: usize> Stepper<F, L> for Regularized<F, G, Fo
         for j in 0..L {
             next[j] = old[j] + dt * x.accel[j];
         }
-        check(&x, &next, t)?;
+        // the forces are those checked above; only the new velocities are new
+        finite_omega(&next, t)?;
         x.report(sink);
         *new = next;
         Ok(())

@@ -499,10 +499,22 @@ fn forces_name_their_first_non_finite_entry() {
     let fields: [(Quantity, Plant, std::ops::RangeInclusive<usize>); 6] = [
         (Quantity::Normal, |f, k| set_contact(f, k, true), 0..=L),
         (Quantity::Tangential, |f, k| set_contact(f, k, false), 0..=L),
-        (Quantity::Reaction, |f, i| f.reaction[i - 1] = f64::NAN, 1..=L),
-        (Quantity::Plane, |f, i| f.plane[i - 1] = f64::INFINITY, 1..=L),
+        (
+            Quantity::Reaction,
+            |f, i| f.reaction[i - 1] = f64::NAN,
+            1..=L,
+        ),
+        (
+            Quantity::Plane,
+            |f, i| f.plane[i - 1] = f64::INFINITY,
+            1..=L,
+        ),
         (Quantity::Accel, |f, i| f.accel[i - 1] = f64::NAN, 1..=L),
-        (Quantity::Compression, |f, _| f.compression = f64::NAN, 0..=0),
+        (
+            Quantity::Compression,
+            |f, _| f.compression = f64::NAN,
+            0..=0,
+        ),
     ];
     for (q, plant, range) in fields {
         for index in range {
@@ -511,7 +523,11 @@ fn forces_name_their_first_non_finite_entry() {
             assert_eq!(f.first_non_finite(), Some((q, index)), "{q:?} {index}");
             // a NaN acceleration of the last cylinder, the last entry, does not hide it
             f.accel[L - 1] = f64::NAN;
-            assert_eq!(f.first_non_finite(), Some((q, index)), "{q:?} {index} + accel");
+            assert_eq!(
+                f.first_non_finite(),
+                Some((q, index)),
+                "{q:?} {index} + accel"
+            );
         }
     }
 }

@@ -488,6 +488,10 @@ impl<F: Float, const L: usize> Solution<F, L> {
 
     /// `T_k`, contact `k = 0..L-1`.
     pub(super) fn t_at(&self, k: usize) -> F {
-        self.f.tangential_at(k).unwrap_or(F::ZERO)
+        if k == 0 {
+            self.f.t_left
+        } else {
+            self.f.tangential[k - 1]
+        }
     }
 }
