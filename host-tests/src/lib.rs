@@ -1,11 +1,12 @@
 //! std host harness for the `rollchain` kernel: run-time sized chains, the analytic oracle,
 //! the paper's scenes and their plots.
 
-pub mod exact;
+pub mod dense_solve;
+pub mod event_driven;
+pub mod files;
 pub mod oracle;
 pub mod plot;
 pub mod precision;
-pub mod reference;
 pub mod run;
 pub mod scenes;
 pub mod sim;
@@ -20,13 +21,12 @@ fn put<T: serde::Serialize, E>(m: &mut Map<String, Value>, key: &str, r: Result<
     }
 }
 
-/// The oracle's predictions that apply to these coefficients, control and (constant)
-/// compression `value`, for `cylinders` when given. Quantities without a finite value for
-/// these parameters are left out.
+/// The oracle's predictions that apply to these coefficients, for the control and constant
+/// compression `confinement` when there is one, and for `cylinders` when given. Quantities
+/// without a finite value for these parameters are left out.
 pub fn oracle_report(
     c: &Coefficients,
-    control: Control,
-    value: f64,
+    confinement: Option<(Control, f64)>,
     cylinders: Option<usize>,
 ) -> Value {
     let mut m = Map::new();
@@ -43,7 +43,7 @@ pub fn oracle_report(
             json!(oracle::two_cylinder_accel(c.mu_plane)),
         );
     }
-    if value.is_finite() {
+    if let Some((control, value)) = confinement {
         if control == Control::Left {
             put(&mut m, "phase1_bound", oracle::phase1_bound(c, value));
             if let Some(l) = cylinders {
@@ -94,15 +94,6 @@ pub fn oracle_report(
 /// The oracle's predictions for a simulated scene (constant-compression predictions only when
 /// the drive amplitude is zero).
 pub fn predictions(scene: &sim::Scene) -> Value {
-    let value = if scene.amplitude == 0.0 {
-        scene.compression
-    } else {
-        f64::NAN
-    };
-    oracle_report(
-        &scene.coefficients(),
-        scene.control,
-        value,
-        Some(scene.cylinders),
-    )
+    let constant = (scene.amplitude == 0.0).then_some((scene.control, scene.compression));
+    oracle_report(&scene.coefficients(), constant, Some(scene.cylinders))
 }

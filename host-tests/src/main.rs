@@ -7,14 +7,13 @@
 
 use clap::{Args, Parser, Subcommand};
 use rollchain::Control;
+use rollchain_host::files::remove_partial_files_on_signal;
 use rollchain_host::oracle::Coefficients;
 use rollchain_host::predictions;
-use rollchain_host::run::{
-    csv_header, csv_row, remove_partial_files_on_signal, run_with_progress, AtomicCsv, RunError,
-};
+use rollchain_host::run::{csv_header, csv_row, run_with_progress, AtomicCsv, RunError};
 use rollchain_host::scenes::{self, SceneName};
 use rollchain_host::sim::{
-    BuildError, LawChoice, Scene, StepperChoice, StepperKind, MAX_CYLINDERS,
+    cylinder_count, BuildError, LawChoice, Scene, StepperChoice, StepperKind,
 };
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -22,26 +21,48 @@ use std::process::ExitCode;
 /// Why a command failed, which sets the exit status.
 #[derive(Debug)]
 enum Failure {
-    /// A rejected argument: exit status 2.
+    /// A rejected argument (in the command line's words): exit status 2.
     Usage(String),
     /// The run failed (physics or I/O): exit status 1.
-    Run(String),
+    Run(Box<dyn std::error::Error>),
 }
 
 impl From<RunError> for Failure {
     fn from(e: RunError) -> Self {
         match e {
-            RunError::Build(b) => Failure::Usage(b.to_string()),
-            other => Failure::Run(other.to_string()),
+            RunError::Build(b) => b.into(),
+            other => Failure::Run(other.into()),
         }
     }
 }
 
+/// A scene the arguments describe was refused: named by its option.
 impl From<BuildError> for Failure {
     fn from(e: BuildError) -> Self {
-        Failure::Usage(e.to_string())
+        Failure::Usage(match e {
+            BuildError::Cylinders(_) => format!("--cylinders: {e}"),
+            BuildError::Omega0Length { .. } => format!("--omega0: {e}"),
+            BuildError::Param(_) => e.to_string(),
+        })
     }
 }
+
+/// Errors of the library's layers that end a run (exit status 1).
+macro_rules! run_failure {
+    ($($t:ty),*) => {$(
+        impl From<$t> for Failure {
+            fn from(e: $t) -> Self {
+                Failure::Run(e.into())
+            }
+        }
+    )*};
+}
+run_failure!(
+    rollchain::StepError,
+    scenes::SceneError,
+    rollchain_host::precision::ReportError,
+    serde_json::Error
+);
 
 const EXIT_CODES: &str = "Exit status: 0 success; 2 a rejected argument; 1 the run failed (physics, \
 e.g. an inadmissible compression, or I/O); 128 + signal when interrupted (no partial file is left).";
@@ -49,11 +70,7 @@ e.g. an inadmissible compression, or I/O); 128 + signal when interrupted (no par
 /// `--cylinders`: an integer in 1..=256 (negative numbers are parsed, then refused).
 fn cylinders_arg(s: &str) -> Result<usize, String> {
     let l: i64 = s.parse().map_err(|_| "not an integer".to_string())?;
-    if (1..=MAX_CYLINDERS as i64).contains(&l) {
-        Ok(l as usize)
-    } else {
-        Err(format!("{l} is out of range 1..={MAX_CYLINDERS}"))
-    }
+    cylinder_count(l).map_err(|e| e.to_string())
 }
 
 fn number(s: &str) -> Result<f64, String> {
@@ -166,7 +183,7 @@ fn precision(a: PrecisionArgs) -> Result<(), Failure> {
         }
     });
     bar.finish_and_clear();
-    let md = rollchain_host::precision::write(&a.out, &ms, a.epsilon).map_err(Failure::Run)?;
+    let md = rollchain_host::precision::write(&a.out, &ms, a.epsilon)?;
     println!("{md}");
     Ok(())
 }
@@ -182,13 +199,12 @@ struct Confinement {
     left: Option<f64>,
 }
 
-impl Confinement {
-    fn get(&self) -> (Control, f64) {
-        match (self.total, self.left) {
-            (Some(c), _) => (Control::Total, c),
-            (None, Some(n0)) => (Control::Left, n0),
-            (None, None) => unreachable!("clap requires one of --total, --left"),
-        }
+/// The control and its value from `--total` / `--left` (clap lets at most one through).
+fn confinement(total: Option<f64>, left: Option<f64>) -> Option<(Control, f64)> {
+    match (total, left) {
+        (Some(c), _) => Some((Control::Total, c)),
+        (None, Some(n0)) => Some((Control::Left, n0)),
+        (None, None) => None,
     }
 }
 
@@ -314,7 +330,8 @@ struct OracleArgs {
 
 /// The scene that `simulate`'s arguments describe; refuses options that would do nothing.
 fn simulate_scene(a: &SimulateArgs) -> Result<Scene, Failure> {
-    let (control, value) = a.confinement.get();
+    let (control, value) = confinement(a.confinement.total, a.confinement.left)
+        .ok_or_else(|| Failure::Usage("one of --total, --left is required".into()))?;
     if a.csv.as_deref() == Some(Path::new("-")) && a.json {
         return Err(Failure::Usage(
             "--csv - and --json both write to standard output: choose one".into(),
@@ -360,8 +377,10 @@ fn simulate(a: SimulateArgs) -> Result<(), Failure> {
     let scene = simulate_scene(&a)?;
     // Checks the scene before any file is created.
     rollchain_host::sim::build(&scene)?;
-    let csv_error =
-        |path: &Path, e: RunError| Failure::Run(format!("--csv {}: {e}", path.display()));
+    let csv_error = |path: &Path, e: RunError| {
+        let e: Box<dyn std::error::Error> = format!("--csv {}: {e}", path.display()).into();
+        Failure::Run(e)
+    };
     // The CSV streams into a partial file, renamed only when the run succeeds.
     let mut csv = match &a.csv {
         Some(path) => Some(
@@ -398,12 +417,11 @@ fn simulate(a: SimulateArgs) -> Result<(), Failure> {
         out.commit().map_err(|e| csv_error(path, e))?;
     }
     let oracle = predictions(&scene);
-    let json_error = |e: serde_json::Error| Failure::Run(e.to_string());
     if a.json {
-        let mut v = serde_json::to_value(&summary).map_err(json_error)?;
+        let mut v = serde_json::to_value(&summary)?;
         v["oracle"] = oracle;
-        v["stepper"] = serde_json::to_value(scene.stepper).map_err(json_error)?;
-        println!("{}", serde_json::to_string(&v).map_err(json_error)?);
+        v["stepper"] = serde_json::to_value(scene.stepper)?;
+        println!("{}", serde_json::to_string(&v)?);
     } else {
         let text = format!(
             "t' = {}  pattern {}  leading rolling cylinders {}\nomega' (final) = {:?}\nomega' (mean, last 10 %) = {:?}\noracle:\n{}",
@@ -426,11 +444,7 @@ fn simulate(a: SimulateArgs) -> Result<(), Failure> {
 
 fn oracle(a: OracleArgs) -> Result<(), Failure> {
     let coeffs = a.friction.coefficients();
-    let (control, value) = match (a.total, a.left) {
-        (Some(c), _) => (Control::Total, c),
-        (None, Some(n)) => (Control::Left, n),
-        (None, None) => (Control::Total, f64::NAN),
-    };
+    let given = confinement(a.total, a.left);
     // The same checks as `simulate`: coefficients, and the forces of the chain at rest
     // (L = 1 stands for a chain of unknown length under left control: N_0 >= 0).
     let mut scene = Scene::new(
@@ -443,16 +457,14 @@ fn oracle(a: OracleArgs) -> Result<(), Failure> {
     );
     scene.mu_wall = coeffs.mu_wall;
     rollchain_host::sim::build(&scene)?;
-    if value.is_finite() {
+    if let Some((control, value)) = given {
         scene.control = control;
         scene.compression = value;
-        rollchain_host::sim::build(&scene)?
-            .forces()
-            .map_err(|e| Failure::Run(e.to_string()))?;
+        rollchain_host::sim::build(&scene)?.forces()?;
     }
-    let v = rollchain_host::oracle_report(&coeffs, control, value, a.cylinders);
+    let v = rollchain_host::oracle_report(&coeffs, given, a.cylinders);
     if a.json {
-        let text = serde_json::to_string_pretty(&v).map_err(|e| Failure::Run(e.to_string()))?;
+        let text = serde_json::to_string_pretty(&v)?;
         println!("{text}");
     } else {
         print!("{}", plain_text(&v, ""));
@@ -469,7 +481,7 @@ fn scene(a: SceneArgs) -> Result<(), Failure> {
     bar.enable_steady_tick(std::time::Duration::from_millis(200));
     let result = scenes::run_named(a.name, &a.out, |name| bar.set_message(name.to_string()));
     bar.finish_and_clear();
-    result.map_err(Failure::Run)
+    Ok(result?)
 }
 
 /// Prints a clap error as one line (the message and its detail lines, without usage and tips).
@@ -520,8 +532,8 @@ fn main() -> ExitCode {
             eprintln!("error: {msg}");
             ExitCode::from(2)
         }
-        Err(Failure::Run(msg)) => {
-            eprintln!("error: {msg}");
+        Err(Failure::Run(e)) => {
+            eprintln!("error: {e}");
             ExitCode::FAILURE
         }
     }

@@ -56,6 +56,17 @@ pub fn t_star(mu: f64, mu_plane: f64) -> f64 {
     -mu_plane * (1.0 - mu) / (2.0 * (1.0 - mu * mu_plane))
 }
 
+/// Eq. (14)'s residual on a chain whose contacts all slide forward: the largest
+/// `|a_i - 4 (T_{i-1} - T*)|` over the interior cylinders `i = 2..=L-1`, with `tangential`
+/// `T_0..T_L` and `accel` `a_1..a_L` (0 for a chain without interior cylinders).
+pub fn eq14_residual(mu: f64, mu_plane: f64, tangential: &[f64], accel: &[f64]) -> f64 {
+    let ts = t_star(mu, mu_plane);
+    let interior = 2..accel.len();
+    interior
+        .map(|i| (accel[i - 1] - 4.0 * (tangential[i - 1] - ts)).abs())
+        .fold(0.0, f64::max)
+}
+
 /// `N* = -T* / mu`: the largest normal force on the left of a cylinder that still allows it
 /// to roll (phase I). Infinite for `mu = 0` is an error.
 pub fn n_star(mu: f64, mu_plane: f64) -> Result<f64, OracleError> {

@@ -98,8 +98,19 @@ pub fn stroke(k: usize) -> (RGBColor, f64, bool) {
 
 type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
 
-fn err(e: impl std::fmt::Display) -> String {
-    e.to_string()
+/// A figure could not be drawn or written.
+#[derive(Debug, thiserror::Error)]
+pub enum PlotError {
+    /// The drawing library refused (its message).
+    #[error("drawing: {0}")]
+    Draw(String),
+    /// The SVG file could not be written.
+    #[error(transparent)]
+    File(#[from] crate::files::FileError),
+}
+
+fn err(e: impl std::fmt::Display) -> PlotError {
+    PlotError::Draw(e.to_string())
 }
 
 /// Drawing units for `v` px.
@@ -232,18 +243,12 @@ fn subscript_text(text: &str) -> String {
     out
 }
 
-fn write_atomic(path: &Path, text: &str) -> Result<(), String> {
-    let tmp = path.with_extension("svg.partial");
-    std::fs::write(&tmp, text).map_err(|e| format!("{}: {e}", tmp.display()))?;
-    std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))
-}
-
 /// Draws a `w x h` px figure with `draw` and writes it to `path`.
 fn render(
     path: &Path,
     (w, h): (u32, u32),
-    draw: impl FnOnce(&Area) -> Result<(), String>,
-) -> Result<(), String> {
+    draw: impl FnOnce(&Area) -> Result<(), PlotError>,
+) -> Result<(), PlotError> {
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (w * SCALE, h * SCALE)).into_drawing_area();
@@ -256,11 +261,14 @@ fn render(
         &format!("<svg width=\"{w}\" height=\"{h}\""),
         1,
     );
-    write_atomic(path, &subscripts(&svg))
+    Ok(crate::files::write_atomic(
+        path,
+        subscripts(&svg).as_bytes(),
+    )?)
 }
 
 /// One centred line of text at the top of `area`; returns the rest.
-fn banner<'a>(area: &Area<'a>, text: &str, size: f64, grey: bool) -> Result<Area<'a>, String> {
+fn banner<'a>(area: &Area<'a>, text: &str, size: f64, grey: bool) -> Result<Area<'a>, PlotError> {
     let (top, rest) = area.split_vertically(px(1.6 * size));
     let (w, h) = top.dim_in_pixel();
     let colour = if grey { RGBColor(80, 80, 80) } else { BLACK };
@@ -285,7 +293,7 @@ fn heading_height(heading: &Heading) -> u32 {
 }
 
 /// The heading's lines at the top of `root`; returns the rest.
-fn headed<'a>(root: &Area<'a>, heading: &Heading) -> Result<Area<'a>, String> {
+fn headed<'a>(root: &Area<'a>, heading: &Heading) -> Result<Area<'a>, PlotError> {
     let root = root.margin(px(ABOVE), 0, 0, 0);
     let mut body = banner(&root, &heading.title, TITLE, false)?;
     for line in &heading.subtitle {
@@ -329,7 +337,7 @@ pub fn lines(
     x_label: &str,
     columns: &[Column],
     size: (u32, u32),
-) -> Result<(), String> {
+) -> Result<(), PlotError> {
     render(path, size, |root| {
         let body = headed(root, heading)?;
         let areas = body.split_evenly((1, columns.len().max(1)));
@@ -340,7 +348,7 @@ pub fn lines(
     })
 }
 
-fn column(area: &Area, col: &Column, x_label: &str) -> Result<(), String> {
+fn column(area: &Area, col: &Column, x_label: &str) -> Result<(), PlotError> {
     let area = if col.heading.is_empty() {
         area.clone()
     } else {
@@ -368,7 +376,7 @@ fn draw_panel(
     panel: &Panel,
     (x0, x1): (f64, f64),
     x_label: Option<&str>,
-) -> Result<(), String> {
+) -> Result<(), PlotError> {
     // the legend, where there is one, goes right of the axes: it hides no curve
     let (w, _) = area.dim_in_pixel();
     let (area, key) = area.split_horizontally(w - px(LEGEND_WIDTH));
@@ -414,7 +422,7 @@ fn draw_panel(
 fn curves<'a>(
     chart: &mut ChartContext<'a, SVGBackend<'a>, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
     series: &[Series],
-) -> Result<(), String> {
+) -> Result<(), PlotError> {
     let (pw, ph) = chart.plotting_area().dim_in_pixel();
     let (xr, yr) = (chart.x_range(), chart.y_range());
     let sx = pw as f64 / SCALE as f64 / (xr.end - xr.start);
@@ -455,7 +463,7 @@ fn entry(s: &Series, several: bool) -> Entry {
 }
 
 /// Legend entries in a row (`horizontal`) or a column, each a stroke sample then its label.
-fn legend(area: &Area, entries: &[Entry], horizontal: bool) -> Result<(), String> {
+fn legend(area: &Area, entries: &[Entry], horizontal: bool) -> Result<(), PlotError> {
     let (w, h) = area.dim_in_pixel();
     let n = entries.len().max(1) as i32;
     let line = px(24.0) as i32;
@@ -504,7 +512,7 @@ pub fn polar(
     t_end: f64,
     turns: f64,
     angles: &[Vec<(f64, f64)>],
-) -> Result<(), String> {
+) -> Result<(), PlotError> {
     let n = angles.len().max(1);
     let cols = n.min(4);
     let rows = n.div_ceil(cols);
@@ -533,7 +541,7 @@ pub fn polar(
     })
 }
 
-fn polar_panel(area: &Area, curve: &[(f64, f64)], colour: RGBColor) -> Result<(), String> {
+fn polar_panel(area: &Area, curve: &[(f64, f64)], colour: RGBColor) -> Result<(), PlotError> {
     let (w, h) = area.dim_in_pixel();
     let m = px(6.0);
     let (pw, ph) = (
@@ -591,7 +599,7 @@ pub fn work_precision(
     heading: &Heading,
     panels: &[(String, Vec<Series>)],
     floor: f64,
-) -> Result<(), String> {
+) -> Result<(), PlotError> {
     let cols = 2usize;
     let rows = panels.len().div_ceil(cols).max(1);
     let size = (1200, 400 * rows as u32 + 90);
@@ -618,7 +626,7 @@ pub fn work_precision(
     })
 }
 
-fn log_panel(area: &Area, title: &str, series: &[Series], floor: f64) -> Result<(), String> {
+fn log_panel(area: &Area, title: &str, series: &[Series], floor: f64) -> Result<(), PlotError> {
     let clamped = |s: &Series| -> Vec<(f64, f64)> {
         s.points.iter().map(|&(x, y)| (x, y.max(floor))).collect()
     };

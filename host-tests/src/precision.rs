@@ -12,7 +12,7 @@
 // negated comparisons are deliberate.
 #![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 
-use crate::exact::{self, ContactId, Trajectory};
+use crate::event_driven::{self, ContactId, Trajectory};
 use crate::sim::{build, LawChoice, Scene, StepperChoice, StepperKind};
 use std::time::Instant;
 
@@ -279,14 +279,14 @@ pub fn report(quick: bool, eps: f64, mut progress: impl FnMut(&str)) -> Vec<Meas
     let budget = if quick { 0.2 } else { 2.0 };
     let dt_max = time_steps(quick).into_iter().fold(0.0, f64::max);
     for ps in scenes() {
-        let exact = exact::integrate(&ps.scene, ps.t_end + dt_max);
+        let exact = event_driven::integrate(&ps.scene, ps.t_end + dt_max);
         progress(&format!(
             "{}: exact reference, {} events, {}",
             ps.name,
             exact.events,
             match &exact.outcome {
                 Ok(()) => "admissible throughout".to_string(),
-                Err(e) => e.clone(),
+                Err(e) => e.to_string(),
             }
         ));
         for st in steppers(eps) {
@@ -474,21 +474,34 @@ pub fn summary(ms: &[Measurement]) -> String {
     s
 }
 
-/// Writes `precision.csv`, `precision.md` and `precision.svg` into `out`.
-pub fn write(out: &std::path::Path, ms: &[Measurement], eps: f64) -> Result<String, String> {
-    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
-    let csv_path = out.join("precision.csv");
-    let tmp = csv_path.with_extension("csv.partial");
-    {
-        let mut w = csv::Writer::from_path(&tmp).map_err(|e| format!("{}: {e}", tmp.display()))?;
-        for m in ms {
-            w.serialize(m).map_err(|e| e.to_string())?;
-        }
-        w.flush().map_err(|e| e.to_string())?;
+/// The report could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    /// A file (or the output directory).
+    #[error(transparent)]
+    File(#[from] crate::files::FileError),
+    /// A measurement could not be serialised.
+    #[error("precision.csv: {0}")]
+    Csv(#[from] csv::Error),
+    /// The figure.
+    #[error(transparent)]
+    Plot(#[from] crate::plot::PlotError),
+}
+
+/// Writes `precision.csv`, `precision.md` and `precision.svg` into `out` (each atomically).
+pub fn write(out: &std::path::Path, ms: &[Measurement], eps: f64) -> Result<String, ReportError> {
+    use crate::files::{write_atomic, FileError};
+    std::fs::create_dir_all(out).map_err(|e| FileError::new(out, e))?;
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for m in ms {
+        w.serialize(m)?;
     }
-    std::fs::rename(&tmp, &csv_path).map_err(|e| e.to_string())?;
+    let csv = w
+        .into_inner()
+        .map_err(|e| csv::Error::from(e.into_error()))?;
+    write_atomic(&out.join("precision.csv"), &csv)?;
     let md = markdown(ms, eps);
-    std::fs::write(out.join("precision.md"), &md).map_err(|e| e.to_string())?;
+    write_atomic(&out.join("precision.md"), md.as_bytes())?;
     let mut panels = Vec::new();
     for ps in scenes() {
         let mut series = Vec::new();

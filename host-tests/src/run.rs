@@ -1,5 +1,6 @@
 //! Running a [`Scene`] with sampling, summary statistics and atomic CSV output.
 
+use crate::files::{follow_links, partial_files, partial_of};
 use crate::sim::{build, BuildError, DynForces, Scene};
 use rollchain::StepError;
 use serde::Serialize;
@@ -250,56 +251,10 @@ pub fn csv_row(s: &Sample) -> Vec<f64> {
     r
 }
 
-/// Partial files of this process not yet committed or removed: what the signal handler of
-/// [`remove_partial_files_on_signal`] deletes.
-static PARTIAL: std::sync::Mutex<Vec<PathBuf>> = std::sync::Mutex::new(Vec::new());
-
-fn partial_files() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
-    PARTIAL.lock().unwrap_or_else(|e| e.into_inner())
-}
-
-/// On SIGINT, SIGTERM or SIGHUP: removes every partial output file and exits with status
-/// `128 + signal` (130 for SIGINT, 143 for SIGTERM), so an interrupted run leaves no file.
-pub fn remove_partial_files_on_signal() -> std::io::Result<()> {
-    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
-    let mut signals = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP])?;
-    std::thread::spawn(move || {
-        if let Some(sig) = signals.forever().next() {
-            for p in partial_files().drain(..) {
-                let _ = std::fs::remove_file(p);
-            }
-            std::process::exit(128 + sig);
-        }
-    });
-    Ok(())
-}
-
-/// The file a path names, following symbolic links (also dangling ones, whose target is
-/// created): output written "to a link" goes to its target and the link stays.
-fn follow_links(path: &Path) -> std::io::Result<PathBuf> {
-    let mut p = path.to_path_buf();
-    for _ in 0..40 {
-        match std::fs::symlink_metadata(&p) {
-            Ok(m) if m.file_type().is_symlink() => {
-                let target = std::fs::read_link(&p)?;
-                p = match p.parent() {
-                    Some(dir) if target.is_relative() => dir.join(target),
-                    _ => target,
-                };
-            }
-            _ => return Ok(p),
-        }
-    }
-    Err(std::io::Error::other(format!(
-        "{}: too many levels of symbolic links",
-        path.display()
-    )))
-}
-
 /// A CSV output, `-` for standard output. A file is written through `<file>.partial` next to
 /// its target (symbolic links are followed, so a link stays a link), renamed onto it by
 /// [`AtomicCsv::commit`]; dropped uncommitted (a failed run) or on a signal (see
-/// [`remove_partial_files_on_signal`]) the partial file is removed, so no partial output is
+/// [`crate::files::remove_partial_files_on_signal`]) the partial file is removed, so no partial output is
 /// left behind. Values are written in shortest round-trip form.
 pub struct AtomicCsv {
     /// Target and partial file; `None` for standard output.
@@ -314,9 +269,7 @@ impl AtomicCsv {
             (None, Box::new(std::io::BufWriter::new(std::io::stdout())))
         } else {
             let target = follow_links(path)?;
-            let mut name = target.file_name().unwrap_or_default().to_os_string();
-            name.push(".partial");
-            let tmp = target.with_file_name(name);
+            let tmp = partial_of(&target);
             let file = std::fs::File::create(&tmp)?;
             partial_files().push(tmp.clone());
             (Some((target, tmp)), Box::new(std::io::BufWriter::new(file)))

@@ -6,6 +6,7 @@
 //! `2 pi nu = 0.02` (given, Fig. 9), `0.2` (period near the transition time of Fig. 7) and
 //! `2.0`; `mu = 0.4` where the paper leaves it unstated (Fig. 5, where it plays no role).
 
+use crate::files::{write_atomic, FileError};
 use crate::oracle;
 use crate::plot;
 use crate::run::{csv_header, csv_row, run, write_csv_atomic, RunError, Sample, Summary};
@@ -13,6 +14,40 @@ use crate::sim::Scene;
 use rollchain::{Compression, Control};
 use std::fmt::Write as _;
 use std::path::Path;
+
+/// Why a scene could not be reproduced.
+#[derive(Debug, thiserror::Error)]
+pub enum SceneError {
+    /// A run failed.
+    #[error(transparent)]
+    Run(#[from] crate::run::RunError),
+    /// A scene could not be built.
+    #[error(transparent)]
+    Build(#[from] crate::sim::BuildError),
+    /// A step was refused.
+    #[error(transparent)]
+    Step(#[from] rollchain::StepError),
+    /// A closed form is undefined for the scene.
+    #[error(transparent)]
+    Oracle(#[from] oracle::OracleError),
+    /// A figure could not be drawn or written.
+    #[error(transparent)]
+    Plot(#[from] plot::PlotError),
+    /// A file could not be written.
+    #[error(transparent)]
+    File(#[from] FileError),
+    /// A kernel parameter was rejected.
+    #[error(transparent)]
+    Param(#[from] rollchain::ParamError),
+    /// The run did not give what the scene needs (no samples, no prediction).
+    #[error("{scene}: {what}")]
+    Unexpected {
+        /// The scene.
+        scene: &'static str,
+        /// What is missing.
+        what: &'static str,
+    },
+}
 
 /// One line of a scene's table.
 #[derive(Clone, Debug, PartialEq)]
@@ -75,9 +110,9 @@ pub struct Recorded {
 }
 
 /// Runs a scene, keeping about `points` samples.
-pub fn record(scene: Scene, points: u64) -> Result<Recorded, String> {
+pub fn record(scene: Scene, points: u64) -> Result<Recorded, SceneError> {
     let every = (scene.steps / points.max(1)).max(1);
-    record_every(scene, every, false).map_err(|e| e.to_string())
+    Ok(record_every(scene, every, false)?)
 }
 
 /// Runs a scene, keeping a sample every `every` steps, with its forces when `forces`.
@@ -122,11 +157,11 @@ impl Recorded {
         }
     }
     /// The drive `C(t′)` as a panel (none for a constant compression).
-    fn drive_panel(&self) -> Result<Option<plot::Panel>, String> {
+    fn drive_panel(&self) -> Result<Option<plot::Panel>, SceneError> {
         if self.scene.amplitude == 0.0 {
             return Ok(None);
         }
-        let drive = self.scene.drive().map_err(|e| e.to_string())?;
+        let drive = self.scene.drive()?;
         let points = self.samples.iter().map(|s| (s.t, drive.at(s.t))).collect();
         Ok(Some(plot::Panel {
             y_label: format!("{} (m g)", self.scene.controlled_force()),
@@ -140,19 +175,18 @@ impl Recorded {
         &self,
         heading: String,
         cylinders: impl Iterator<Item = usize>,
-    ) -> Result<plot::Column, String> {
+    ) -> Result<plot::Column, SceneError> {
         let mut panels = vec![self.omega_panel(cylinders)];
         panels.extend(self.drive_panel()?);
         Ok(plot::Column { heading, panels })
     }
-    fn write(&self, out: &Path, name: &str, figure: &str) -> Result<(), String> {
+    fn write(&self, out: &Path, name: &str, figure: &str) -> Result<(), SceneError> {
         let rows: Vec<Vec<f64>> = self.samples.iter().map(csv_row).collect();
         write_csv_atomic(
             &out.join(format!("{name}.csv")),
             &csv_header(self.scene.cylinders, false),
             &rows,
-        )
-        .map_err(|e| e.to_string())?;
+        )?;
         let l = self.scene.cylinders;
         let column = if l <= SHARED_PANEL {
             self.column(String::new(), 0..l)?
@@ -183,15 +217,17 @@ impl Recorded {
             2 => 700,
             n => 160 + 90 * n as u32,
         };
-        plot::lines(
-            &out.join(format!("{name}.svg")),
-            &heading(figure, &self.scene, Vec::new()),
+        let path = out.join(format!("{name}.svg"));
+        let heading = heading(figure, &self.scene, Vec::new());
+        Ok(plot::lines(
+            &path,
+            &heading,
             T_LABEL,
             &[column],
             (960, height),
-        )
+        )?)
     }
-    fn write_polar(&self, out: &Path, name: &str, figure: &str) -> Result<(), String> {
+    fn write_polar(&self, out: &Path, name: &str, figure: &str) -> Result<(), SceneError> {
         let angles: Vec<Vec<(f64, f64)>> = (0..self.scene.cylinders)
             .map(|i| self.samples.iter().map(|s| (s.t, s.theta[i])).collect())
             .collect();
@@ -204,13 +240,9 @@ impl Recorded {
             ),
             "grey circles: t′ = t′_{end} (solid), t′_{end} / 2 (dashed); grey ray: θ′ = 0".into(),
         ];
-        plot::polar(
-            &out.join(format!("{name}_polar.svg")),
-            &heading(figure, &self.scene, note),
-            t_end,
-            turns,
-            &angles,
-        )
+        let path = out.join(format!("{name}_polar.svg"));
+        let heading = heading(figure, &self.scene, note);
+        Ok(plot::polar(&path, &heading, t_end, turns, &angles)?)
     }
 }
 
@@ -299,7 +331,7 @@ pub fn quasi_static_mean(s: &Scene, t_from: f64) -> Vec<f64> {
     acc.iter().map(|a| a / count).collect()
 }
 
-fn fig5(out: &Path, rows: &mut Vec<Row>) -> Result<(), String> {
+fn fig5(out: &Path, rows: &mut Vec<Row>) -> Result<(), SceneError> {
     let r = record(fig5_scene(), 2000)?;
     r.write(out, "fig5", "Fig. 5")?;
     let s = &r.scene;
@@ -308,7 +340,10 @@ fn fig5(out: &Path, rows: &mut Vec<Row>) -> Result<(), String> {
         .into_iter()
         .take_while(|p| p.1 < 1.0)
         .collect();
-    let &(t1, w1) = before.last().ok_or("fig5: no spin-up samples")?;
+    let &(t1, w1) = before.last().ok_or(SceneError::Unexpected {
+        scene: "fig5",
+        what: "no spin-up samples",
+    })?;
     rows.push(num_row(
         "fig5",
         "spin-up slope d omega'/dt'",
@@ -324,7 +359,7 @@ fn fig5(out: &Path, rows: &mut Vec<Row>) -> Result<(), String> {
     Ok(())
 }
 
-fn fig6(out: &Path, rows: &mut Vec<Row>) -> Result<(), String> {
+fn fig6(out: &Path, rows: &mut Vec<Row>) -> Result<(), SceneError> {
     let r = record(fig6_scene(), 3000)?;
     r.write(out, "fig6", "Fig. 6")?;
     let window: Vec<(f64, f64)> = r
@@ -347,14 +382,17 @@ fn fig6(out: &Path, rows: &mut Vec<Row>) -> Result<(), String> {
     Ok(())
 }
 
-fn fig7(out: &Path, rows: &mut Vec<Row>) -> Result<(), String> {
+fn fig7(out: &Path, rows: &mut Vec<Row>) -> Result<(), SceneError> {
     for (c, paper) in [(1.4, "++-+"), (1.6, "+-+-")] {
         let r = record(fig7_scene(c), 3000)?;
         let name = format!("fig7_{}", if c < 1.5 { "1.4" } else { "1.6" });
         r.write(out, &name, "Fig. 7")?;
-        let pred = oracle::steady_pattern(4, &r.scene.coefficients(), Control::Total, c)
-            .map_err(|e| e.to_string())?
-            .ok_or("fig7: no prediction")?;
+        let pred = oracle::steady_pattern(4, &r.scene.coefficients(), Control::Total, c)?.ok_or(
+            SceneError::Unexpected {
+                scene: "fig7",
+                what: "no prediction",
+            },
+        )?;
         let window: Vec<(f64, f64)> = r
             .omega_series(1)
             .into_iter()
@@ -376,7 +414,7 @@ fn fig7(out: &Path, rows: &mut Vec<Row>) -> Result<(), String> {
     Ok(())
 }
 
-fn fig8(out: &Path, rows: &mut Vec<Row>) -> Result<(), String> {
+fn fig8(out: &Path, rows: &mut Vec<Row>) -> Result<(), SceneError> {
     for mean in [1.5, 1.58] {
         let mut columns = Vec::new();
         let mut title = None;
@@ -407,8 +445,7 @@ fn fig8(out: &Path, rows: &mut Vec<Row>) -> Result<(), String> {
                 &out.join(format!("{name}.csv")),
                 &csv_header(4, false),
                 &rows_csv,
-            )
-            .map_err(|e| e.to_string())?;
+            )?;
             columns.push(r.column(format!("2πν = {w}"), 1..2)?);
             if mean == 1.58 && w == 0.02 {
                 r.write_polar(out, "fig9", "Fig. 9")?;
@@ -482,7 +519,7 @@ pub fn switch_time(
     to: &str,
     c: f64,
     t_max: f64,
-) -> Result<Option<f64>, String> {
+) -> Result<Option<f64>, SceneError> {
     let mut q = s.clone();
     q.amplitude = 0.0;
     q.angular_frequency = 0.0;
@@ -494,9 +531,9 @@ pub fn switch_time(
         .map(|ch| if ch == '+' { 1.0 } else { -1.0 })
         .collect();
     q.stepper = crate::sim::StepperChoice::Implicit;
-    let mut chain = crate::sim::build(&q).map_err(|e| e.to_string())?;
+    let mut chain = crate::sim::build(&q)?;
     while chain.time() < t_max {
-        chain.step(None).map_err(|e| e.to_string())?;
+        chain.step(None)?;
         if sign_pattern(chain.omega()) == to {
             return Ok(Some(chain.time()));
         }
@@ -509,7 +546,7 @@ pub fn switch_time(
 /// chain spends in it against the quasi-static fraction; and, for each quasi-static pattern the
 /// chain never reaches, why: the time the switch takes at the drive's extreme compression
 /// against the time per period the drive spends where that pattern is predicted.
-fn fig10_11(out: &Path, rows: &mut Vec<Row>, w: f64, name: &str) -> Result<(), String> {
+fn fig10_11(out: &Path, rows: &mut Vec<Row>, w: f64, name: &str) -> Result<(), SceneError> {
     let r = record(fig10_scene(w), 5000)?;
     let figure = format!("Fig. {}", &name[3..]);
     r.write_polar(out, name, &figure)?;
@@ -588,67 +625,81 @@ fn mean_forces(samples: &[Sample], pick: impl Fn(&crate::sim::DynForces) -> &Vec
 /// Largest `|measured - exact|` over pairs.
 fn max_error(
     mut pairs: impl Iterator<Item = Result<(f64, f64), oracle::OracleError>>,
-) -> Result<f64, String> {
-    pairs.try_fold(0.0, |m, p| {
-        p.map(|(a, b)| f64::max(m, (a - b).abs()))
-            .map_err(|e| e.to_string())
-    })
+) -> Result<f64, SceneError> {
+    let max = pairs.try_fold(0.0, |m, p| p.map(|(a, b)| f64::max(m, (a - b).abs())))?;
+    Ok(max)
 }
 
 /// The oracle's closed forms against the kernel, off the paper's figures: Eq. (14), the
 /// one-cylinder rate with wall friction, Eqs. (17)-(18) on a counter-rotating array, the
 /// phase-I force growth and the phase-I length.
-fn checks(rows: &mut Vec<Row>) -> Result<(), String> {
-    let name = "checks";
-    // Eq. (14): all contacts sliding forward, every interior cylinder at 4 (T_{i-1} - T*).
+fn checks(rows: &mut Vec<Row>) -> Result<(), SceneError> {
+    check_eq14(rows)?;
+    check_one_cylinder(rows)?;
+    check_counter_rotating(rows)?;
+    check_phase1_growth(rows)?;
+    check_phase1_length(rows)
+}
+
+/// Eq. (14): all contacts sliding forward, every interior cylinder at `4 (T_{i-1} - T*)`.
+fn check_eq14(rows: &mut Vec<Row>) -> Result<(), SceneError> {
     let mut s = Scene::new(8, 0.2, 0.3, 2.6, 0.01, 0);
     s.omega0 = vec![0.5; 8];
-    let f = crate::sim::build(&s)
-        .map_err(|e| e.to_string())?
-        .forces()
-        .map_err(|e| e.to_string())?;
-    let ts = oracle::t_star(s.mu, s.mu_plane);
-    let err = (1..7)
-        .map(|j| (f.accel[j] - 4.0 * (f.tangential[j] - ts)).abs())
-        .fold(0.0, f64::max);
+    let f = crate::sim::build(&s)?.forces()?;
     rows.push(num_row(
-        name,
+        "checks",
         "Eq. (14): max abs(a_i - 4 (T_{i-1} - T*)), L = 8, mu = 0.2, mu' = 0.3, all sliding",
-        err,
+        oracle::eq14_residual(s.mu, s.mu_plane, &f.tangential, &f.accel),
         0.0,
     ));
-    // One cylinder between rough walls, rotating backwards.
+    Ok(())
+}
+
+/// One cylinder between rough walls, rotating backwards.
+fn check_one_cylinder(rows: &mut Vec<Row>) -> Result<(), SceneError> {
     let mut s = Scene::new(1, 0.4, 0.3, 1.0, 0.001, 400);
     s.mu_wall = 0.2;
     s.omega0 = vec![-0.5];
     let r = record(s, 400)?;
-    let &(t1, w1) = r.omega_series(0).last().ok_or("checks: no samples")?;
+    let no_samples = SceneError::Unexpected {
+        scene: "checks",
+        what: "no samples",
+    };
+    let &(t1, w1) = r.omega_series(0).last().ok_or(no_samples)?;
     rows.push(num_row(
-        name,
+        "checks",
         "one cylinder, mu'' = 0.2, C = 1: d omega'/dt' for omega' < 0",
         (w1 + 0.5) / t1,
         oracle::one_cylinder_accel(0.3, 0.2, 1.0, -1.0),
     ));
-    // Counter-rotating array from the left wall to the right wall, Eqs. (17), (18).
+    Ok(())
+}
+
+/// A counter-rotating array from the left wall to the right wall: Eqs. (17), (18).
+fn check_counter_rotating(rows: &mut Vec<Row>) -> Result<(), SceneError> {
     let l = 5;
     let mut s = Scene::new(l, 0.4, 0.2, 1.5, 0.002, 0);
-    let tr =
-        oracle::two_phase(l, &s.coefficients(), s.control, 1.5, 0).map_err(|e| e.to_string())?;
+    let tr = oracle::two_phase(l, &s.coefficients(), s.control, 1.5, 0)?;
     if !(tr.array_sticks && tr.admissible) {
-        return Err("checks: the array scene does not stick".into());
+        return Err(SceneError::Unexpected {
+            scene: "checks",
+            what: "the array scene does not stick",
+        });
     }
-    let accel =
-        oracle::counter_rotating_accel(s.mu_plane, l, 0.0, 0.0).map_err(|e| e.to_string())?;
+    let accel = oracle::counter_rotating_accel(s.mu_plane, l, 0.0, 0.0)?;
     s.steps = (0.4 / accel.abs() / s.dt) as u64;
     s.omega0 = (0..l)
         .map(|i| if i % 2 == 0 { 0.3 } else { -0.3 })
         .collect();
     let mut samples = Vec::new();
-    crate::run::run(&s, 1, true, |x| samples.push(x.clone())).map_err(|e| e.to_string())?;
+    crate::run::run(&s, 1, true, |x| samples.push(x.clone()))?;
     let (ta, wa) = (samples[0].t, samples[0].omega[0]);
-    let last = samples.last().ok_or("checks: no samples")?;
+    let last = samples.last().ok_or(SceneError::Unexpected {
+        scene: "checks",
+        what: "no samples",
+    })?;
     rows.push(num_row(
-        name,
+        "checks",
         "Eq. (17): array of 5, mu = 0.4, mu' = 0.2, C = 1.5, d omega'_1/dt'",
         (last.omega[0] - wa) / (last.t - ta),
         accel,
@@ -659,60 +710,63 @@ fn checks(rows: &mut Vec<Row>) -> Result<(), String> {
             .map(|exact| (mean_t[k], exact))
     }))?;
     rows.push(num_row(
-        name,
+        "checks",
         "Eq. (18): same array, max abs(<T_k> - T_k), time-averaged",
         err,
         0.0,
     ));
-    // Phase-I growth in a steady state: L = 8, mu = mu' = 0.2, C = 1.7 (pattern ++++-+-+).
+    Ok(())
+}
+
+/// Phase-I growth in a steady state: L = 8, mu = mu' = 0.2, C = 1.7 (pattern ++++-+-+).
+fn check_phase1_growth(rows: &mut Vec<Row>) -> Result<(), SceneError> {
     let s = Scene::new(8, 0.2, 0.2, 1.7, 0.005, 200_000);
     let mut samples = Vec::new();
-    let summary = crate::run::run(&s, s.steps, false, |_| {}).map_err(|e| e.to_string())?;
+    let summary = crate::run::run(&s, s.steps, false, |_| {})?;
     let mut tail = s.clone();
     tail.omega0 = summary.omega.clone();
     tail.steps = 40_000;
-    crate::run::run(&tail, 1, true, |x| samples.push(x.clone())).map_err(|e| e.to_string())?;
+    crate::run::run(&tail, 1, true, |x| samples.push(x.clone()))?;
     let mean_t = mean_forces(&samples, |f| &f.tangential);
     let mean_n = mean_forces(&samples, |f| &f.normal);
     let err = max_error((1..=3).map(|i| {
         oracle::phase1_tangential(s.mu, 0.0, mean_n[0], i).map(|exact| (mean_t[i], exact))
     }))?;
     rows.push(num_row(
-        name,
+        "checks",
         "phase-I growth: L = 8, C = 1.7, max over i <= 3 of abs(<T_i> - q^(i-1) T_1)",
         err,
         0.0,
     ));
+    let predicted = oracle::rolling_pattern(8, &s.coefficients(), s.control, 1.7)?;
     rows.push(text_row(
-        name,
+        "checks",
         "phase-I growth: steady pattern (longest self-consistent phase I)",
         &summary.pattern,
-        &oracle::rolling_pattern(8, &s.coefficients(), s.control, 1.7)
-            .map_err(|e| e.to_string())?
-            .map(|p| p.pattern)
-            .unwrap_or_default(),
+        &predicted.map(|p| p.pattern).unwrap_or_default(),
     ));
-    // Phase-I length: Fig. 7 at 1.4, the transient phase I measured at t' = 15 (stick-capturing
-    // stepper: a cylinder in phase I rolls with the plane exactly, omega' = 1).
+    Ok(())
+}
+
+/// Phase-I length: Fig. 7 at 1.4, the transient phase I measured at t' = 15 (stick-capturing
+/// stepper: a cylinder in phase I rolls with the plane exactly, omega' = 1).
+fn check_phase1_length(rows: &mut Vec<Row>) -> Result<(), SceneError> {
     let transient =
         Scene::new(4, 0.4, 0.3, 1.4, 0.01, 1500).with_stepper(crate::sim::StepperChoice::Implicit);
-    let mut chain = crate::sim::build(&transient).map_err(|e| e.to_string())?;
+    let mut chain = crate::sim::build(&transient)?;
     for _ in 0..transient.steps {
-        chain.step(None).map_err(|e| e.to_string())?;
+        chain.step(None)?;
     }
     let l1 = chain.omega().iter().take_while(|&&w| w == 1.0).count();
     let c = transient.coefficients();
-    let tr =
-        oracle::two_phase(4, &c, rollchain::Control::Total, 1.4, 1).map_err(|e| e.to_string())?;
-    let x = oracle::phase1_bound(&c, tr.normal[0]).map_err(|e| e.to_string())?;
+    let tr = oracle::two_phase(4, &c, rollchain::Control::Total, 1.4, 1)?;
+    let x = oracle::phase1_bound(&c, tr.normal[0])?;
+    let predicted = oracle::phase1_length(&c, tr.normal[0], 4)?;
     rows.push(text_row(
-        name,
+        "checks",
         "phase-I length, Fig. 7 at 1.4: X < L1 <= X + 1 (printed: L1 <= X)",
         &format!("L1 = {l1} (at t' = 15)"),
-        &format!(
-            "X = {x:.4}, floor(X) + 1 = {}",
-            oracle::phase1_length(&c, tr.normal[0], 4).map_err(|e| e.to_string())?
-        ),
+        &format!("X = {x:.4}, floor(X) + 1 = {predicted}"),
     ));
     Ok(())
 }
@@ -740,7 +794,7 @@ pub enum SceneName {
     All,
 }
 
-type Figure = fn(&Path, &mut Vec<Row>) -> Result<(), String>;
+type Figure = fn(&Path, &mut Vec<Row>) -> Result<(), SceneError>;
 
 /// The figures, by name: what each of `rollchain scene NAME` runs.
 const FIGURES: [(SceneName, Figure); 7] = [
@@ -786,8 +840,8 @@ pub fn run_named(
     name: SceneName,
     out: &Path,
     mut progress: impl FnMut(&str),
-) -> Result<(), String> {
-    std::fs::create_dir_all(out).map_err(|e| format!("--out {}: {e}", out.display()))?;
+) -> Result<(), SceneError> {
+    std::fs::create_dir_all(out).map_err(|e| FileError::new(out, e))?;
     let mut rows = Vec::new();
     for (figure, f) in FIGURES.iter().filter(|(fig, _)| name.runs(*fig)) {
         progress(figure.as_str());
@@ -796,7 +850,7 @@ pub fn run_named(
     let table = markdown(&rows);
     print!("{table}");
     let path = out.join(format!("table_{}.md", name.as_str()));
-    std::fs::write(&path, &table).map_err(|e| format!("{}: {e}", path.display()))?;
+    write_atomic(&path, table.as_bytes())?;
     let files = if name == SceneName::Checks {
         String::new()
     } else {

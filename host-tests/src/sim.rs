@@ -413,8 +413,8 @@ impl<const L: usize> DynChain for HostChain<L> {
 /// Why a scene could not be built.
 #[derive(Debug, Clone, PartialEq)]
 pub enum BuildError {
-    /// `L` outside 1..=256.
-    Cylinders(usize),
+    /// A cylinder count `L` outside 1..=256 (as given, so a negative count is named too).
+    Cylinders(i64),
     /// `omega0` has the wrong length.
     Omega0Length {
         /// Given length.
@@ -430,12 +430,12 @@ impl core::fmt::Display for BuildError {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         match self {
             BuildError::Cylinders(l) => {
-                write!(f, "--cylinders {l} is out of range 1..={MAX_CYLINDERS}")
+                write!(f, "cylinder count {l} is out of range 1..={MAX_CYLINDERS}")
             }
             BuildError::Omega0Length { given, expected } => {
                 write!(
                     f,
-                    "--omega0 has {given} values, expected {expected} (one per cylinder)"
+                    "the initial omega' has {given} values, expected {expected} (one per cylinder)"
                 )
             }
             BuildError::Param(e) => write!(f, "{e}"),
@@ -444,6 +444,14 @@ impl core::fmt::Display for BuildError {
 }
 
 impl std::error::Error for BuildError {}
+
+/// A cylinder count within `1..=MAX_CYLINDERS`, or [`BuildError::Cylinders`].
+pub fn cylinder_count(l: i64) -> Result<usize, BuildError> {
+    match usize::try_from(l) {
+        Ok(n) if (1..=MAX_CYLINDERS).contains(&n) => Ok(n),
+        _ => Err(BuildError::Cylinders(l)),
+    }
+}
 
 impl From<rollchain::ParamError> for BuildError {
     fn from(e: rollchain::ParamError) -> Self {
@@ -480,7 +488,7 @@ pub fn build(scene: &Scene) -> Result<Box<dyn DynChain>, BuildError> {
     seq_macro::seq!(N in 1..=256 {
         match scene.cylinders {
             #( N => build_fixed::<N>(scene), )*
-            l => Err(BuildError::Cylinders(l)),
+            l => Err(BuildError::Cylinders(i64::try_from(l).unwrap_or(i64::MAX))),
         }
     })
 }

@@ -251,7 +251,7 @@ fn rejected_arguments_exit_2() {
         ),
         (
             with(&["--omega0", "1,2"]),
-            "--omega0 has 2 values, expected 4",
+            "--omega0: the initial omega' has 2 values, expected 4",
         ),
         (with(&["--omega0", "1,inf,0,0"]), "'inf' for '--omega0"),
         (with(&["--left", "1"]), "--left"),

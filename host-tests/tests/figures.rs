@@ -186,7 +186,7 @@ fn precision_figure_carries_its_labels() {
     let eps = 1e-3;
     let mut ms = Vec::new();
     for ps in precision::scenes().into_iter().take(2) {
-        let exact = rollchain_host::exact::integrate(&ps.scene, ps.t_end + 0.1);
+        let exact = rollchain_host::event_driven::integrate(&ps.scene, ps.t_end + 0.1);
         for st in precision::steppers(eps) {
             for dt in [0.1, 0.01] {
                 ms.push(precision::measure(&ps, &exact, st, dt, 0.0));

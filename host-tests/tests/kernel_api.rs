@@ -271,13 +271,13 @@ fn si_scales_of_the_experiment() {
 }
 
 /// The kernel's trajectory against the independent dense implementation of the same scheme
-/// (`reference::step`, Gaussian elimination of the 5L+2 system), step by step from the same
+/// (`dense_solve::step`, Gaussian elimination of the 5L+2 system), step by step from the same
 /// start. Both round differently (about eps per operation), so the trajectories agree to
 /// accumulated round-off, `n * 64 L eps` after n steps (a relative velocity rounding to the
 /// other side of zero in one of them would break this; it does not happen on these scenes).
 #[test]
 fn trajectory_matches_the_dense_reference() {
-    use rollchain_host::reference;
+    use rollchain_host::dense_solve;
     use rollchain_host::scenes::{fig5_scene, fig6_scene, fig7_scene, fig8_scene};
     let mut scenes = vec![
         fig5_scene(),
@@ -301,7 +301,7 @@ fn trajectory_matches_the_dense_reference() {
         for n in 1..=s.steps {
             let t = (n - 1) as f64 * s.dt;
             let c = rollchain::Compression::at(&drive, t);
-            w = reference::step(s.mu, s.mu_plane, s.mu_wall, s.control, c, &w, s.dt).unwrap();
+            w = dense_solve::step(s.mu, s.mu_plane, s.mu_wall, s.control, c, &w, s.dt).unwrap();
             chain.step(None).unwrap();
             let tol = n as f64 * 64.0 * s.cylinders as f64 * f64::EPSILON;
             for (a, b) in chain.omega().iter().zip(&w) {

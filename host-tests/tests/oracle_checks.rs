@@ -13,7 +13,7 @@ proptest! {
 
     /// Eq. (14): with every contact sliding forward (omega' = 0.5 everywhere), an interior
     /// cylinder accelerates at exactly 4 (T_{i-1} - T*), with `T_{i-1}` from the independent
-    /// dense solve (`reference::solve`), not the kernel's. Round-off: the kernel's accel is a
+    /// dense solve (`dense_solve::solve`), not the kernel's. Round-off: the kernel's accel is a
     /// sum of O(C) terms and the dense solve is backward stable, bound 64 eps (1 + C). A
     /// draw whose state is inadmissible is not rejected: the kernel must refuse it exactly
     /// when the dense solve has a negative `N` or `R`. (Eq. (14) is the state `s = sigma = +1`
@@ -25,7 +25,7 @@ proptest! {
         let mut s = Scene::new(l, mu, mu_plane, c, 0.01, 0);
         s.omega0 = vec![0.5; l];
         let f = build(&s).unwrap().forces();
-        let dense = rollchain_host::reference::solve(mu, mu_plane, 0.0, Control::Total, c, &s.omega0).unwrap();
+        let dense = rollchain_host::dense_solve::solve(mu, mu_plane, 0.0, Control::Total, c, &s.omega0).unwrap();
         // Where the kernel refuses the state, the dense solve has a negative force: a chain
         // that opens or a cylinder that lifts off (beyond round-off of the forces' size).
         let slack = 1e-9 * (1.0 + c);
@@ -35,12 +35,9 @@ proptest! {
         }
         prop_assert_eq!(f.is_err(), lowest < 0.0, "kernel {:?}, dense minimum force {}", f.as_ref().err(), lowest);
         let Ok(f) = f else { return Ok(()) };
-        let ts = oracle::t_star(mu, mu_plane);
-        for i in 2..l {
-            let a = f.accel[i - 1];
-            // dense.tangential is T_0..T_L: T_{i-1} of cylinder i
-            prop_assert!((a - 4.0 * (dense.tangential[i - 1] - ts)).abs() <= 64.0 * f64::EPSILON * (1.0 + c));
-        }
+        // the kernel's accelerations against Eq. (14) on the dense solve's T_0..T_L
+        let residual = oracle::eq14_residual(mu, mu_plane, &dense.tangential, &f.accel);
+        prop_assert!(residual <= 64.0 * f64::EPSILON * (1.0 + c), "{residual}");
         // and the closed form of the whole start-up state
         let start = oracle::all_sliding_accel(l, &Coefficients { mu, mu_plane, mu_wall: 0.0 }, Control::Total, c);
         for (a, b) in f.accel.iter().zip(&start) {

@@ -5,8 +5,8 @@ mod common;
 use common::*;
 use proptest::prelude::*;
 use rollchain::{Control, StepError};
+use rollchain_host::dense_solve;
 use rollchain_host::oracle;
-use rollchain_host::reference;
 use rollchain_host::sim::{build, Scene, StepperChoice};
 
 /// Round-off of `n` steps of an L-cylinder chain: a few roundings per step and cylinder,
@@ -50,7 +50,7 @@ proptest! {
         s.control = control;
         s.omega0 = omega.clone();
         let chain = build(&s).unwrap();
-        let dense = reference::solve(mu, mu_plane, mu_wall, control, c, &omega).unwrap();
+        let dense = dense_solve::solve(mu, mu_plane, mu_wall, control, c, &omega).unwrap();
         let scale = dense.normal.iter().chain(&dense.tangential).chain(&dense.reaction).fold(1.0f64, |m, x| m.max(x.abs()));
         let tol = 64.0 * l as f64 * f64::EPSILON * scale;
         match chain.forces() {
@@ -337,7 +337,7 @@ fn wall_friction_adds_the_jammed_state_case(
         );
     }
     // which state: the exact reference's, run to the same time
-    let reference = rollchain_host::exact::integrate(&s, steady.t_end);
+    let reference = rollchain_host::event_driven::integrate(&s, steady.t_end);
     // Rough walls can leave the exact reference without a consistent set of contact states
     // (2 of the 48 draws, at a contact with zero relative velocity against a wall): those
     // draws say nothing about which state is reached.

@@ -10,7 +10,7 @@ use rollchain::{
     Chain, Compression, Constant, Control, Float, Forces, Implicit, Oscillating, ParamError,
     ParamProblem, Params, Quantity, Ramp, Regularized, StepError, Stepper, Tanh, WallFriction,
 };
-use rollchain_host::exact;
+use rollchain_host::event_driven;
 use rollchain_host::oracle;
 use rollchain_host::precision;
 use rollchain_host::sim::{build, LawChoice, Scene, StepperChoice};
@@ -42,9 +42,9 @@ fn implicit(s: Scene) -> Scene {
 }
 
 /// Max error of `scene` against the exact reference at every step.
-fn error_vs_exact(scene: &Scene) -> (f64, exact::Trajectory) {
+fn error_vs_exact(scene: &Scene) -> (f64, event_driven::Trajectory) {
     let t_end = scene.steps as f64 * scene.dt;
-    let reference = exact::integrate(scene, t_end);
+    let reference = event_driven::integrate(scene, t_end);
     let mut chain = build(scene).expect("valid scene");
     let mut worst = 0.0f64;
     for n in 1..=scene.steps {
@@ -161,7 +161,7 @@ fn large_wall_friction() {
             first_error(&s),
             Some((0, StepError::LiftsOff { cylinder: 1, .. }))
         ));
-        assert!(exact::integrate(&s, 1.0).outcome.is_err());
+        assert!(event_driven::integrate(&s, 1.0).outcome.is_err());
     }
 }
 
@@ -296,7 +296,7 @@ fn threshold_between_patterns() {
     let signs = |w: &[f64]| w.iter().map(|x| x.signum()).collect::<Vec<_>>();
     let pattern = |c: f64| {
         let s = Scene::new(4, 0.4, 0.3, c, 0.1, 800);
-        signs(&exact::integrate(&s, t_end).omega_at(t_end))
+        signs(&event_driven::integrate(&s, t_end).omega_at(t_end))
     };
     let (mut lo, mut hi) = (1.4, 1.6);
     let p_lo = pattern(lo);
@@ -435,7 +435,7 @@ fn huge_time_steps() {
 #[test]
 fn regularized_eps_range() {
     let p = Params::new(0.4, 0.3).unwrap();
-    let reference = exact::integrate(&Scene::new(2, 0.4, 0.3, 4.0, 0.01, 1), 10.0);
+    let reference = event_driven::integrate(&Scene::new(2, 0.4, 0.3, 4.0, 0.01, 1), 10.0);
     let exact_end = reference.omega_at(10.0);
     for eps in [1e-2, 1e-4, 1e-6, 1e-8] {
         let mut c = Chain::<f64, 2>::new(p, Control::Total, Constant::new(4.0).unwrap(), 0.01)

@@ -11,7 +11,7 @@ use proptest::prelude::*;
 use rollchain::{
     Chain, Constant, Control, Forces, Implicit, Params, Ramp, Regularized, StepError, Tanh,
 };
-use rollchain_host::exact;
+use rollchain_host::event_driven;
 use rollchain_host::oracle;
 use rollchain_host::sim::{build, DynForces, LawChoice, Scene, StepperChoice};
 
@@ -85,7 +85,7 @@ fn implicit_two_cylinder_slope_at_dt_0_1() {
 fn implicit_counter_rotating_accel_matches_eq17() {
     let dt = 0.1;
     let scene = Scene::new(4, 0.4, 0.3, 1.4, dt, 300).with_stepper(StepperChoice::Implicit);
-    let reference = exact::integrate(&scene, 30.0);
+    let reference = event_driven::integrate(&scene, 30.0);
     let lock = |id| {
         reference
             .locks
@@ -94,8 +94,8 @@ fn implicit_counter_rotating_accel_matches_eq17() {
             .map(|(_, t)| *t)
             .expect("lock")
     };
-    let t1 = lock(exact::ContactId::Plane(1));
-    let t2 = lock(exact::ContactId::Plane(2));
+    let t1 = lock(event_driven::ContactId::Plane(1));
+    let t2 = lock(event_driven::ContactId::Plane(2));
     let mut chain = build(&scene).unwrap();
     let mut f = DynForces::default();
     let mut checked = 0;
@@ -134,7 +134,7 @@ fn stuck_contacts_do_not_move() {
     let mut chain = Chain::<f64, 4>::new(p, Control::Total, Constant::new(1.6).unwrap(), dt)
         .unwrap()
         .with_stepper(Implicit::default());
-    let reference = exact::integrate(&Scene::new(4, 0.4, 0.3, 1.6, dt, 1200), 60.0 + dt);
+    let reference = event_driven::integrate(&Scene::new(4, 0.4, 0.3, 1.6, dt, 1200), 60.0 + dt);
     assert!(reference.outcome.is_ok());
     let mut stuck_seen = 0;
     for n in 1..=1200 {
@@ -181,7 +181,7 @@ fn implicit_forces_are_the_exact_reference_s() {
         let mut chain = Chain::<f64, 4>::new(p, Control::Total, Constant::new(c).unwrap(), dt)
             .unwrap()
             .with_stepper(Implicit::default());
-        let reference = exact::integrate(&Scene::new(4, 0.4, 0.3, c, dt, 1200), 60.0 + dt);
+        let reference = event_driven::integrate(&Scene::new(4, 0.4, 0.3, c, dt, 1200), 60.0 + dt);
         assert!(reference.outcome.is_ok());
         let mut f = Forces::<f64, 4>::default();
         let mut forces_checked = 0;
@@ -222,7 +222,7 @@ fn implicit_forces_are_the_exact_reference_s() {
 fn jammed_against_the_right_wall_is_exactly_at_rest() {
     let mut scene = Scene::new(3, 0.2, 0.2, 0.8, 0.01, 5000).with_stepper(StepperChoice::Implicit);
     scene.mu_wall = 0.3;
-    let reference = exact::integrate(&scene, 50.0);
+    let reference = event_driven::integrate(&scene, 50.0);
     assert!(reference.outcome.is_ok());
     let w = omega_series(&scene);
     assert_eq!(w.last().unwrap(), &vec![1.0, 1.0, 0.0]);
@@ -237,7 +237,7 @@ fn jammed_against_the_right_wall_is_exactly_at_rest() {
 fn all_steppers_are_exact_while_everything_slides() {
     let mut scene = Scene::new(1, 0.4, 0.3, 4.0, 0.01, 300);
     scene.omega0 = vec![-1.0];
-    let reference = exact::integrate(&scene, 3.0);
+    let reference = event_driven::integrate(&scene, 3.0);
     for st in [StepperChoice::Sign, StepperChoice::Implicit] {
         let w = omega_series(&scene.clone().with_stepper(st));
         for (n, wn) in w.iter().enumerate() {
@@ -250,7 +250,7 @@ fn all_steppers_are_exact_while_everything_slides() {
     }
 }
 
-fn stepper_error(scene: &Scene, reference: &exact::Trajectory) -> Result<f64, StepError> {
+fn stepper_error(scene: &Scene, reference: &event_driven::Trajectory) -> Result<f64, StepError> {
     let mut chain = build(scene).expect("valid scene");
     let mut worst = 0.0f64;
     for n in 1..=scene.steps {
@@ -294,7 +294,7 @@ proptest! {
             scene.omega0 = w[..l].to_vec();
         }
         let scene = scene.with_stepper(StepperChoice::Implicit);
-        let reference = exact::integrate(&scene, t_end);
+        let reference = event_driven::integrate(&scene, t_end);
         prop_assume!(reference.outcome.is_ok());
         let a_max = common::accel_bound(&scene, c + l as f64 * mu_plane);
         let tol = roundoff(scene.steps, l) + 1e-12 * (1.0 + t_end * a_max) * l as f64;
@@ -329,7 +329,7 @@ proptest! {
         scene.amplitude = amp;
         scene.angular_frequency = w;
         let scene = scene.with_stepper(StepperChoice::Implicit);
-        let reference = exact::integrate(&scene, t_end);
+        let reference = event_driven::integrate(&scene, t_end);
         prop_assume!(reference.outcome.is_ok());
         let a_max = common::accel_bound(&scene, c + amp + l as f64 * mu_plane);
         let tol = common::release_allowance(&scene, &reference)
@@ -359,7 +359,7 @@ fn implicit_follows_the_exact_reference_under_an_oscillating_drive() {
     let mut base = Scene::new(4, 0.4, 0.3, 1.58, 0.1, 600);
     base.amplitude = 0.2;
     base.angular_frequency = 0.2;
-    let reference = exact::integrate(&base, 60.0 + 0.1);
+    let reference = event_driven::integrate(&base, 60.0 + 0.1);
     assert!(reference.outcome.is_ok());
     let errors: Vec<(f64, f64)> = [0.1, 0.05, 0.025, 0.0125, 0.00625, 0.003125]
         .into_iter()
@@ -432,7 +432,7 @@ fn regularized_steady_states_are_within_the_band() {
         Scene::new(4, 0.4, 0.3, 1.6, 1e-4, 600_000),
     ] {
         let l = scene.cylinders;
-        let reference = exact::integrate(&scene, scene.steps as f64 * scene.dt);
+        let reference = event_driven::integrate(&scene, scene.steps as f64 * scene.dt);
         let exact_end = reference.omega_at(scene.steps as f64 * scene.dt);
         for law in [LawChoice::Ramp, LawChoice::Tanh] {
             for st in [
@@ -528,7 +528,7 @@ fn regularized_scenes() -> Vec<(&'static str, Scene, f64)> {
 #[test]
 fn regularized_steppers_follow_the_exact_reference_to_order_eps() {
     for (name, base, t_end) in regularized_scenes() {
-        let reference = exact::integrate(&base, t_end);
+        let reference = event_driven::integrate(&base, t_end);
         assert!(reference.outcome.is_ok(), "{name}: {:?}", reference.outcome);
         let l = base.cylinders as f64;
         // (law, error constant, first-order ratio tolerance)

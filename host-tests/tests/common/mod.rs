@@ -32,7 +32,10 @@ pub fn chatter(scene: &Scene, n_max: f64) -> f64 {
 /// the step-mean drive, so its time, and the velocities, are off by the same order. Second
 /// order, `K dt^2` per transition. A drive taken at the wrong time level (`C(t + dt)` for the
 /// step mean) costs as much at every step instead, `t / dt` times as much.
-pub fn release_allowance(scene: &Scene, reference: &rollchain_host::exact::Trajectory) -> f64 {
+pub fn release_allowance(
+    scene: &Scene,
+    reference: &rollchain_host::event_driven::Trajectory,
+) -> f64 {
     let (amp, w, dt) = (scene.amplitude, scene.angular_frequency, scene.dt);
     reference
         .transitions

@@ -1,4 +1,5 @@
-//! The exact event-driven reference for the generalised Coulomb law (2)/(3).
+//! The event-driven solution of the generalised Coulomb law (2)/(3), exact to round-off: the
+//! tests' and the precision report's reference trajectory.
 //!
 //! While the contact states hold, the equations (8)-(10) with the contact laws are linear and
 //! the compression enters only the control's right-hand side, so every force and acceleration
@@ -83,8 +84,54 @@ pub struct Trajectory {
     /// Times at which some contact changed between stuck and sliding (a release or a
     /// capture): the events that cost a stepper which locates them to its step.
     pub transitions: Vec<f64>,
-    /// `Err` when the exact motion stops being admissible (the trajectory ends there).
-    pub outcome: Result<(), String>,
+    /// `Err` when the exact motion stops being admissible or cannot be continued (the
+    /// trajectory ends there).
+    pub outcome: Result<(), EventError>,
+}
+
+/// Why the event-driven solution ends before its end time.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum EventError {
+    /// The linear system of the contact states is singular.
+    #[error("singular contact states at t' = {time}")]
+    Singular {
+        /// Reduced time `t'`.
+        time: f64,
+    },
+    /// The state iteration found no consistent contact states.
+    #[error("no consistent contact states at t' = {time}")]
+    NoConsistentStates {
+        /// Reduced time `t'`.
+        time: f64,
+    },
+    /// The exact motion's normal force `N_k` (contact `k`) is negative.
+    #[error("exact motion inadmissible at t' = {time}: N_{contact} = {normal} < 0")]
+    Opens {
+        /// Reduced time `t'`.
+        time: f64,
+        /// Contact `k = 0..=L`.
+        contact: usize,
+        /// `N_k` (m g).
+        normal: f64,
+    },
+    /// The exact motion's plane reaction `R_i` is negative.
+    #[error("exact motion inadmissible at t' = {time}: R_{cylinder} = {reaction} < 0")]
+    LiftsOff {
+        /// Reduced time `t'`.
+        time: f64,
+        /// Cylinder `i = 1..=L`.
+        cylinder: usize,
+        /// `R_i` (m g).
+        reaction: f64,
+    },
+    /// More events than the integrator allows.
+    #[error("more than {limit} events by t' = {time}")]
+    TooManyEvents {
+        /// The limit.
+        limit: usize,
+        /// Reduced time `t'`.
+        time: f64,
+    },
 }
 
 impl Trajectory {
@@ -321,7 +368,7 @@ impl Integrator {
             Control::Left => a[row][ix.n(0)] = 1.0,
         }
         b[row][1] = 1.0;
-        let x = crate::reference::gauss(a, b, |p| p.abs() < 1e-13)?;
+        let x = crate::dense_solve::gauss(a, b, |p| p.abs() < 1e-13)?;
         Some(Affine {
             x0: x.iter().map(|v| v[0]).collect(),
             x1: x.iter().map(|v| v[1]).collect(),
@@ -334,7 +381,7 @@ impl Integrator {
         t: f64,
         omega: &[f64],
         prev: &Modes,
-    ) -> Result<(Modes, Structure, Affine), String> {
+    ) -> Result<(Modes, Structure, Affine), EventError> {
         let l = self.l;
         let ix = Layout { l };
         let tz = 1e-12;
@@ -369,7 +416,7 @@ impl Integrator {
             let st = self.structure(&m);
             let x = self
                 .solve(&m, &st)
-                .ok_or_else(|| format!("singular contact states at t' = {t}"))?;
+                .ok_or(EventError::Singular { time: t })?;
             let v = |i: usize| x.x0[i] + c * x.x1[i];
             let acc: Vec<f64> = (1..=l).map(|i| v(ix.a(i))).collect();
             let amax = acc.iter().fold(1.0f64, |s, a| s.max(a.abs()));
@@ -484,7 +531,7 @@ impl Integrator {
             }
             m = next;
         }
-        Err(format!("no consistent contact states at t' = {t}"))
+        Err(EventError::NoConsistentStates { time: t })
     }
 
     /// Exact velocities on locked clusters (+-1 from a stuck plane contact, 0 from a stuck
@@ -590,18 +637,20 @@ pub fn integrate(scene: &Scene, t_end: f64) -> Trajectory {
         let mut bad = None;
         for k in 0..=l {
             if v(ix.n(k)) < -1e-10 {
-                bad = Some(format!(
-                    "exact motion inadmissible at t' = {t}: N_{k} = {} < 0",
-                    v(ix.n(k))
-                ));
+                bad = Some(EventError::Opens {
+                    time: t,
+                    contact: k,
+                    normal: v(ix.n(k)),
+                });
             }
         }
         for i in 1..=l {
             if v(ix.r(i)) < -1e-10 {
-                bad = Some(format!(
-                    "exact motion inadmissible at t' = {t}: R_{i} = {} < 0",
-                    v(ix.r(i))
-                ));
+                bad = Some(EventError::LiftsOff {
+                    time: t,
+                    cylinder: i,
+                    reaction: v(ix.r(i)),
+                });
             }
         }
         if let Some(e) = bad {
@@ -754,7 +803,10 @@ pub fn integrate(scene: &Scene, t_end: f64) -> Trajectory {
         t = t_next;
         traj.events += 1;
         if traj.events > max_events {
-            traj.outcome = Err(format!("more than {max_events} events by t' = {t}"));
+            traj.outcome = Err(EventError::TooManyEvents {
+                limit: max_events,
+                time: t,
+            });
             break;
         }
     }

@@ -1,7 +1,7 @@
-//! An independent implementation of the same scheme for tests: the full linear system of the
-//! paper's Eqs. (8)-(10) with the sign-ansatz contact laws, `5 L + 2` unknowns, assembled as a
-//! dense matrix and solved by Gaussian elimination with partial pivoting (O(L^3)). It shares no
-//! code with the kernel's O(L) recurrence.
+//! The dense solve, an independent implementation of the same scheme for tests: the full
+//! linear system of the paper's Eqs. (8)-(10) with the sign-ansatz contact laws, `5 L + 2`
+//! unknowns, assembled as a dense matrix and solved by Gaussian elimination with partial
+//! pivoting (O(L^3)). It shares no code with the kernel's O(L) recurrence.
 
 use rollchain::Control;
 

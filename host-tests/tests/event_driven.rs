@@ -3,7 +3,7 @@
 //! ulps of the largest force: tolerance `64 eps (1 + C)`. Event times are roots of linear
 //! functions at constant compression: `64 eps (1 + t)`.
 
-use rollchain_host::exact::{integrate, ContactId};
+use rollchain_host::event_driven::{integrate, ContactId};
 use rollchain_host::oracle;
 use rollchain_host::sim::Scene;
 
@@ -11,7 +11,7 @@ fn tol(c: f64) -> f64 {
     64.0 * f64::EPSILON * (1.0 + c)
 }
 
-fn lock(t: &rollchain_host::exact::Trajectory, id: ContactId) -> f64 {
+fn lock(t: &rollchain_host::event_driven::Trajectory, id: ContactId) -> f64 {
     t.locks.iter().find(|(c, _)| *c == id).expect("locks").1
 }
 
