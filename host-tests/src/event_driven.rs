@@ -89,6 +89,10 @@ pub struct Trajectory {
     pub outcome: Result<(), EventError>,
 }
 
+/// A velocity (units of `v_p`) within `REST` of rest counts as at rest: the solution snaps it
+/// to rest, so its velocities may be off by that much at each snap (the tests' allowance).
+pub const REST: f64 = 1e-12;
+
 /// Why the event-driven solution ends before its end time.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum EventError {
@@ -384,7 +388,7 @@ impl Integrator {
     ) -> Result<(Modes, Structure, Affine), EventError> {
         let l = self.l;
         let ix = Layout { l };
-        let tz = 1e-12;
+        let tz = REST;
         let c = self.c_at(t);
         let mut m = prev.clone();
         let mut fixed_plane = vec![false; l];
@@ -686,7 +690,7 @@ pub fn integrate(scene: &Scene, t_end: f64) -> Trajectory {
             // of 1e-11 so that the start itself is not an event.
             for j in 0..l {
                 if g.mup > 0.0 && m.plane[j] != 0 {
-                    let slack = if (1.0 - omega[j]).abs() <= 1e-12 {
+                    let slack = if (1.0 - omega[j]).abs() <= REST {
                         1e-11
                     } else {
                         0.0
@@ -696,7 +700,7 @@ pub fn integrate(scene: &Scene, t_end: f64) -> Trajectory {
             }
             for k in 0..=l {
                 if g.mu_k(k) > 0.0 && m.contact[k] != 0 {
-                    let slack = if g.u(&omega, k).abs() <= 1e-12 {
+                    let slack = if g.u(&omega, k).abs() <= REST {
                         1e-11
                     } else {
                         0.0

@@ -7,8 +7,10 @@ use rollchain_host::event_driven::{integrate, ContactId};
 use rollchain_host::oracle;
 use rollchain_host::sim::Scene;
 
+mod common;
+
 fn tol(c: f64) -> f64 {
-    64.0 * f64::EPSILON * (1.0 + c)
+    common::tolerance::force_solve(c)
 }
 
 fn lock(t: &rollchain_host::event_driven::Trajectory, id: ContactId) -> f64 {

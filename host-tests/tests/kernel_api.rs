@@ -1,6 +1,8 @@
 //! The kernel's contract: typed errors that leave the state untouched, exact time and angles,
 //! zero-cost variants that compute the same bits, f32 against f64.
 
+mod common;
+use common::tolerance;
 use rollchain::{
     Chain, Compression, Constant, Control, Forces, Frictionless, Oscillating, ParamError,
     ParamProblem, Params, PiecewiseLinear, Quantity, SiScales, StepError, WallFriction,
@@ -92,7 +94,7 @@ fn failed_step_names_the_contact_and_leaves_the_state_untouched() {
             time,
         } => {
             assert_eq!(contact, 1);
-            assert!((normal - (0.2 - 0.3)).abs() <= 4.0 * f64::EPSILON);
+            assert!((normal - (0.2 - 0.3)).abs() <= tolerance::one_operation(1.0));
             assert_eq!(time, chain.time());
             assert!(chain.omega()[0] > 1.0);
         }
@@ -187,7 +189,7 @@ fn observation_does_not_change_the_trajectory() {
         x.step().unwrap();
         y.step_observed(&mut f).unwrap();
         // the forces close the chain: N_0 + N_L = C to round-off
-        assert!((f.n_left + f.normal[3] - 1.4).abs() <= 8.0 * f64::EPSILON);
+        assert!((f.n_left + f.normal[3] - 1.4).abs() <= tolerance::short_sum(1.0));
     }
     assert_eq!(x.omega(), y.omega());
 }
@@ -208,7 +210,7 @@ fn angles_and_time_are_exact_under_constant_acceleration() {
         assert_eq!(t, n as f64 * 0.001);
         let exact = -t + 0.3 * t * t;
         assert!(
-            (chain.angles()[0] - exact).abs() <= 4.0 * n as f64 * f64::EPSILON,
+            (chain.angles()[0] - exact).abs() <= tolerance::trapezoid_angle(n),
             "n {n}"
         );
     }
@@ -303,7 +305,7 @@ fn trajectory_matches_the_dense_reference() {
             let c = rollchain::Compression::at(&drive, t);
             w = dense_solve::step(s.mu, s.mu_plane, s.mu_wall, s.control, c, &w, s.dt).unwrap();
             chain.step(None).unwrap();
-            let tol = n as f64 * 64.0 * s.cylinders as f64 * f64::EPSILON;
+            let tol = tolerance::steps(n - 1, s.cylinders, f64::EPSILON);
             for (a, b) in chain.omega().iter().zip(&w) {
                 assert!(
                     (a - b).abs() <= tol,
@@ -442,7 +444,7 @@ fn force_accessors_satisfy_the_balance_laws() {
         Chain::<f64, 4, _, WallFriction<f64>>::new(p, Control::Total, drive, 0.01).unwrap();
     assert_eq!(Constant::new(c).unwrap().value(), c);
     let mut f = Forces::<f64, 4>::default();
-    let tol = 16.0 * f64::EPSILON * (1.0 + c);
+    let tol = tolerance::closed_form(c);
     for _ in 0..500 {
         chain.step_observed(&mut f).unwrap();
         assert_eq!(f.compression, c);

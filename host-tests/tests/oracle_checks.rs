@@ -37,11 +37,11 @@ proptest! {
         let Ok(f) = f else { return Ok(()) };
         // the kernel's accelerations against Eq. (14) on the dense solve's T_0..T_L
         let residual = oracle::eq14_residual(mu, mu_plane, &dense.tangential, &f.accel);
-        prop_assert!(residual <= 64.0 * f64::EPSILON * (1.0 + c), "{residual}");
+        prop_assert!(residual <= tolerance::force_solve(c), "{residual}");
         // and the closed form of the whole start-up state
         let start = oracle::all_sliding_accel(l, &Coefficients { mu, mu_plane, mu_wall: 0.0 }, Control::Total, c);
         for (a, b) in f.accel.iter().zip(&start) {
-            prop_assert!((a - b).abs() <= 64.0 * f64::EPSILON * (1.0 + c));
+            prop_assert!((a - b).abs() <= tolerance::force_solve(c));
         }
     }
 
@@ -56,7 +56,7 @@ proptest! {
         prop_assume!(f.is_ok());
         let a = f.unwrap().accel[0];
         let exact = oracle::one_cylinder_accel(mu_plane, mu_wall, c, w0.signum());
-        prop_assert!((a - exact).abs() <= 16.0 * f64::EPSILON * (1.0 + c), "{a} vs {exact}");
+        prop_assert!((a - exact).abs() <= tolerance::closed_form(c), "{a} vs {exact}");
     }
 
     /// Eq. (20): for a long counter-rotating array (p_1 ~ 0) its first internal contact sticks,

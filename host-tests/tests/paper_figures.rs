@@ -26,7 +26,7 @@ fn fig5_spin_up_slope_and_lock() {
             if !locked && w < 1.0 {
                 let exact = -1.0 + rate * smp.t;
                 assert!(
-                    (w - exact).abs() <= 8.0 * (n as f64 + 1.0) * f64::EPSILON,
+                    (w - exact).abs() <= tolerance::one_cylinder_steps(n as u64),
                     "dt {dt}: {w} vs {exact}"
                 );
             } else {

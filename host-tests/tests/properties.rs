@@ -9,10 +9,9 @@ use rollchain_host::dense_solve;
 use rollchain_host::oracle;
 use rollchain_host::sim::{build, Scene, StepperChoice};
 
-/// Round-off of `n` steps of an L-cylinder chain: a few roundings per step and cylinder,
-/// `64 (n + 1) L eps`.
+/// Round-off of `n` steps of an L-cylinder chain ([`tolerance::steps`]).
 fn roundoff(n: u64, l: usize) -> f64 {
-    64.0 * (n as f64 + 1.0) * l as f64 * f64::EPSILON
+    tolerance::steps(n, l, f64::EPSILON)
 }
 
 /// Angular velocities with exact zeros of the relative velocities mixed in, so that the
@@ -52,7 +51,7 @@ proptest! {
         let chain = build(&s).unwrap();
         let dense = dense_solve::solve(mu, mu_plane, mu_wall, control, c, &omega).unwrap();
         let scale = dense.normal.iter().chain(&dense.tangential).chain(&dense.reaction).fold(1.0f64, |m, x| m.max(x.abs()));
-        let tol = 64.0 * l as f64 * f64::EPSILON * scale;
+        let tol = tolerance::force_solve_chain(l, scale);
         match chain.forces() {
             Ok(f) => {
                 for (a, b) in f.normal.iter().zip(&dense.normal) { prop_assert!((a - b).abs() <= tol, "N {a} vs {b}"); }
@@ -237,7 +236,7 @@ fn counter_rotating_array_accelerates_as_eq17_case(
     // every step's tangential forces against Eq. (18): the recurrence (16) amplifies a
     // rounding by at most alpha per contact
     let alpha = oracle::alpha(mu_plane).unwrap();
-    let tol_t = 64.0 * f64::EPSILON * (1.0 + c) * alpha.powi(l as i32) * l as f64;
+    let tol_t = tolerance::counter_rotating_forces(c, alpha, l);
     for k in 1..l {
         let exact = oracle::counter_rotating_tangential(mu_plane, l, 0.0, 0.0, k).unwrap();
         for x in r.samples.iter().filter(|x| x.t > 0.0) {

@@ -5,6 +5,7 @@
 //! adds `1e-12 (1 + t a_max)` per cylinder.
 
 mod common;
+use common::tolerance;
 
 use rollchain::{
     Chain, Compression, Constant, Control, Float, Forces, Implicit, Oscillating, ParamError,
@@ -16,7 +17,7 @@ use rollchain_host::precision;
 use rollchain_host::sim::{build, LawChoice, Scene, StepperChoice};
 
 fn roundoff(n: u64, l: usize, eps: f64) -> f64 {
-    64.0 * (n as f64 + 1.0) * l as f64 * eps
+    tolerance::steps(n, l, eps)
 }
 
 fn run(scene: &Scene) -> Result<Vec<f64>, StepError> {
@@ -144,7 +145,10 @@ fn frictionless_plane() {
     s.omega0 = vec![0.5, 0.2, -0.1];
     let (e, reference) = error_vs_exact(&s);
     assert!(reference.outcome.is_ok());
-    assert!(e <= roundoff(100, 3, f64::EPSILON) + 3e-12, "{e}");
+    assert!(
+        e <= roundoff(100, 3, f64::EPSILON) + tolerance::rest_snap(3, 0.0, 0.0),
+        "{e}"
+    );
 }
 
 /// Large wall friction: mu'' = 1 jams a single cylinder at omega' = 0 (wall contact stuck,
@@ -315,7 +319,7 @@ fn threshold_between_patterns() {
         let (e, _) = error_vs_exact(&s);
         let a_max = common::accel_bound(&s, c);
         assert!(
-            e <= roundoff(800, 4, f64::EPSILON) + 4e-12 * (1.0 + t_end * a_max),
+            e <= roundoff(800, 4, f64::EPSILON) + tolerance::rest_snap(4, t_end, a_max),
             "C = {c}: {e}"
         );
         assert_eq!(signs(&run(&s).unwrap()), pattern(c), "C = {c}");
@@ -337,7 +341,7 @@ fn high_load_chatter() {
     assert!(reference.outcome.is_ok());
     assert_eq!(reference.omega_at(40.0), PLUS_MINUS);
     assert!(
-        err <= roundoff(40_000, 4, f64::EPSILON) + 4e-12 * 40.0,
+        err <= roundoff(40_000, 4, f64::EPSILON) + tolerance::rest_snap(4, 40.0, 1.0),
         "{err}"
     );
     assert_eq!(run(&implicit(s)).unwrap(), PLUS_MINUS);
@@ -393,7 +397,7 @@ fn tiny_time_step_keeps_time_and_angles() {
     assert_eq!(t, n as f64 * dt);
     assert_eq!(rolling.omega()[0], 1.0);
     assert!(
-        (rolling.angles()[0] - t).abs() <= 2.0 * f64::EPSILON * t,
+        (rolling.angles()[0] - t).abs() <= tolerance::compensated_angle(t),
         "{}",
         rolling.angles()[0] - t
     );
@@ -402,7 +406,7 @@ fn tiny_time_step_keeps_time_and_angles() {
     let ts = 1.0 / 0.3;
     let exact_angle = -ts + 0.3 * ts * ts + (t - ts);
     let err = (c.angles()[0] - exact_angle).abs();
-    assert!(err <= t * (ts / dt) * f64::EPSILON, "{err}");
+    assert!(err <= tolerance::rounded_increments(ts / dt, t), "{err}");
     assert_eq!(c.omega()[0], 1.0);
 }
 
@@ -419,7 +423,7 @@ fn huge_time_steps() {
             assert!(reference.outcome.is_ok());
             let a_max = common::accel_bound(&s, c);
             assert!(
-                e <= roundoff(steps, 4, f64::EPSILON) + 1e-12 * (1.0 + 600.0 * a_max) * 4.0,
+                e <= roundoff(steps, 4, f64::EPSILON) + tolerance::rest_snap(4, 600.0, a_max),
                 "dt = {dt}, C = {c}: {e}"
             );
             let w = run(&Scene::new(4, 0.4, 0.3, c, dt, steps)).expect("admissible");

@@ -6,6 +6,7 @@
 //! run against it may differ by `1e-12 (1 + t_end a_max)` on top.
 
 mod common;
+use common::tolerance;
 
 use proptest::prelude::*;
 use rollchain::{
@@ -16,7 +17,7 @@ use rollchain_host::oracle;
 use rollchain_host::sim::{build, DynForces, LawChoice, Scene, StepperChoice};
 
 fn roundoff(n: u64, l: usize) -> f64 {
-    64.0 * (n as f64 + 1.0) * l as f64 * f64::EPSILON
+    tolerance::steps(n, l, f64::EPSILON)
 }
 
 fn omega_series(scene: &Scene) -> Vec<Vec<f64>> {
@@ -65,7 +66,7 @@ fn implicit_two_cylinder_slope_at_dt_0_1() {
         if (n as f64 + 1.0) * dt < t_lock - 1e-9 {
             let s = (w[n + 1][0] - w[n][0]) / dt;
             assert!(
-                (s - slope).abs() <= 4.0 * f64::EPSILON * 2.0 / dt,
+                (s - slope).abs() <= tolerance::one_operation(2.0 / dt),
                 "step {n}: {s} vs {slope}"
             );
             assert_eq!(w[n + 1][1], -w[n + 1][0]);
@@ -108,12 +109,12 @@ fn implicit_counter_rotating_accel_matches_eq17() {
             let a = (chain.omega()[1] - before[1]) / dt;
             let eq17 = oracle::counter_rotating_accel(0.3, 3, exact_t[1], 0.0).unwrap();
             assert!(
-                (a - eq17).abs() <= 8.0 * f64::EPSILON / dt,
+                (a - eq17).abs() <= tolerance::short_sum(1.0 / dt),
                 "t' = {tb}: {a} vs Eq. (17) {eq17}"
             );
             for (k, (x, y)) in f.tangential.iter().zip(&exact_t).enumerate() {
                 assert!(
-                    (x - y).abs() <= 16.0 * f64::EPSILON * 1.4,
+                    (x - y).abs() <= tolerance::closed_form(0.4),
                     "T_{k}: {x} vs {y}"
                 );
             }
@@ -204,7 +205,7 @@ fn implicit_forces_are_the_exact_reference_s() {
             for (k, exact_k) in te.iter().enumerate() {
                 let tk = f.tangential_at(k).unwrap();
                 assert!(
-                    (tk - exact_k).abs() <= 16.0 * f64::EPSILON * (1.0 + c),
+                    (tk - exact_k).abs() <= tolerance::closed_form(c),
                     "C = {c}, step {n}: T_{k} = {tk} vs exact {exact_k}"
                 );
             }
@@ -297,7 +298,7 @@ proptest! {
         let reference = event_driven::integrate(&scene, t_end);
         prop_assume!(reference.outcome.is_ok());
         let a_max = common::accel_bound(&scene, c + l as f64 * mu_plane);
-        let tol = roundoff(scene.steps, l) + 1e-12 * (1.0 + t_end * a_max) * l as f64;
+        let tol = roundoff(scene.steps, l) + tolerance::rest_snap(l, t_end, a_max);
         match stepper_error(&scene, &reference) {
             Ok(e) => prop_assert!(e <= tol, "error {e} > {tol}"),
             Err(err) => prop_assert!(false, "implicit failed where the exact motion is admissible: {err}"),
@@ -413,7 +414,7 @@ fn explicit_regularized_refuses_unstable_steps() {
             }
             let expected = eps / rows.iter().fold(0.0f64, |m, r| m.max(*r));
             assert!(
-                (limit - expected).abs() <= 4.0 * f64::EPSILON * expected,
+                (limit - expected).abs() <= tolerance::one_operation(expected),
                 "{limit} vs {expected}"
             );
             ok.run(100).unwrap();

@@ -1,56 +1,12 @@
 #![allow(dead_code)]
-//! Shared helpers: a recorded run and the chatter bound that sets the tolerances.
+//! Shared helpers: a recorded run; the tolerances are in [`tolerance`].
+
+pub mod tolerance;
 
 use rollchain_host::sim::Scene;
 
-/// Bound on `|d omega'/d t'|` for any sign pattern at compression `c` (total or left):
-/// `|a_i| = 2 |T_{i-1} + T_i + S_i| <= 2 (mu_l N_{i-1} + mu_r N_i + mu' R_i)` with
-/// `N <= n_max`, `R <= 1 + 2 mu_max n_max`. `n_max` is the largest normal force seen.
-pub fn accel_bound(scene: &Scene, n_max: f64) -> f64 {
-    let m = scene.mu.max(scene.mu_wall);
-    2.0 * (2.0 * m * n_max + scene.mu_plane * (1.0 + 2.0 * m * n_max))
-}
-
-/// Chatter amplitude of the sign ansatz: one step of the largest acceleration, `dt a_max`.
-/// A single stuck contact's relative velocity, or a lone rolling cylinder's `omega' - 1`,
-/// stays within it once reached (each step moves at most that far past the fixed point and is
-/// then pushed back); along a stuck cluster of k contacts the deviations add up to k bands.
-pub fn chatter(scene: &Scene, n_max: f64) -> f64 {
-    scene.dt * accel_bound(scene, n_max)
-}
-
-/// What the contact transitions (releases and captures) of the exact reference cost the
-/// implicit stepper, which locates them to its step, under the drive
-/// `C(t') = C + A cos(w t')`. Between events the step is exact for the step-mean compression
-/// (the accelerations are affine in `C`, `a = a0 + C a1`, and the mean is exact). A stuck
-/// force leaves its cone at `t_r`; the stepper releases it from the start `t_s` of the step
-/// whose step-mean force (the force at the step's midpoint, to `O(dt^2)`) is outside the cone,
-/// so `|t_s - t_r| <= dt / 2`. The acceleration of the new state differs from the stepper's by
-/// `|a1| |C'| |t - t_r|` over that half step, so one release costs at most
-/// `|a1| |C'| dt^2 / 8` of velocity, with `a1` the exact reference's slope in the segment that
-/// the transition opens and `|C'| <= A w (|sin(w t_r)| + w dt)` over the step. A capture is located inside the step for
-/// the step-mean drive, so its time, and the velocities, are off by the same order. Second
-/// order, `K dt^2` per transition. A drive taken at the wrong time level (`C(t + dt)` for the
-/// step mean) costs as much at every step instead, `t / dt` times as much.
-pub fn release_allowance(
-    scene: &Scene,
-    reference: &rollchain_host::event_driven::Trajectory,
-) -> f64 {
-    let (amp, w, dt) = (scene.amplitude, scene.angular_frequency, scene.dt);
-    reference
-        .transitions
-        .iter()
-        .map(|&t| {
-            let k = reference.segments.partition_point(|s| s.t0 < t);
-            let slope = reference
-                .segments
-                .get(k)
-                .map_or(0.0, |s| s.a1.iter().fold(0.0f64, |m, a| m.max(a.abs())));
-            let rate = amp * w * ((w * t).sin().abs() + w * dt);
-            0.125 * slope * rate * dt * dt
-        })
-        .sum()
-}
+#[allow(unused_imports)]
+pub use tolerance::{accel_bound, chatter, release_allowance};
 
 pub use rollchain_host::scenes::Recorded;
 
