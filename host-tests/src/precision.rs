@@ -1,5 +1,5 @@
 //! Error against run time: every stepper on a fixed set of scenes at time steps spanning four
-//! decades, measured against the exact event-driven reference ([`crate::exact`]).
+//! decades, measured against the exact event-driven reference ([`crate::event_driven`]).
 //!
 //! For each run: the maximum over cylinders and steps of `|omega' - omega'_exact|`, its time
 //! average (the mean over steps of the maximum over cylinders), the largest error of the time
