@@ -10,8 +10,8 @@
 use core::hint::black_box;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use rollchain::{
-    Chain, Constant, Control, Float, Forces, Implicit, Oscillating, Params, Ramp, Regularized,
-    Stepper, WallFriction,
+    Chain, Compression, Constant, Control, Float, Fluctuating, Forces, Implicit, Oscillating,
+    Params, Ramp, Regularized, Stepper, WallFriction,
 };
 use std::time::Duration;
 
@@ -123,6 +123,29 @@ fn bench_variants(cr: &mut Criterion) {
     g.bench_function("cosine_drive", |bn| {
         bn.iter(|| black_box(&mut cosine).step().unwrap())
     });
+    let random = Fluctuating::new(compression::<f64>(L), 0.01, 10.0, 1).unwrap();
+    let mut noisy = Chain::<f64, L, _>::new(p, Control::Total, random, 0.01).unwrap();
+    noisy.run(2000).unwrap();
+    g.bench_function("random_drive", |bn| {
+        bn.iter(|| black_box(&mut noisy).step().unwrap())
+    });
+    g.finish();
+    // the drives alone: one evaluation C(t') at a time that advances by dt
+    let mut g = cr.benchmark_group("drive/f64");
+    let drives: [(&str, &dyn Fn(f64) -> f64); 3] = [
+        ("constant", &|t| c.at(t)),
+        ("cosine", &|t| osc.at(t)),
+        ("random", &|t| random.at(t)),
+    ];
+    for (name, at) in drives {
+        let mut t = 0.0;
+        g.bench_function(name, |bn| {
+            bn.iter(|| {
+                t += 0.01;
+                at(black_box(t))
+            })
+        });
+    }
     g.finish();
 }
 

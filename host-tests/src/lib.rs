@@ -92,8 +92,10 @@ pub fn oracle_report(
 }
 
 /// The oracle's predictions for a simulated scene (constant-compression predictions only when
-/// the drive amplitude is zero).
+/// the compression is constant).
 pub fn predictions(scene: &sim::Scene) -> Value {
-    let constant = (scene.amplitude == 0.0).then_some((scene.control, scene.compression));
+    let constant = scene
+        .constant_compression()
+        .then_some((scene.control, scene.compression));
     oracle_report(&scene.coefficients(), constant, Some(scene.cylinders))
 }

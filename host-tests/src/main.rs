@@ -13,7 +13,7 @@ use rollchain_host::predictions;
 use rollchain_host::run::{csv_header, csv_row, run_with_progress, AtomicCsv, RunError};
 use rollchain_host::scenes::{self, SceneName};
 use rollchain_host::sim::{
-    cylinder_count, BuildError, LawChoice, Scene, StepperChoice, StepperKind,
+    cylinder_count, BuildError, LawChoice, Noise, Scene, StepperChoice, StepperKind,
 };
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -248,6 +248,18 @@ struct SimulateArgs {
     /// Drive angular frequency W = 2 pi nu (units of g / v_p; needs --amplitude).
     #[arg(long, allow_negative_numbers = true, value_parser = non_negative_arg, requires = "amplitude")]
     angular_frequency: Option<f64>,
+    /// Random drive: standard deviation sigma of a stationary random compression about the
+    /// --total or --left value (units of m g, >= 0; needs --correlation-time; not with
+    /// --amplitude).
+    #[arg(long, allow_negative_numbers = true, value_parser = non_negative_arg, requires = "correlation_time", conflicts_with = "amplitude")]
+    noise: Option<f64>,
+    /// Correlation time T of the random drive, the integral of its autocorrelation (units of
+    /// v_p / g, > 0; needs --noise).
+    #[arg(long, allow_negative_numbers = true, value_parser = positive_arg, requires = "noise")]
+    correlation_time: Option<f64>,
+    /// Seed of the random drive (default 0; needs --noise).
+    #[arg(long, requires = "noise")]
+    seed: Option<u64>,
     /// Reduced time step dt' (> 0).
     #[arg(long, allow_negative_numbers = true, value_parser = positive_arg)]
     dt: f64,
@@ -346,6 +358,11 @@ fn simulate_scene(a: &SimulateArgs) -> Result<Scene, Failure> {
         compression: value,
         amplitude: a.amplitude.unwrap_or(0.0),
         angular_frequency: a.angular_frequency.unwrap_or(0.0),
+        noise: a.noise.map(|sigma| Noise {
+            sigma,
+            correlation_time: a.correlation_time.unwrap_or(1.0),
+            seed: a.seed.unwrap_or(0),
+        }),
         dt: a.dt,
         steps: a.steps,
         omega0: a.omega0.clone(),
@@ -421,6 +438,7 @@ fn simulate(a: SimulateArgs) -> Result<(), Failure> {
         let mut v = serde_json::to_value(&summary)?;
         v["oracle"] = oracle;
         v["stepper"] = serde_json::to_value(scene.stepper)?;
+        v["drive"] = scene.drive_json();
         println!("{}", serde_json::to_string(&v)?);
     } else {
         let text = format!(

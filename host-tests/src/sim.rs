@@ -2,21 +2,34 @@
 //! `L = 1..=256` (f64, wall friction by value, angles kept), behind a trait object.
 
 use rollchain::{
-    Angles, Backward, Chain, Compression, Constant, Control, ForceSink, Forces, Forward, Implicit,
-    Oscillating, Params, Ramp, Regularized, Sign, StepContext, StepError, Stepper, Tanh,
-    WallFriction, Walls,
+    Angles, Backward, Chain, Compression, Constant, Control, Fluctuating, ForceSink, Forces,
+    Forward, Implicit, Oscillating, Params, Ramp, Regularized, Sign, StepContext, StepError,
+    Stepper, Tanh, WallFriction, Walls,
 };
 
 /// Largest chain length the host programs accept.
 pub const MAX_CYLINDERS: usize = 256;
 
-/// A compression drive chosen at run time: constant or `mean + A cos(w t')`.
+/// A compression drive chosen at run time: constant, `mean + A cos(w t')`, or fluctuating.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Drive {
     /// `C(t') = C`.
     Constant(Constant<f64>),
     /// `C(t') = mean + A cos(w t')`.
     Oscillating(Oscillating<f64>),
+    /// A stationary random compression ([`Fluctuating`]).
+    Fluctuating(Fluctuating<f64>),
+}
+
+/// The fluctuation of a scene's compression about its mean ([`Fluctuating`]).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Noise {
+    /// Standard deviation `sigma` (m g).
+    pub sigma: f64,
+    /// Correlation time `T = integral_0^inf rho` (reduced time).
+    pub correlation_time: f64,
+    /// Seed of the drive.
+    pub seed: u64,
 }
 
 impl Compression<f64> for Drive {
@@ -25,6 +38,7 @@ impl Compression<f64> for Drive {
         match self {
             Drive::Constant(c) => c.at(t),
             Drive::Oscillating(o) => o.at(t),
+            Drive::Fluctuating(r) => r.at(t),
         }
     }
     #[inline]
@@ -32,6 +46,7 @@ impl Compression<f64> for Drive {
         match self {
             Drive::Constant(c) => c.mean_over(t0, t1),
             Drive::Oscillating(o) => o.mean_over(t0, t1),
+            Drive::Fluctuating(r) => r.mean_over(t0, t1),
         }
     }
 }
@@ -216,6 +231,8 @@ pub struct Scene {
     pub amplitude: f64,
     /// Drive angular frequency `w = 2 pi nu` (g / v_p).
     pub angular_frequency: f64,
+    /// A random fluctuation of the compression about its mean (instead of the cosine).
+    pub noise: Option<Noise>,
     /// Reduced time step.
     pub dt: f64,
     /// Number of steps.
@@ -245,6 +262,7 @@ impl Scene {
             compression,
             amplitude: 0.0,
             angular_frequency: 0.0,
+            noise: None,
             dt,
             steps,
             omega0: Vec::new(),
@@ -270,7 +288,12 @@ impl Scene {
     /// units of m g; `_X` is a subscript in [`crate::plot`]).
     pub fn parameters(&self) -> String {
         let force = self.controlled_force();
-        let drive = if self.amplitude == 0.0 {
+        let drive = if let Some(n) = self.noise {
+            format!(
+                "{} ± {} (random, T′ = {}, seed {})",
+                self.compression, n.sigma, n.correlation_time, n.seed
+            )
+        } else if self.amplitude == 0.0 {
             format!("{}", self.compression)
         } else {
             format!(
@@ -314,9 +337,40 @@ impl Scene {
         format!("{stepper}, Δt′ = {}, {start}", self.dt)
     }
 
+    /// Whether the compression is constant (no cosine, no fluctuation).
+    pub fn constant_compression(&self) -> bool {
+        self.amplitude == 0.0 && self.noise.is_none()
+    }
+
+    /// The drive as `--json` reports it: `kind` (`constant`, `cosine`, `random`), `mean`,
+    /// and the kind's parameters.
+    pub fn drive_json(&self) -> serde_json::Value {
+        match self.noise {
+            Some(n) => serde_json::json!({
+                "kind": "random",
+                "mean": self.compression,
+                "sigma": n.sigma,
+                "correlation_time": n.correlation_time,
+                "seed": n.seed,
+            }),
+            None if self.amplitude == 0.0 => {
+                serde_json::json!({ "kind": "constant", "mean": self.compression })
+            }
+            None => serde_json::json!({
+                "kind": "cosine",
+                "mean": self.compression,
+                "amplitude": self.amplitude,
+                "angular_frequency": self.angular_frequency,
+            }),
+        }
+    }
+
     /// The compression drive of this scene.
     pub fn drive(&self) -> Result<Drive, rollchain::ParamError> {
-        if self.amplitude == 0.0 {
+        if let Some(n) = self.noise {
+            let r = Fluctuating::new(self.compression, n.sigma, n.correlation_time, n.seed)?;
+            Ok(Drive::Fluctuating(r))
+        } else if self.amplitude == 0.0 {
             Ok(Drive::Constant(Constant::new(self.compression)?))
         } else {
             Ok(Drive::Oscillating(Oscillating::new(

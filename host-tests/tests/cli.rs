@@ -4,6 +4,8 @@
 //! goes through symbolic links or to standard output; options that would do nothing are
 //! refused.
 
+mod common;
+use common::tolerance;
 use std::process::Command;
 
 fn rollchain(args: &[&str]) -> std::process::Output {
@@ -139,6 +141,51 @@ fn simulate_writes_csv_with_forces_and_drive() {
         assert!((r[ci] - (2.0 + 0.1 * (0.5 * r[0]).cos())).abs() < 1e-14);
         assert!((r[n0] + r[nl] - r[ci]).abs() < 1e-14);
     }
+}
+
+/// The random drive: `--json` reports it, the CSV's compression column is the kernel's
+/// `Fluctuating` drive at each sample time bit for bit (the sign stepper's forces at `t'` are
+/// those of `C(t')`), the chain closes on it, and `--noise` with `--amplitude` is refused.
+#[test]
+fn simulate_with_the_random_drive() {
+    let d = tmpdir("noise");
+    let csv = d.join("run.csv");
+    let csv_arg = csv.to_str().unwrap();
+    let drive = ["--noise", "0.05", "--correlation-time", "2", "--seed", "11"];
+    let mut args = fig7(&drive);
+    args.extend([
+        "--steps", "400", "--every", "10", "--forces", "--json", "--csv", csv_arg,
+    ]);
+    let v = json_of(&rollchain(&args));
+    let expected = serde_json::json!({
+        "kind": "random", "mean": 1.4, "sigma": 0.05, "correlation_time": 2.0, "seed": 11
+    });
+    assert_eq!(v["drive"], expected);
+    let kernel = rollchain::Fluctuating::<f64>::new(1.4, 0.05, 2.0, 11).unwrap();
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let (ci, n0, nl) = (col("compression"), col("N0"), col("N4"));
+    let mut varying = 0;
+    for l in lines {
+        let r: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+        let c = rollchain::Compression::at(&kernel, r[0]);
+        assert_eq!(r[ci], c, "t' = {}", r[0]);
+        assert!((r[n0] + r[nl] - c).abs() <= tolerance::short_sum(1.0 + c));
+        varying += usize::from(c != 1.4);
+    }
+    assert_eq!(varying, 41);
+    let mut both = fig7(&drive);
+    both.extend([
+        "--amplitude",
+        "0.1",
+        "--angular-frequency",
+        "1",
+        "--steps",
+        "10",
+    ]);
+    assert_refused(&both, 2, "--amplitude", &d.join("none.csv"));
 }
 
 /// `args` must fail with exit status `code`, one line on stderr containing `needle`, nothing

@@ -4,12 +4,12 @@
 //! that the kernel computes the same bits on both targets, transcendentals (libm) included.
 
 use rollchain::{
-    Angles, Chain, Constant, Control, Float, Implicit, Oscillating, Params, Regularized, Sign,
-    Stepper, Tanh, WallFriction,
+    Angles, Chain, Constant, Control, Float, Fluctuating, Implicit, Oscillating, Params,
+    Regularized, Sign, Stepper, Tanh, WallFriction,
 };
 
 /// Number of cases [`digest`] knows.
-pub const CASES: u32 = 7;
+pub const CASES: u32 = 9;
 
 fn fnv(hash: u64, bits: u64) -> u64 {
     let mut h = hash;
@@ -49,7 +49,9 @@ pub extern "C" fn cases() -> u32 {
 /// 0: Fig. 7 at 1.4 (f64); 1: Fig. 8, 1.58 + 0.2 cos(0.2 t') (f64, libm cos);
 /// 2: the same in f32; 3: L = 16 with wall friction and left control (f64);
 /// 4: case 1 with the implicit stepper (f64); 5: the same in f32;
-/// 6: Fig. 6's pair with the implicit regularised tanh law (f64, libm tanh).
+/// 6: Fig. 6's pair with the implicit regularised tanh law (f64, libm tanh);
+/// 7: Fig. 7's chain under the fluctuating drive 1.58 +- 0.05, T = 5, seed 7 (f64, libm log,
+/// sqrt, cos); 8: the same drive on the left force, implicit stepper, in f32.
 #[no_mangle]
 pub extern "C" fn digest(case: u32) -> u64 {
     let f64p = |mu, mu_plane, mu_wall| Params::with_wall_friction(mu, mu_plane, mu_wall);
@@ -128,6 +130,31 @@ pub extern "C" fn digest(case: u32) -> u64 {
             };
             match Chain::<f64, 2, _, _>::new(p, Control::Total, c, 0.01) {
                 Ok(ch) => run(&mut ch.with_stepper(r).with_angles(), 2000),
+                Err(_) => 0,
+            }
+        }
+        7 => {
+            let Ok(p) = f64p(0.4, 0.3, 0.0) else { return 0 };
+            let Ok(c) = Fluctuating::new(1.58, 0.05, 5.0, 7) else {
+                return 0;
+            };
+            match Chain::<f64, 4, _, _>::new(p, Control::Total, c, 0.015) {
+                Ok(ch) => run(&mut ch.with_angles(), 20_000),
+                Err(_) => 0,
+            }
+        }
+        8 => {
+            let Ok(p) = Params::<f32, _>::with_wall_friction(0.4f32, 0.3, 0.0) else {
+                return 0;
+            };
+            let Ok(c) = Fluctuating::new(0.79f32, 0.025, 5.0, 7) else {
+                return 0;
+            };
+            match Chain::<f32, 4, _, _>::new(p, Control::Left, c, 0.015) {
+                Ok(ch) => run(
+                    &mut ch.with_stepper(Implicit::<4>::default()).with_angles(),
+                    20_000,
+                ),
                 Err(_) => 0,
             }
         }

@@ -1,0 +1,172 @@
+//! The fluctuating drive (`src/fluctuating.rs`) against its documented process: sample mean,
+//! standard deviation and autocorrelation against `mean`, `sigma` and
+//! `rho(tau) = (3/2) B3(tau / h)` within their statistical errors; the correlation time as
+//! the integral of `rho`; bit reproducibility and the exact step mean.
+
+mod common;
+use common::tolerance;
+use rollchain::{Compression, Fluctuating};
+
+/// The cubic B-spline (the hat convolved with itself).
+fn b3(x: f64) -> f64 {
+    let a = x.abs();
+    if a <= 1.0 {
+        2.0 / 3.0 - a * a + a * a * a / 2.0
+    } else if a <= 2.0 {
+        (2.0 - a).powi(3) / 6.0
+    } else {
+        0.0
+    }
+}
+
+/// The documented autocorrelation.
+fn rho(tau: f64, h: f64) -> f64 {
+    1.5 * b3(tau / h)
+}
+
+/// `integral_a^b f` by Simpson's rule on `n` (even) intervals.
+fn simpson(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> f64 {
+    let h = (b - a) / n as f64;
+    let inner: f64 = (1..n)
+        .map(|i| f(a + i as f64 * h) * if i % 2 == 1 { 4.0 } else { 2.0 })
+        .sum();
+    (f(a) + f(b) + inner) * h / 3.0
+}
+
+/// The documented `rho` integrates to `T = 3 h / 4` and starts at 1. `rho` is a cubic on
+/// `[0, h]` and `[h, 2 h]`, so Simpson's rule on those pieces is exact to round-off.
+#[test]
+fn documented_autocorrelation_integrates_to_the_correlation_time() {
+    let c = Fluctuating::<f64>::new(1.0, 0.1, 3.0, 1).unwrap();
+    let h = c.knot_spacing();
+    assert_eq!(h, 4.0 * 3.0 / 3.0);
+    let integral = simpson(|t| rho(t, h), 0.0, h, 2) + simpson(|t| rho(t, h), h, 2.0 * h, 2);
+    assert!(
+        (integral - 3.0).abs() <= tolerance::closed_form(3.0),
+        "{integral}"
+    );
+    assert_eq!(rho(0.0, h), 1.0);
+}
+
+/// Sample statistics of a long record (`n` samples at an interval incommensurate with the
+/// knot spacing, so that the sample times fall evenly between knots) against the documented
+/// ones. Statistical errors of a Gaussian process over a record of duration `D`:
+/// `var(mean) = 2 sigma^2 T / D`, `var(s^2) = 4 sigma^4 I / D`, and for the autocorrelation
+/// at any lag (Bartlett's formula, each of its four terms bounded by Cauchy-Schwarz)
+/// `var(rho_hat) <= 16 I / D`, with `I = integral_0^inf rho^2 = (9/4) h (151/630)` (the
+/// integral of `B3^2` over the line is `B7(0) = 151/315`). Each estimate is held to 4 of its
+/// standard errors; 4 standard deviations or a bias of the variance at a fixed phase (up to
+/// 3/2) are caught: the knot deviation without its `sqrt(3/2)` moves the variance by a
+/// third, 140 standard errors.
+#[test]
+fn sample_statistics_match_the_documented_process() {
+    let (mean, sigma, t_corr) = (1.6, 0.2, 3.0);
+    let c = Fluctuating::<f64>::new(mean, sigma, t_corr, 42).unwrap();
+    // the documented knot spacing, from T alone
+    let h = 4.0 * t_corr / 3.0;
+    let dt = h / std::f64::consts::PI; // incommensurate with h
+    let n = 1_300_000usize;
+    let x: Vec<f64> = (0..n).map(|i| c.at(i as f64 * dt)).collect();
+    let d = n as f64 * dt;
+    let m = x.iter().sum::<f64>() / n as f64;
+    let cov = |lag: usize| {
+        let k = n - lag;
+        (0..k).map(|i| (x[i] - m) * (x[i + lag] - m)).sum::<f64>() / k as f64
+    };
+    let s2 = cov(0);
+    let i_rho2 = 2.25 * h * 151.0 / 630.0;
+    let se_mean = (2.0 * sigma * sigma * t_corr / d).sqrt();
+    let se_var = (4.0 * sigma.powi(4) * i_rho2 / d).sqrt();
+    let se_rho = (16.0 * i_rho2 / d).sqrt();
+    assert!(
+        (m - mean).abs() <= 4.0 * se_mean,
+        "mean {m} vs {mean} (se {se_mean})"
+    );
+    assert!(
+        (s2 - sigma * sigma).abs() <= 4.0 * se_var,
+        "variance {s2} vs {} (se {se_var})",
+        sigma * sigma
+    );
+    for lag in 1..=8 {
+        let tau = lag as f64 * dt;
+        let measured = cov(lag) / s2;
+        let expected = rho(tau, h);
+        assert!(
+            (measured - expected).abs() <= 4.0 * se_rho,
+            "rho({tau:.3}) = {measured} vs {expected} (se {se_rho})"
+        );
+    }
+}
+
+/// The same seed gives the same bits at every time, in any order of evaluation; another seed
+/// gives another drive; f32 is the f64 drive rounded once.
+#[test]
+fn drive_is_a_pure_function_of_seed_and_time() {
+    let a = Fluctuating::<f64>::new(1.6, 0.2, 3.0, 42).unwrap();
+    let b = Fluctuating::<f64>::new(1.6, 0.2, 3.0, 42).unwrap();
+    let other = Fluctuating::<f64>::new(1.6, 0.2, 3.0, 43).unwrap();
+    let times: Vec<f64> = (0..2000).map(|i| i as f64 * 0.37).collect();
+    let forwards: Vec<u64> = times.iter().map(|&t| a.at(t).to_bits()).collect();
+    let backwards: Vec<u64> = times.iter().rev().map(|&t| b.at(t).to_bits()).collect();
+    assert!(forwards.iter().eq(backwards.iter().rev()));
+    let differ = times.iter().filter(|&&t| a.at(t) != other.at(t)).count();
+    assert!(
+        differ > 1990,
+        "seeds 42 and 43 agree at {} times",
+        2000 - differ
+    );
+    let single = Fluctuating::<f32>::new(1.6f32, 0.2, 3.0, 42).unwrap();
+    let wide = Fluctuating::<f64>::new(1.6f32 as f64, 0.2f32 as f64, 3.0, 42).unwrap();
+    for i in 0..2000 {
+        let t = i as f32 * 0.37;
+        assert_eq!(single.at(t), wide.at(t as f64) as f32, "t' = {t}");
+    }
+}
+
+/// The drive passes through its knots and is linear between them; the step mean is the exact
+/// integral (trapezoids over the pieces between knots, each exact for a linear piece) for
+/// steps inside one piece and across many. Round-off: a few operations on values of size
+/// `mean + 4 sigma_k`.
+#[test]
+fn drive_interpolates_its_knots_and_its_mean_is_exact() {
+    let c = Fluctuating::<f64>::new(1.6, 0.2, 3.0, 9).unwrap();
+    let scale = 1.6 + 4.0 * 0.2 * 1.5f64.sqrt();
+    for k in 0..50 {
+        let (t0, t1) = (c.knot_time(k), c.knot_time(k + 1));
+        assert!((c.at(t0) - c.knot(k)).abs() <= tolerance::short_sum(scale));
+        let mid = 0.5 * (c.knot(k) + c.knot(k + 1));
+        assert!((c.at(0.5 * (t0 + t1)) - mid).abs() <= tolerance::short_sum(scale));
+    }
+    // [t0, t1] over many knots: the pieces' trapezoids, from the knots themselves
+    let (t0, t1) = (0.3, 40.0);
+    let mut edges = vec![t0];
+    edges.extend(
+        (0..40)
+            .map(|k| c.knot_time(k))
+            .filter(|&t| t > t0 && t < t1),
+    );
+    edges.push(t1);
+    let integral: f64 = edges
+        .windows(2)
+        .map(|w| 0.5 * (c.at(w[0]) + c.at(w[1])) * (w[1] - w[0]))
+        .sum();
+    let mean = c.mean_over(t0, t1);
+    let tol = tolerance::steps(edges.len() as u64, 1, f64::EPSILON) * scale;
+    assert!((mean - integral / (t1 - t0)).abs() <= tol, "{mean}");
+    // inside one piece the mean is the midpoint value
+    let (a, b) = (c.knot_time(3) + 0.1, c.knot_time(3) + 0.5);
+    assert!((c.mean_over(a, b) - c.at(0.5 * (a + b))).abs() <= tolerance::short_sum(scale));
+}
+
+/// Bad parameters are typed errors naming the parameter.
+#[test]
+fn fluctuating_parameters_are_checked() {
+    let e = Fluctuating::<f64>::new(1.0, -0.1, 3.0, 0).unwrap_err();
+    assert_eq!(e.name, "sigma");
+    let e = Fluctuating::<f64>::new(1.0, 0.1, 0.0, 0).unwrap_err();
+    assert_eq!(e.name, "correlation_time");
+    let e = Fluctuating::<f64>::new(1.0, 0.1, f64::MAX, 0).unwrap_err();
+    assert_eq!((e.name, e.value), ("correlation_time", f64::MAX));
+    let e = Fluctuating::<f64>::new(f64::NAN, 0.1, 1.0, 0).unwrap_err();
+    assert_eq!(e.name, "compression");
+}
