@@ -3,12 +3,14 @@
 //!
 //! While the contact states hold, the equations (8)-(10) with the contact laws are linear and
 //! the compression enters only the control's right-hand side, so every force and acceleration
-//! is affine in `C`: `a(C) = a0 + C a1`. With `C(t') = C0 + A cos(w t')` the angular velocities
+//! is affine in `C`: `a(C) = a0 + C a1`. With `C(t') = C0 + A cos(w t')`, or the fluctuating
+//! drive (piecewise linear between knots, integrated exactly), the angular velocities
 //! are then `omega(t') = omega(t0) + a0 (t' - t0) + a1 integral_{t0}^{t'} C`, exactly. The
 //! integrator advances from one change of contact state to the next:
 //!
 //! * a sliding contact's relative velocity reaching zero (linear in `t'` at constant drive:
-//!   solved exactly; otherwise sampled at 1/200 of the period and bisected to round-off);
+//!   solved exactly; otherwise sampled at 1/200 of the period (1/16 of the knot spacing of the
+//!   random drive) and bisected to round-off);
 //! * a stuck contact's force leaving its cone, or a normal force or reaction reaching zero
 //!   (affine in `C(t')`; only with a varying drive).
 //!
@@ -70,10 +72,8 @@ pub struct Segment {
 /// The exact trajectory.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Trajectory {
-    /// Scene parameters used.
-    c0: f64,
-    amp: f64,
-    w: f64,
+    /// The drive followed.
+    drive: Schedule,
     /// Segments in time order, covering `[0, end]`.
     pub segments: Vec<Segment>,
     /// First time each contact locked (became stuck after sliding or at the start).
@@ -128,6 +128,9 @@ pub enum EventError {
         /// `R_i` (m g).
         reaction: f64,
     },
+    /// The scene's drive was refused.
+    #[error("drive: {0}")]
+    Drive(rollchain::ParamError),
     /// More events than the integrator allows.
     #[error("more than {limit} events by t' = {time}")]
     TooManyEvents {
@@ -141,7 +144,7 @@ pub enum EventError {
 impl Trajectory {
     /// `integral_{t0}^{t} C`.
     fn integral(&self, t0: f64, t: f64) -> f64 {
-        drive_integral(self.c0, self.amp, self.w, t0, t)
+        self.drive.integral(t0, t)
     }
     /// End of the computed trajectory.
     pub fn end(&self) -> f64 {
@@ -152,7 +155,7 @@ impl Trajectory {
     pub fn tangential_at(&self, t: f64) -> Vec<f64> {
         let k = self.segments.partition_point(|s| s.t1 <= t);
         let s = &self.segments[k.min(self.segments.len() - 1)];
-        let c = self.c0 + self.amp * (self.w * t).cos();
+        let c = self.drive.at(t);
         s.tan0.iter().zip(&s.tan1).map(|(a, b)| a + c * b).collect()
     }
     /// `omega'(t)` (clamped to the computed range).
@@ -168,6 +171,60 @@ impl Trajectory {
             .zip(&s.a1)
             .map(|((w, a0), a1)| w + a0 * dt + a1 * i)
             .collect()
+    }
+}
+
+/// The drive the solution follows: `C0 + A cos(w t')` (constant for `A = 0`), or the
+/// fluctuating drive, piecewise linear between its knots.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Schedule {
+    Cosine { c0: f64, amp: f64, w: f64 },
+    Random(rollchain::Fluctuating<f64>),
+}
+
+impl Schedule {
+    /// The scene's drive.
+    fn of(scene: &Scene) -> Result<Self, rollchain::ParamError> {
+        Ok(match scene.drive()? {
+            crate::sim::Drive::Fluctuating(r) => Schedule::Random(r),
+            _ => Schedule::Cosine {
+                c0: scene.compression,
+                amp: scene.amplitude,
+                w: scene.angular_frequency,
+            },
+        })
+    }
+    /// `C(t)`.
+    fn at(&self, t: f64) -> f64 {
+        match *self {
+            Schedule::Cosine { c0, amp, w } => c0 + amp * (w * t).cos(),
+            Schedule::Random(r) => rollchain::Compression::at(&r, t),
+        }
+    }
+    /// `integral_{t0}^{t} C`, exact.
+    fn integral(&self, t0: f64, t: f64) -> f64 {
+        match *self {
+            Schedule::Cosine { c0, amp, w } => drive_integral(c0, amp, w, t0, t),
+            Schedule::Random(r) if t > t0 => {
+                rollchain::Compression::mean_over(&r, t0, t) * (t - t0)
+            }
+            Schedule::Random(r) => rollchain::Compression::at(&r, t0) * (t - t0),
+        }
+    }
+    /// Whether `C` changes in time (then forces may reach their bounds between events).
+    fn varying(&self) -> bool {
+        match *self {
+            Schedule::Cosine { amp, w, .. } => amp != 0.0 && w != 0.0,
+            Schedule::Random(r) => r.sigma() > 0.0,
+        }
+    }
+    /// The sampling interval of the event search under a varying drive: 1/200 of the cosine's
+    /// period, 1/16 of the random drive's knot spacing.
+    fn sample_interval(&self) -> f64 {
+        match *self {
+            Schedule::Cosine { w, .. } => std::f64::consts::TAU / w / 200.0,
+            Schedule::Random(r) => r.knot_spacing() / 16.0,
+        }
     }
 }
 
@@ -237,9 +294,7 @@ struct Integrator {
     mup: f64,
     muw: f64,
     control: Control,
-    c0: f64,
-    amp: f64,
-    w: f64,
+    drive: Schedule,
 }
 
 /// Clusters and grounds of a set of states (left to right, as the kernel).
@@ -261,7 +316,7 @@ impl Integrator {
         }
     }
     fn c_at(&self, t: f64) -> f64 {
-        self.c0 + self.amp * (self.w * t).cos()
+        self.drive.at(t)
     }
     /// Relative velocity of contact `k` from per-cylinder values (walls do not move).
     fn u(&self, v: &[f64], k: usize) -> f64 {
@@ -582,20 +637,27 @@ fn i1(j: usize) -> usize {
 /// are not used).
 pub fn integrate(scene: &Scene, t_end: f64) -> Trajectory {
     let l = scene.cylinders;
+    let (drive, refused) = match Schedule::of(scene) {
+        Ok(d) => (d, None),
+        Err(e) => (
+            Schedule::Cosine {
+                c0: f64::NAN,
+                amp: 0.0,
+                w: 0.0,
+            },
+            Some(e),
+        ),
+    };
     let g = Integrator {
         l,
         mu: scene.mu,
         mup: scene.mu_plane,
         muw: scene.mu_wall,
         control: scene.control,
-        c0: scene.compression,
-        amp: scene.amplitude,
-        w: scene.angular_frequency,
+        drive,
     };
     let mut traj = Trajectory {
-        c0: g.c0,
-        amp: g.amp,
-        w: g.w,
+        drive,
         segments: Vec::new(),
         locks: Vec::new(),
         events: 0,
@@ -616,6 +678,10 @@ pub fn integrate(scene: &Scene, t_end: f64) -> Trajectory {
     let mut locked: std::collections::BTreeSet<ContactId> = Default::default();
     let mut t = 0.0;
     let max_events = 200_000usize;
+    if let Some(e) = refused {
+        traj.outcome = Err(EventError::Drive(e));
+        t = t_end;
+    }
     while t < t_end {
         let (m, st, x) = match g.states(t, &omega, &modes) {
             Ok(v) => v,
@@ -760,13 +826,13 @@ impl<'a> Piece<'a> {
     }
 
     fn varying(&self) -> bool {
-        self.g.amp != 0.0 && self.g.w != 0.0
+        self.g.drive.varying()
     }
 
     /// The velocities at `tt` (exact for the drive).
     fn omega_at(&self, tt: f64) -> Vec<f64> {
         let g = self.g;
-        let i = drive_integral(g.c0, g.amp, g.w, self.t, tt);
+        let i = g.drive.integral(self.t, tt);
         (0..g.l)
             .map(|j| self.omega[j] + self.a0[j] * (tt - self.t) + self.a1[j] * i)
             .collect()
@@ -874,12 +940,11 @@ impl<'a> Piece<'a> {
         t_next
     }
 
-    /// Under a varying drive: sample the margin at 1/200 of the period, then bisect its first
-    /// sign change to round-off.
+    /// Under a varying drive: sample the margin ([`Schedule::sample_interval`]), then bisect
+    /// its first sign change to round-off.
     fn bisected_event(&self, t_end: f64) -> f64 {
         let t = self.t;
-        let period = std::f64::consts::TAU / self.g.w;
-        let h = (period / 200.0).min(t_end - t).max(1e-12);
+        let h = self.g.drive.sample_interval().min(t_end - t).max(1e-12);
         let start = t + 1e-12 * (1.0 + t.abs());
         let mut lo = start;
         let mut found = false;

@@ -158,6 +158,26 @@ fn drive_interpolates_its_knots_and_its_mean_is_exact() {
     assert!((c.mean_over(a, b) - c.at(0.5 * (a + b))).abs() <= tolerance::short_sum(scale));
 }
 
+/// `integral_{t0}^{t1} C` from the drive's values at the knots and the ends (trapezoids over
+/// the pieces between knots, exact for a linear piece), and the number of pieces: independent
+/// of the drive's own `mean_over`.
+fn integral_from_knots(c: &Fluctuating<f64>, t0: f64, t1: f64) -> (f64, u64) {
+    let mut edges = vec![t0];
+    let first = ((t0 - c.knot_time(0)) / c.knot_spacing()).floor() as i64;
+    edges.extend(
+        (first..)
+            .map(|k| c.knot_time(k))
+            .skip_while(|&t| t <= t0)
+            .take_while(|&t| t < t1),
+    );
+    edges.push(t1);
+    let sum = edges
+        .windows(2)
+        .map(|w| 0.5 * (c.at(w[0]) + c.at(w[1])) * (w[1] - w[0]))
+        .sum();
+    (sum, edges.len() as u64 - 1)
+}
+
 /// Bad parameters are typed errors naming the parameter.
 #[test]
 fn fluctuating_parameters_are_checked() {
@@ -169,4 +189,54 @@ fn fluctuating_parameters_are_checked() {
     assert_eq!((e.name, e.value), ("correlation_time", f64::MAX));
     let e = Fluctuating::<f64>::new(f64::NAN, 0.1, 1.0, 0).unwrap_err();
     assert_eq!(e.name, "compression");
+}
+
+/// One cylinder between rough walls, rotating backwards under the random total: while its
+/// contacts slide, `d omega'/d t' = a(C) = 2 mu' / (1 + mu' mu'') + 2 mu'' C(t')` (the
+/// oracle's closed form, affine in `C`), so `omega'(t') = omega'_0 + a(0) t' + (a(1) - a(0))
+/// integral_0^t' C`, with the integral from the drive's knots. The event-driven solution
+/// follows it to round-off, and so does the implicit stepper at a step of 0.1 over knots
+/// 0.67 apart (it takes the drive's exact step mean: exact between changes of contact state);
+/// the sign stepper, which samples `C(t'_n)`, is off by first order (measured 3.2e-3 at
+/// `t' = 4`, held above a tenth of that).
+#[test]
+fn one_cylinder_under_the_random_drive_is_exact_between_events() {
+    use rollchain_host::sim::{build, Noise, Scene, StepperChoice};
+    let (mu_plane, mu_wall, omega0) = (0.3, 0.2, -5.0);
+    let mut s = Scene::new(1, 0.4, mu_plane, 1.0, 0.1, 40);
+    s.mu_wall = mu_wall;
+    s.omega0 = vec![omega0];
+    let noise = Noise {
+        sigma: 0.1,
+        correlation_time: 0.5,
+        seed: 5,
+    };
+    s.noise = Some(noise);
+    let drive = Fluctuating::<f64>::new(1.0, noise.sigma, noise.correlation_time, 5).unwrap();
+    let a = |c: f64| rollchain_host::oracle::one_cylinder_accel(mu_plane, mu_wall, c, -1.0);
+    let exact =
+        |t: f64| omega0 + a(0.0) * t + (a(1.0) - a(0.0)) * integral_from_knots(&drive, 0.0, t).0;
+    let reference = rollchain_host::event_driven::integrate(&s, 4.0);
+    assert!(reference.outcome.is_ok());
+    let mut implicit = build(&s.clone().with_stepper(StepperChoice::Implicit)).unwrap();
+    let mut sign = build(&s).unwrap();
+    for n in 1..=40u64 {
+        let t = n as f64 * 0.1;
+        implicit.step(None).unwrap();
+        sign.step(None).unwrap();
+        let tol = tolerance::steps(n, 1, f64::EPSILON) * (1.0 + omega0.abs());
+        let w = exact(t);
+        assert!(
+            (reference.omega_at(t)[0] - w).abs() <= tol,
+            "reference at {t}"
+        );
+        assert!(
+            (implicit.omega()[0] - w).abs() <= tol,
+            "implicit at {t}: {}",
+            implicit.omega()[0] - w
+        );
+        assert!(w < 0.0, "still sliding backwards at {t}");
+    }
+    let sign_error = (sign.omega()[0] - exact(4.0)).abs();
+    assert!(sign_error > 3e-4, "{sign_error}");
 }
