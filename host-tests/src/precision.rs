@@ -39,6 +39,12 @@ pub fn scenes() -> Vec<PrecisionScene> {
     let mut fig10 = Scene::new(8, 0.2, 0.2, 1.8, 0.1, 1);
     fig10.amplitude = 0.1;
     fig10.angular_frequency = 5e-3;
+    let mut random = Scene::new(4, 0.4, 0.3, 1.6, 0.1, 1);
+    random.noise = Some(crate::sim::Noise {
+        sigma: 0.1,
+        correlation_time: 5.0,
+        seed: 3,
+    });
     vec![
         PrecisionScene {
             name: "fig5",
@@ -75,6 +81,12 @@ pub fn scenes() -> Vec<PrecisionScene> {
             note: "one period",
             scene: fig10,
             t_end: std::f64::consts::TAU / 5e-3,
+        },
+        PrecisionScene {
+            name: "random",
+            note: "fluctuating total",
+            scene: random,
+            t_end: 60.0,
         },
         PrecisionScene {
             name: "L64",

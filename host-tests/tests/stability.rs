@@ -8,8 +8,9 @@ mod common;
 use common::tolerance;
 
 use rollchain::{
-    Chain, Compression, Constant, Control, Float, Forces, Implicit, Oscillating, ParamError,
-    ParamProblem, Params, Quantity, Ramp, Regularized, StepError, Stepper, Tanh, WallFriction,
+    Chain, Compression, Constant, Control, Float, Fluctuating, Forces, Implicit, Oscillating,
+    ParamError, ParamProblem, Params, Quantity, Ramp, Regularized, StepError, Stepper, Tanh,
+    WallFriction,
 };
 use rollchain_host::event_driven;
 use rollchain_host::oracle;
@@ -590,19 +591,33 @@ fn compare<const L: usize>(ps: &precision::PrecisionScene) {
         s: &Scene,
         dt: f64,
         m: M,
-    ) -> Chain<F, L, Oscillating<F>, rollchain::Frictionless, rollchain::NoAngles, M> {
+    ) -> Chain<F, L, TestDrive<F>, rollchain::Frictionless, rollchain::NoAngles, M> {
         let p = Params::new(F::from_f64(s.mu), F::from_f64(s.mu_plane)).unwrap();
-        let drive = Oscillating::new(
-            F::from_f64(s.compression),
-            F::from_f64(s.amplitude),
-            F::from_f64(s.angular_frequency),
-        )
-        .unwrap();
+        let c = F::from_f64(s.compression);
+        let drive = match s.noise {
+            Some(n) => TestDrive::Random(
+                Fluctuating::new(
+                    c,
+                    F::from_f64(n.sigma),
+                    F::from_f64(n.correlation_time),
+                    n.seed,
+                )
+                .unwrap(),
+            ),
+            None => TestDrive::Cosine(
+                Oscillating::new(
+                    c,
+                    F::from_f64(s.amplitude),
+                    F::from_f64(s.angular_frequency),
+                )
+                .unwrap(),
+            ),
+        };
         let mut w = [F::ZERO; L];
         for (x, y) in w.iter_mut().zip(&s.omega0) {
             *x = F::from_f64(*y);
         }
-        Chain::<F, L, Oscillating<F>>::new(p, s.control, drive, F::from_f64(dt))
+        Chain::<F, L, TestDrive<F>>::new(p, s.control, drive, F::from_f64(dt))
             .unwrap()
             .with_omega(w)
             .unwrap()
@@ -627,7 +642,9 @@ fn compare<const L: usize>(ps: &precision::PrecisionScene) {
     println!("{}: implicit f32 - f64 max {worst:.2e}", ps.name);
     let mut a = chain::<f32, _, L>(s, dt, rollchain::Sign);
     let mut b = chain::<f64, _, L>(s, dt, rollchain::Sign);
-    let band = L as f64 * dt * common::accel_bound(s, s.compression + s.amplitude + 1.0);
+    // the drive's swing: the cosine's amplitude, or 4 standard deviations of the random drive
+    let swing = s.amplitude + s.noise.map_or(0.0, |n| 4.0 * n.sigma);
+    let band = L as f64 * dt * common::accel_bound(s, s.compression + swing + 1.0);
     let mut worst = 0.0f64;
     for _ in 0..steps {
         if a.step().is_err() || b.step().is_err() {
@@ -643,6 +660,28 @@ fn compare<const L: usize>(ps: &precision::PrecisionScene) {
         ps.name
     );
     println!("{}: sign f32 - f64 max {worst:.2e}", ps.name);
+}
+
+/// The precision scenes' drives in a precision `F`.
+#[derive(Clone, Copy, Debug)]
+enum TestDrive<F> {
+    Cosine(Oscillating<F>),
+    Random(Fluctuating<F>),
+}
+
+impl<F: Float> Compression<F> for TestDrive<F> {
+    fn at(&self, t: F) -> F {
+        match self {
+            TestDrive::Cosine(c) => c.at(t),
+            TestDrive::Random(r) => r.at(t),
+        }
+    }
+    fn mean_over(&self, t0: F, t1: F) -> F {
+        match self {
+            TestDrive::Cosine(c) => c.mean_over(t0, t1),
+            TestDrive::Random(r) => r.mean_over(t0, t1),
+        }
+    }
 }
 
 #[test]
