@@ -84,7 +84,7 @@ pub fn scenes() -> Vec<PrecisionScene> {
         },
         PrecisionScene {
             name: "random",
-            note: "fluctuating total",
+            note: "seed 3",
             scene: random,
             t_end: 60.0,
         },

@@ -290,8 +290,8 @@ impl Scene {
         let force = self.controlled_force();
         let drive = if let Some(n) = self.noise {
             format!(
-                "{} ± {} (random, T′ = {}, seed {})",
-                self.compression, n.sigma, n.correlation_time, n.seed
+                "{} ± {} random, T′ = {}",
+                self.compression, n.sigma, n.correlation_time
             )
         } else if self.amplitude == 0.0 {
             format!("{}", self.compression)
