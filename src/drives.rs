@@ -16,7 +16,8 @@ pub trait Compression<F: Float> {
     /// The mean `(1 / (t1 - t0)) integral_{t0}^{t1} C(t') dt'` over a step, used by the
     /// implicit steppers (the accelerations are affine in `C` while the contact states hold, so
     /// the step is exact with the mean). Default: the trapezoid `(C(t0) + C(t1)) / 2`, exact
-    /// for piecewise-linear schedules between their points.
+    /// for a schedule that is linear on `[t0, t1]` ([`PiecewiseLinear`] and [`crate::Fluctuating`]
+    /// sum their pieces).
     fn mean_over(&self, t0: F, t1: F) -> F {
         F::HALF * (self.at(t0) + self.at(t1))
     }
@@ -162,5 +163,24 @@ impl<F: Float, const K: usize> Compression<F> for PiecewiseLinear<F, K> {
         } else {
             self.values[lo] + self.slopes[lo] * (t - self.times[lo])
         }
+    }
+
+    /// Exact: the trapezoids over the pieces between the table's points inside `[t0, t1]`
+    /// (the plain trapezoid `(C(t0) + C(t1)) / 2` when there are none).
+    fn mean_over(&self, t0: F, t1: F) -> F {
+        let start = F::HALF * (self.at(t0) + self.at(t1));
+        if !self.times.iter().any(|&tj| tj > t0 && tj < t1) {
+            return start;
+        }
+        let (mut t_prev, mut c_prev) = (t0, self.at(t0));
+        let mut sum = F::ZERO;
+        for (&tj, &cj) in self.times.iter().zip(&self.values) {
+            if tj > t0 && tj < t1 {
+                sum += F::HALF * (c_prev + cj) * (tj - t_prev);
+                (t_prev, c_prev) = (tj, cj);
+            }
+        }
+        sum += F::HALF * (c_prev + self.at(t1)) * (t1 - t_prev);
+        sum / (t1 - t0)
     }
 }

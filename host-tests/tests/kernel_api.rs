@@ -225,6 +225,21 @@ fn piecewise_linear_schedule_interpolates_and_holds() {
     assert_eq!(s.at(10.0), 1.6);
     assert!((s.at(15.0) - 1.55).abs() < 1e-15);
     assert_eq!(s.at(25.0), 1.5);
+    // the step mean is the exact integral over the pieces (by hand: 15.625 / 10 over
+    // [5, 15], 15.125 / 10 over [15, 25], held after the last point, 14.25 / 10 over [-5, 5],
+    // held before the first), and the plain trapezoid inside a piece
+    for ((t0, t1), mean) in [
+        ((5.0, 15.0), 1.5625),
+        ((15.0, 25.0), 1.5125),
+        ((-5.0, 5.0), 1.425),
+    ] {
+        let m = s.mean_over(t0, t1);
+        assert!(
+            (m - mean).abs() <= tolerance::short_sum(1.6),
+            "[{t0}, {t1}]: {m}"
+        );
+    }
+    assert_eq!(s.mean_over(11.0, 13.0), 0.5 * (s.at(11.0) + s.at(13.0)));
     let one = PiecewiseLinear::new([3.0], [2.0]).unwrap();
     assert_eq!(one.at(0.0), 2.0);
     assert_eq!(one.at(9.0), 2.0);
