@@ -47,8 +47,8 @@ pub struct Fluctuating<F> {
     sigma: F,
     correlation_time: F,
     seed: u64,
-    /// The drive in `f64` (so that f32 and f64 chains see the same drive, each rounded once).
-    mean64: f64,
+    /// The knots' deviation `sigma sqrt(3/2)`, in `f64` like the whole drive (so that f32
+    /// and f64 chains see the same drive, each rounded once).
     knot_sd: f64,
     h: f64,
     phase: f64,
@@ -79,7 +79,6 @@ impl<F: Float> Fluctuating<F> {
             sigma,
             correlation_time,
             seed,
-            mean64: mean.to_f64(),
             knot_sd: sigma.to_f64() * libm::sqrt(1.5),
             h,
             phase,
@@ -122,7 +121,7 @@ impl<F: Float> Fluctuating<F> {
         let u1 = ((g.next_u64() >> 11) + 1) as f64 * UNIT; // (0, 1]
         let u2 = (g.next_u64() >> 11) as f64 * UNIT; // [0, 1)
         let z = libm::sqrt(-2.0 * libm::log(u1)) * libm::cos(core::f64::consts::TAU * u2);
-        self.mean64 + self.knot_sd * z
+        self.mean.to_f64() + self.knot_sd * z
     }
 
     /// `(k, u)`: the segment `[t'_k, t'_{k+1})` holding `x = (t' - phi) / h` and the fraction
