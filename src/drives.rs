@@ -21,6 +21,15 @@ pub trait Compression<F: Float> {
     fn mean_over(&self, t0: F, t1: F) -> F {
         F::HALF * (self.at(t0) + self.at(t1))
     }
+
+    /// For a schedule that is linear between knots: `Some(t_k)`, its first knot after `t`
+    /// (`F::MAX` when it is linear from `t` on). The implicit stepper then splits its steps at
+    /// the knots and locates every change of contact state inside them, which makes it exact
+    /// to round-off. `None` (the default) for any other schedule: that stepper then takes the
+    /// mean over each step and is second order in `dt` wherever a stuck force leaves its cone.
+    fn linear_until(&self, _t: F) -> Option<F> {
+        None
+    }
 }
 
 /// Constant compression `C` (units of m g). Evaluates no transcendental function.
@@ -47,6 +56,10 @@ impl<F: Float> Compression<F> for Constant<F> {
     #[inline(always)]
     fn mean_over(&self, _t0: F, _t1: F) -> F {
         self.0
+    }
+    #[inline(always)]
+    fn linear_until(&self, _t: F) -> Option<F> {
+        Some(F::MAX)
     }
 }
 
@@ -182,5 +195,16 @@ impl<F: Float, const K: usize> Compression<F> for PiecewiseLinear<F, K> {
         }
         sum += F::HALF * (c_prev + self.at(t1)) * (t1 - t_prev);
         sum / (t1 - t0)
+    }
+
+    /// The first table time after `t` (`F::MAX` past the last one, or for a NaN `t`).
+    fn linear_until(&self, t: F) -> Option<F> {
+        Some(
+            self.times
+                .iter()
+                .copied()
+                .find(|&tj| tj > t)
+                .unwrap_or(F::MAX),
+        )
     }
 }

@@ -65,6 +65,8 @@ pub trait Float:
     fn exp(self) -> Self;
     /// Absolute value.
     fn abs(self) -> Self;
+    /// Square root, through `libm` (correctly rounded, as IEEE 754 requires).
+    fn sqrt(self) -> Self;
     /// `true` unless NaN or infinite.
     fn is_finite(self) -> bool;
 
@@ -77,7 +79,7 @@ pub trait Float:
 }
 
 macro_rules! impl_float {
-    ($t:ty, $cos:path, $sin:path, $tanh:path, $ln:path, $ln1p:path, $expm1:path, $exp:path, $abs:path) => {
+    ($t:ty, $cos:path, $sin:path, $tanh:path, $ln:path, $ln1p:path, $expm1:path, $exp:path, $abs:path, $sqrt:path) => {
         impl Float for $t {
             const ZERO: Self = 0.0;
             const ONE: Self = 1.0;
@@ -130,6 +132,10 @@ macro_rules! impl_float {
             fn abs(self) -> Self {
                 $abs(self)
             }
+            #[inline]
+            fn sqrt(self) -> Self {
+                $sqrt(self)
+            }
             #[inline(always)]
             fn is_finite(self) -> bool {
                 <$t>::is_finite(self)
@@ -147,7 +153,8 @@ impl_float!(
     libm::log1p,
     libm::expm1,
     libm::exp,
-    libm::fabs
+    libm::fabs,
+    libm::sqrt
 );
 impl_float!(
     f32,
@@ -158,5 +165,6 @@ impl_float!(
     libm::log1pf,
     libm::expm1f,
     libm::expf,
-    libm::fabsf
+    libm::fabsf,
+    libm::sqrtf
 );

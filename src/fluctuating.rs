@@ -186,4 +186,17 @@ impl<F: Float> Compression<F> for Fluctuating<F> {
         }
         F::from_f64(self.integral(x0, x1) / (x1 - x0))
     }
+    /// The first knot time after `t`, rounded to `F` (the drive is linear between knots);
+    /// `F::MAX` for a time beyond the knot index range or NaN.
+    fn linear_until(&self, t: F) -> Option<F> {
+        let Some((k, _)) = self.locate((t.to_f64() - self.phase) / self.h) else {
+            return Some(F::MAX);
+        };
+        // The knot rounded to `F` may fall on `t` itself (f32): then the next one.
+        let mut next = F::from_f64(self.knot_time(k + 1));
+        if !(next > t) {
+            next = F::from_f64(self.knot_time(k + 2));
+        }
+        Some(next)
+    }
 }

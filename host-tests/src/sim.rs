@@ -49,6 +49,14 @@ impl Compression<f64> for Drive {
             Drive::Fluctuating(r) => r.mean_over(t0, t1),
         }
     }
+    #[inline]
+    fn linear_until(&self, t: f64) -> Option<f64> {
+        match self {
+            Drive::Constant(c) => c.linear_until(t),
+            Drive::Oscillating(o) => o.linear_until(t),
+            Drive::Fluctuating(r) => r.linear_until(t),
+        }
+    }
 }
 
 /// The regularisation function of the regularised steppers (`--law`).

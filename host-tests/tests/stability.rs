@@ -682,6 +682,12 @@ impl<F: Float> Compression<F> for TestDrive<F> {
             TestDrive::Random(r) => r.mean_over(t0, t1),
         }
     }
+    fn linear_until(&self, t: F) -> Option<F> {
+        match self {
+            TestDrive::Cosine(c) => c.linear_until(t),
+            TestDrive::Random(r) => r.linear_until(t),
+        }
+    }
 }
 
 #[test]

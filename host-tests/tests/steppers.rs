@@ -343,6 +343,56 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(common::config(48))]
+
+    /// Random scenes under the fluctuating drive (piecewise linear between knots; wall
+    /// friction, left control and initial spins included): the implicit stepper splits its
+    /// steps at the knots and locates releases (linear in time) and captures (quadratic) inside
+    /// them, so where the exact motion is admissible it follows it to round-off at any `dt`,
+    /// with the tolerance of the constant-compression test (no allowance for releases; the
+    /// reference's rest snap dominates it). The largest `error / tolerance` of the 48 cases is
+    /// 0.0045 (1.9e-12 against 4.2e-10, 8 transitions). Planted, each fails: captures without
+    /// the velocities' curvature (2.5e-6), releases not located (7.1e-3), steps not split at
+    /// the knots (2.4e-3), the mean drive's states not checked at the piece's start (7.3e-3).
+    #[test]
+    fn implicit_is_exact_under_the_random_drive(
+        l in 1usize..=6,
+        mu in 0.0f64..0.6,
+        mu_plane in 0.05f64..0.5,
+        mu_wall in prop::sample::select(vec![0.0, 0.0, 0.1, 0.4]),
+        extra in 0.3f64..3.0,
+        sigma in 0.02f64..0.3,
+        correlation_time in 0.5f64..10.0,
+        seed in any::<u64>(),
+        dt in prop::sample::select(vec![1.0, 0.3, 0.1, 0.03]),
+        left in any::<bool>(),
+        spin in prop::option::of(prop::collection::vec(-2.0f64..2.0, 6)),
+    ) {
+        let c = l as f64 * mu_plane + extra;
+        let t_end = 30.0;
+        let mut scene = Scene::new(l, mu, mu_plane, c, dt, (t_end / dt).round() as u64);
+        scene.mu_wall = mu_wall;
+        if left {
+            scene.control = Control::Left;
+            scene.compression = extra;
+        }
+        if let Some(w) = spin {
+            scene.omega0 = w[..l].to_vec();
+        }
+        scene.noise = Some(rollchain_host::sim::Noise { sigma, correlation_time, seed });
+        let scene = scene.with_stepper(StepperChoice::Implicit);
+        let reference = event_driven::integrate(&scene, t_end + dt);
+        prop_assume!(reference.outcome.is_ok());
+        let a_max = common::accel_bound(&scene, c + 4.0 * sigma + l as f64 * mu_plane);
+        let tol = roundoff(scene.steps, l) + tolerance::rest_snap(l, t_end, a_max);
+        match stepper_error(&scene, &reference) {
+            Ok(e) => prop_assert!(e <= tol, "error {e} > {tol} ({} transitions)", reference.transitions.len()),
+            Err(err) => prop_assert!(false, "implicit failed where the exact motion is admissible: {err}"),
+        }
+    }
+}
+
 /// Oscillating drive (Fig. 8's 1.58 + 0.2 cos(0.2 t'), 60 time units): the implicit step is
 /// second order in `dt`. Between events it is exact for the step-mean compression (the
 /// accelerations are affine in `C`, and the mean is exact); a release (a stuck force leaving

@@ -2,7 +2,51 @@
 //! (`first_crossing`), contacts that reach rest together (`simultaneous`), and the snap of a
 //! contact that comes to rest (`Rest::snap`).
 
+use super::pieces::{rests_at, Ends};
 use super::*;
+
+/// An event inside a (sub-)step, at the fraction `theta` of it.
+pub(super) enum Event<F, const L: usize> {
+    /// A sliding contact comes to rest, its velocity linear in time up to `full` at the end.
+    Linear(F, Rest, [F; L]),
+    /// Under a linear drive: a sliding contact comes to rest (or, `None`, a stuck one leaves
+    /// its cone), with the solves at the ends of the piece.
+    Ramp(F, Option<Rest>, Ends<F, L>),
+}
+
+impl<F: Float, const L: usize> Event<F, L> {
+    /// The fraction of the (sub-)step at which the event happens.
+    pub(super) fn theta(&self) -> F {
+        match self {
+            Event::Linear(theta, ..) | Event::Ramp(theta, ..) => *theta,
+        }
+    }
+
+    /// Sets every contact that comes to rest at the event exactly to rest in `w` (the
+    /// velocities at the event; `before` those at the start of the step).
+    pub(super) fn snap<W: Walls<F>>(
+        &self,
+        p: &Params<F, W>,
+        m: &Implicit<L>,
+        before: &[F; L],
+        w: &mut [F; L],
+    ) {
+        match self {
+            Event::Linear(theta, which, full) => {
+                which.snap(p, m, w);
+                for other in simultaneous(p, m, before, full, *theta) {
+                    other.snap(p, m, w);
+                }
+            }
+            Event::Ramp(s, which, ends) => {
+                if let Some(which) = which {
+                    which.snap(p, m, w);
+                }
+                rests_at(p, m, before, ends, *s, |r| r.snap(p, m, w));
+            }
+        }
+    }
+}
 
 /// A contact that comes to rest: plane contact of cylinder `j` (0-based) or contact `k`.
 #[derive(Clone, Copy)]
@@ -71,7 +115,7 @@ impl Rest {
 
 /// The moving contacts whose velocity, linear from `w0` to `w1`, reaches zero at `theta`
 /// (within `1e-9` of it, relative).
-pub(super) fn simultaneous<F: Float, W: Walls<F>, const L: usize>(
+fn simultaneous<F: Float, W: Walls<F>, const L: usize>(
     p: &Params<F, W>,
     m: &Implicit<L>,
     w0: &[F; L],

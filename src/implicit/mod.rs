@@ -45,8 +45,20 @@
 //! the step is split there: the states hold up to that instant (one more solve over the
 //! fraction, with the schedule's mean over it), and the rest of the step starts again from the
 //! new state (at most `2 L + 2` splits, then one unsplit implicit step). At constant compression
-//! the step is therefore exact to round-off whatever `dt`; with a drive, releases (a stuck force
-//! leaving its cone as `C` changes) are taken at the start of the step.
+//! the step is therefore exact to round-off whatever `dt`.
+//!
+//! # Drives linear between knots
+//!
+//! A schedule that says it is linear between knots ([`Compression::linear_until`]:
+//! [`crate::PiecewiseLinear`], [`crate::Fluctuating`]) is stepped piece by piece, split at every
+//! knot inside the step. On a piece `C` is linear, so for fixed states the velocities are
+//! quadratic in time and the cone margins `mu N -+ T` of the stuck contacts linear (module
+//! `pieces`, from two more solves, at the drive's values at the piece's ends). The states that
+//! the mean drive gives are kept if they hold at the piece's start (otherwise the iteration
+//! runs again with the drive there), and the earliest capture (a root of the quadratic) or
+//! release (a root of the margin) splits the piece. The step is then exact to round-off at
+//! any `dt` under these drives too. Under any other drive (the cosine) releases are taken at
+//! the start of the step whose mean force leaves the cone: second order in `dt`.
 
 // Index loops over the chain read like the equations (i-1, i, i+1); NaN-catching
 // negated comparisons are deliberate.
@@ -79,10 +91,12 @@ impl<F: Float, W: Walls<F>> Copy for Interval<'_, F, W> {}
 const STUCK: i8 = 0;
 
 mod events;
+mod pieces;
 mod states;
 mod sweep;
 
-use events::{first_crossing, simultaneous};
+use events::{first_crossing, Event};
+use pieces::Ramp;
 use states::implicit_solve;
 use sweep::{solve_states, Solution};
 
@@ -231,7 +245,6 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
         let start = ctx.time;
         let end = start + ctx.dt;
         let mut t = start;
-        let mut h = ctx.dt;
         let mut w = *old;
         let mut x = Solution::zero();
         let mut c;
@@ -240,7 +253,19 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
         let max_split = 2 * L + 2;
         let mut split = 0;
         loop {
-            c = schedule.mean_over(t, t + h);
+            // The piece: up to the drive's next knot inside the step, or the step's end.
+            let knot = schedule.linear_until(t);
+            let stop = match knot {
+                Some(k) if k < end => k,
+                _ => end,
+            };
+            // A whole step is `dt` itself (not `end - start`, which may differ in round-off).
+            let h = if t == start && stop == end {
+                ctx.dt
+            } else {
+                stop - t
+            };
+            c = schedule.mean_over(t, if knot.is_some() { stop } else { t + h });
             if !c.is_finite() {
                 return Err(StepError::NotFinite {
                     quantity: Quantity::Compression,
@@ -257,36 +282,45 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
             let mut trial = m;
             let frozen = if last { None } else { Some(&frozen) };
             x = implicit_solve(iv, &w, &mut trial, x, frozen)?;
-            if !last {
-                if let Some((theta, which)) = first_crossing(p, &trial, &w, &x.omega) {
-                    let full = x.omega;
-                    // A moving contact comes to rest inside the step: advance to that instant
-                    // with the current states, then go on from there.
-                    let h1 = h * theta;
-                    let c1 = schedule.mean_over(t, t + h1);
-                    let part = Interval { ctx, c: c1, h: h1 };
-                    solve_states(part, &w, &trial, &mut x).map_err(|d| d.at(t))?;
-                    m = trial;
-                    let before = w;
-                    w = x.omega;
-                    // Every moving contact that reaches rest at the same instant (to round-off
-                    // of theta) is set to rest exactly.
-                    which.snap(p, &m, &mut w);
-                    for other in simultaneous(p, &m, &before, &full, theta) {
-                        other.snap(p, &m, &mut w);
-                    }
-                    t += h1;
-                    h = end - t;
-                    split += 1;
-                    if h > F::ZERO {
-                        continue;
-                    }
-                    break;
+            let ramp = match knot {
+                Some(_) if !last => Some(Ramp {
+                    iv,
+                    c0: schedule.at(t),
+                    c1: schedule.at(stop),
+                }),
+                _ => None,
+            };
+            let event = match ramp {
+                Some(r) if r.c0 != r.c1 => r.event(&w, &m, &mut trial, &mut x, frozen)?,
+                _ if last => None,
+                _ => first_crossing(p, &trial, &w, &x.omega)
+                    .map(|(theta, which)| Event::Linear(theta, which, x.omega)),
+            };
+            if let Some(event) = event {
+                // An event inside the piece: advance to that instant with the current states,
+                // then go on from there.
+                let h1 = h * event.theta();
+                let c1 = schedule.mean_over(t, t + h1);
+                let part = Interval { ctx, c: c1, h: h1 };
+                solve_states(part, &w, &trial, &mut x).map_err(|d| d.at(t))?;
+                m = trial;
+                let before = w;
+                w = x.omega;
+                event.snap(p, &m, &before, &mut w);
+                t += h1;
+                split += 1;
+                if end - t > F::ZERO {
+                    continue;
                 }
+                break;
             }
             x.admissible(start)?;
             m = trial;
             w = x.omega;
+            if stop < end {
+                t = stop;
+                continue;
+            }
             break;
         }
         // The record reports the step's mean acceleration and the last sub-step's compression.

@@ -1,0 +1,316 @@
+//! Exact events under a drive that is linear on the (sub-)step, `C(t + s h) = C_0 + (C_1 - C_0) s`
+//! for `s` in `[0, 1]`.
+//!
+//! While the contact states hold, every force and acceleration is affine in `C`, so with
+//! `d_0 = h a(C_0)` and `d_1 = h a(C_1)` the solves' velocity increments at the two ends,
+//!
+//! * `omega'(s) = omega'(0) + d_0 s + (d_1 - d_0) s^2 / 2` (units of `v_p / R`): a sliding
+//!   contact's relative velocity is quadratic in `s`, and it comes to rest at a root of it;
+//! * a stuck contact's cone margins `mu N -+ T` (units of m g) are linear in `s`, and it is
+//!   released where one of them reaches zero.
+//!
+//! Both instants are solved in closed form, and the earliest one splits the step.
+
+use super::events::{Event, Rest};
+use super::states::implicit_solve;
+use super::sweep::solve_states;
+use super::*;
+
+/// The solves at the two ends of a linear piece of the drive, for the same contact states:
+/// forces and new velocities at `C_0` and at `C_1`.
+pub(super) struct Ends<F, const L: usize> {
+    pub(super) start: Solution<F, L>,
+    pub(super) end: Solution<F, L>,
+}
+
+/// A piece of the step over which the drive is linear: the mean solve's interval (its `c` the
+/// mean, its `h` the piece's length) and the drive at the two ends.
+#[derive(Clone, Copy)]
+pub(super) struct Ramp<'a, F: Float, W: Walls<F>> {
+    pub(super) iv: Interval<'a, F, W>,
+    pub(super) c0: F,
+    pub(super) c1: F,
+}
+
+impl<F: Float, W: Walls<F>> Ramp<'_, F, W> {
+    /// The solves of the states `m` at the two ends.
+    fn ends<const L: usize>(&self, w: &[F; L], m: &Implicit<L>) -> Result<Ends<F, L>, StepError> {
+        let t = self.iv.ctx.time;
+        let mut start = Solution::zero();
+        let mut end = Solution::zero();
+        let at = |c: F| Interval { c, ..self.iv };
+        solve_states(at(self.c0), w, m, &mut start).map_err(|d| d.at(t))?;
+        solve_states(at(self.c1), w, m, &mut end).map_err(|d| d.at(t))?;
+        Ok(Ends { start, end })
+    }
+
+    /// The earliest event of the piece for the states `trial` that the mean drive gave (from
+    /// the states `m` before the iteration, whose solve is `x`). If those states do not hold at
+    /// the start of the piece, the iteration is run again with the drive at the start
+    /// (`trial` and `x` are updated). Without an event, the forces at both ends must be
+    /// admissible (they are affine in `C`, so they are inside the piece too).
+    pub(super) fn event<const L: usize>(
+        &self,
+        w: &[F; L],
+        m: &Implicit<L>,
+        trial: &mut Implicit<L>,
+        x: &mut Solution<F, L>,
+        frozen: Option<&Frozen<L>>,
+    ) -> Result<Option<Event<F, L>>, StepError> {
+        let p = self.iv.ctx.params;
+        let t = self.iv.ctx.time;
+        let mut ends = self.ends(w, trial)?;
+        if !hold_at_start(p, trial, w, &ends) {
+            let iv0 = Interval {
+                c: self.c0,
+                ..self.iv
+            };
+            let mut states = *m;
+            let mut first = Solution::zero();
+            solve_states(iv0, w, &states, &mut first).map_err(|d| d.at(t))?;
+            implicit_solve(iv0, w, &mut states, first, frozen)?;
+            *trial = states;
+            solve_states(self.iv, w, trial, x).map_err(|d| d.at(t))?;
+            ends = self.ends(w, trial)?;
+        }
+        match first_event(p, trial, w, &ends) {
+            Some((s, which)) => Ok(Some(Event::Ramp(s, which, ends))),
+            None => {
+                ends.start.admissible(t)?;
+                ends.end.admissible(t)?;
+                Ok(None)
+            }
+        }
+    }
+}
+
+/// A contact's relative velocity as a quadratic in `s`: `u0 + b s + c s^2`.
+#[derive(Clone, Copy)]
+struct Quadratic<F> {
+    u0: F,
+    b: F,
+    c: F,
+    /// Round-off of the velocities involved.
+    tol: F,
+}
+
+impl<F: Float> Quadratic<F> {
+    /// Relative velocity of `which` (plane contact: `1 - omega'_j`; contact `k`: [`u_at`]) from
+    /// the start velocities `w` and the ends' new velocities.
+    fn of<const L: usize>(which: Rest, w: &[F; L], ends: &Ends<F, L>) -> Self {
+        let eps = ulps::<F>(SWEEP_ULPS);
+        let (w0, w1) = (&ends.start.omega, &ends.end.omega);
+        let lin = |v: &[F; L], j: usize| match which {
+            Rest::Plane(_) => -v[j],
+            Rest::Contact(k) => u_at(v, k),
+        };
+        let idx = match which {
+            Rest::Plane(j) => j,
+            Rest::Contact(k) => k.min(L - 1),
+        };
+        let mut d0 = [F::ZERO; L];
+        let mut d1 = [F::ZERO; L];
+        let mut scale = F::ONE;
+        for j in idx.saturating_sub(1)..(idx + 1).min(L) {
+            d0[j] = w0[j] - w[j];
+            d1[j] = w1[j] - w[j];
+            scale += w[j].abs() + w0[j].abs() + w1[j].abs();
+        }
+        let u0 = match which {
+            Rest::Plane(j) => F::ONE - w[j],
+            Rest::Contact(k) => u_at(w, k),
+        };
+        let (b, b1) = (lin(&d0, idx), lin(&d1, idx));
+        Quadratic {
+            u0,
+            b,
+            c: F::HALF * (b1 - b),
+            tol: eps * scale,
+        }
+    }
+
+    /// `sigma u(s)`.
+    fn signed(self, sigma: F, s: F) -> F {
+        sigma * (self.u0 + (self.b + self.c * s) * s)
+    }
+
+    /// The earliest `s` in `(0, 1)` at which `sigma u`, positive at the start (or at rest and
+    /// growing), comes back to zero and goes below its round-off.
+    fn rest(self, sigma: i8) -> Option<F> {
+        let sg = F::from_f64(sigma as f64);
+        let (a, b, c) = (sg * self.u0, sg * self.b, sg * self.c);
+        let z = F::ZERO;
+        let root = if a > self.tol {
+            smallest_root(a, b, c)?
+        } else if a.abs() <= self.tol && b > self.tol && c < z {
+            // At rest and sliding away: back at rest at s = -b / c.
+            -b / c
+        } else {
+            return None;
+        };
+        if !(root > z && root < F::ONE) {
+            return None;
+        }
+        // A real crossing: below round-off at the end, or at the minimum inside.
+        let vertex = if c > z { -b / (F::TWO * c) } else { F::ONE };
+        let low = if vertex > root && vertex < F::ONE {
+            self.signed(sg, vertex)
+        } else {
+            self.signed(sg, F::ONE)
+        };
+        (low < -self.tol).then_some(root)
+    }
+}
+
+/// The smallest positive root of `a + b s + c s^2` with `a > 0` (stable form of the quadratic
+/// formula), if there is a real one.
+fn smallest_root<F: Float>(a: F, b: F, c: F) -> Option<F> {
+    let z = F::ZERO;
+    if c == z {
+        return (b < z).then(|| -a / b);
+    }
+    let disc = b * b - F::TWO * F::TWO * a * c;
+    if disc < z {
+        return None;
+    }
+    let sq = disc.sqrt();
+    let q = -F::HALF * (b + if b < z { -sq } else { sq });
+    // Roots q / c and a / q; a > 0 rules out q = 0 with a real root.
+    let (r1, r2) = (q / c, if q == z { F::MAX } else { a / q });
+    let pos = |r: F| if r > z { r } else { F::MAX };
+    let r = pos(r1).min_f(pos(r2));
+    (r < F::MAX).then_some(r)
+}
+
+/// `min` for the kernel's floats (neither is NaN here).
+trait MinF {
+    fn min_f(self, other: Self) -> Self;
+}
+impl<F: Float> MinF for F {
+    fn min_f(self, other: Self) -> Self {
+        if other < self {
+            other
+        } else {
+            self
+        }
+    }
+}
+
+/// The cone margins `mu N - T` and `mu N + T` of a stuck contact that is not a redundant
+/// ground (whose force sits on its cone by the selection rule): plane contact `j`, contact
+/// `k = 0..L-1` or the right wall `k = L`, in the solve `x`.
+fn margins<F: Float, W: Walls<F>, const L: usize>(
+    p: &Params<F, W>,
+    which: Rest,
+    x: &Solution<F, L>,
+) -> (F, F, F) {
+    let (mu, n, t) = match which {
+        Rest::Plane(j) => (p.mu_plane(), x.f.reaction[j], x.f.plane[j]),
+        Rest::Contact(0) => (p.mu_wall(), x.f.n_left, x.f.t_left),
+        Rest::Contact(k) if k == L => (p.mu_wall(), x.f.normal[L - 1], x.f.tangential[L - 1]),
+        Rest::Contact(k) => (p.mu(), x.f.normal[k - 1], x.f.tangential[k - 1]),
+    };
+    let tol = ulps::<F>(SWEEP_ULPS) * (F::ONE + n.abs() + t.abs() + x.f.compression.abs());
+    (mu * n - t, mu * n + t, tol)
+}
+
+/// Every frictional contact with its state code (sign of its sliding, or [`STUCK`]), and
+/// whether it is a redundant ground.
+fn contacts<F: Float, W: Walls<F>, const L: usize>(
+    p: &Params<F, W>,
+    m: &Implicit<L>,
+    x: &Solution<F, L>,
+    mut f: impl FnMut(Rest, i8, bool),
+) {
+    let z = F::ZERO;
+    if p.mu_plane() != z {
+        for j in 0..L {
+            f(Rest::Plane(j), m.plane[j], x.sat_plane[j]);
+        }
+    }
+    if p.mu_wall() != z {
+        f(Rest::Contact(0), m.contact[0], false);
+        f(Rest::Contact(L), m.right, x.sat_right);
+    }
+    if p.mu() != z {
+        for k in 1..L {
+            f(Rest::Contact(k), m.contact[k], false);
+        }
+    }
+}
+
+/// Whether the states `m` (found with the mean drive over the piece) hold at its start: every
+/// stuck contact inside its cone at `C_0`, and every contact at rest that slides accelerating
+/// in its sliding direction.
+pub(super) fn hold_at_start<F: Float, W: Walls<F>, const L: usize>(
+    p: &Params<F, W>,
+    m: &Implicit<L>,
+    w: &[F; L],
+    ends: &Ends<F, L>,
+) -> bool {
+    let mut ok = true;
+    contacts(p, m, &ends.start, |which, state, sat| {
+        if state == STUCK {
+            let (lo, hi, tol) = margins(p, which, &ends.start);
+            ok &= sat || (lo >= -tol && hi >= -tol);
+        } else {
+            let q = Quadratic::of(which, w, ends);
+            let s = F::from_f64(state as f64);
+            ok &= q.u0.abs() > q.tol || s * q.b >= -q.tol;
+        }
+    });
+    ok
+}
+
+/// The earliest event inside the piece, as the fraction `s` in `(0, 1)`: a sliding contact
+/// coming to rest (`Some(rest)`) or a stuck one leaving its cone (`None`).
+pub(super) fn first_event<F: Float, W: Walls<F>, const L: usize>(
+    p: &Params<F, W>,
+    m: &Implicit<L>,
+    w: &[F; L],
+    ends: &Ends<F, L>,
+) -> Option<(F, Option<Rest>)> {
+    let mut best: Option<(F, Option<Rest>)> = None;
+    let mut take = |s: F, what: Option<Rest>| {
+        if best.map_or(true, |(b, _)| s < b) {
+            best = Some((s, what));
+        }
+    };
+    contacts(p, m, &ends.start, |which, state, sat| {
+        if state != STUCK {
+            if let Some(s) = Quadratic::of(which, w, ends).rest(state) {
+                take(s, Some(which));
+            }
+        } else if !sat {
+            let (lo0, hi0, tol) = margins(p, which, &ends.start);
+            let (lo1, hi1, _) = margins(p, which, &ends.end);
+            for (g0, g1) in [(lo0, lo1), (hi0, hi1)] {
+                if g0 > F::ZERO && g1 < -tol {
+                    take(g0 / (g0 - g1), None);
+                }
+            }
+        }
+    });
+    best
+}
+
+/// The sliding contacts that come to rest at `s` too (within `1e-9` of it, relative).
+pub(super) fn rests_at<F: Float, W: Walls<F>, const L: usize>(
+    p: &Params<F, W>,
+    m: &Implicit<L>,
+    w: &[F; L],
+    ends: &Ends<F, L>,
+    s: F,
+    mut f: impl FnMut(Rest),
+) {
+    let near = F::from_f64(1e-9) * (F::ONE + s);
+    contacts(p, m, &ends.start, |which, state, _| {
+        if state != STUCK {
+            if let Some(r) = Quadratic::of(which, w, ends).rest(state) {
+                if (r - s).abs() <= near {
+                    f(which);
+                }
+            }
+        }
+    });
+}
