@@ -174,6 +174,22 @@ fn bench_steppers(cr: &mut Criterion) {
     let mut g = cr.benchmark_group("steppers/f64/4");
     bench_stepper::<_, 4>(&mut g, fig7, 1.6, 0.01, rollchain::Sign, 4000);
     bench_stepper::<_, 4>(&mut g, fig7, 1.6, 0.1, Implicit::<4>::default(), 400);
+    // The same chain under the random drive 1.6 +- 0.1 (T' = 5): steps split at the drive's
+    // knots, with two more solves per piece (the drive's ends) for the exact event location.
+    let random = Fluctuating::new(1.6, 0.1, 5.0, 3).unwrap();
+    let mut noisy = Chain::<f64, 4, _>::new(fig7, Control::Total, random, 0.1)
+        .unwrap()
+        .with_stepper(Implicit::<4>::default());
+    noisy.run(400).unwrap();
+    // 600 steps (t' = 40 .. 100, nine knots) from the same state each time, so that the run
+    // stays inside the stretch that the precision report checks against the exact reference.
+    g.bench_function("implicit_random_drive_x600", |bn| {
+        bn.iter_batched_ref(
+            || noisy.clone(),
+            |ch| ch.run(600).unwrap(),
+            criterion::BatchSize::SmallInput,
+        )
+    });
     bench_stepper::<_, 4>(
         &mut g,
         fig7,

@@ -41,7 +41,6 @@ pub struct Model<F: Float, S: Compression<F> = Constant<F>, W: Walls<F> = Fricti
     control: Control,
     schedule: S,
     dt: F,
-    half_dt: F,
     update: Update<F>,
 }
 
@@ -59,7 +58,6 @@ impl<F: Float, S: Compression<F>, W: Walls<F>> Model<F, S, W> {
             control,
             schedule,
             dt,
-            half_dt: dt * F::HALF,
             update: Update::new(&params, dt),
         })
     }
@@ -155,54 +153,56 @@ impl<F: Float, S: Compression<F>, W: Walls<F>> Model<F, S, W> {
         sink: &mut K,
     ) -> Result<(), StepError> {
         let ctx = self.context(self.time(st));
+        self.check_time(st, ctx.time)?;
         // Where the new state is written is a matter of speed only (the arithmetic is the same):
         // a short chain's new state stays in registers and is stored once; a long chain keeps a
-        // copy of the old state and is updated in place (one copy instead of two).
+        // copy of the old state and is updated in place (one copy instead of two). The stepper
+        // advances the angles, and leaves them unchanged on error.
         if L <= Self::IN_REGISTERS {
             let mut next = st.omega;
-            st.stepper
-                .advance(&ctx, &self.schedule, &st.omega, &mut next, sink)?;
-            self.check_finite(st, &st.omega, &next, ctx.time)?;
-            st.angles.advance(&st.omega, &next, self.half_dt);
+            st.stepper.advance(
+                &ctx,
+                &self.schedule,
+                &st.omega,
+                &mut next,
+                &mut st.angles,
+                sink,
+            )?;
             st.omega = next;
         } else {
             let old = st.omega;
-            let stepped = st
-                .stepper
-                .advance(&ctx, &self.schedule, &old, &mut st.omega, sink);
-            let checked = stepped.and_then(|()| self.check_finite(st, &old, &st.omega, ctx.time));
-            if let Err(e) = checked {
+            let stepped = st.stepper.advance(
+                &ctx,
+                &self.schedule,
+                &old,
+                &mut st.omega,
+                &mut st.angles,
+                sink,
+            );
+            if let Err(e) = stepped {
                 st.omega = old;
                 return Err(e);
             }
-            st.angles.advance(&old, &st.omega, self.half_dt);
         }
         st.steps += 1;
         Ok(())
     }
 
-    /// The step's new angles and end time must be finite (the steppers check `omega'` and the
-    /// forces); otherwise the step is refused.
+    /// The step's end time must be finite and its count representable (the steppers check
+    /// `omega'`, the forces and the angles); otherwise the step is refused.
     #[inline(always)]
-    fn check_finite<const L: usize, A: Rotation<F, L>, M: Stepper<F, L>>(
+    fn check_time<const L: usize, A: Rotation<F, L>, M: Stepper<F, L>>(
         &self,
         st: &State<F, L, A, M>,
-        old: &[F; L],
-        new: &[F; L],
         time: F,
     ) -> Result<(), StepError> {
         let time_next = F::from_u64(st.steps.wrapping_add(1)) * self.dt;
-        let cylinder = st.angles.first_non_finite(old, new, self.half_dt);
-        if time_next.is_finite() && st.steps < u64::MAX && cylinder.is_none() {
+        if time_next.is_finite() && st.steps < u64::MAX {
             return Ok(());
         }
         Err(StepError::NotFinite {
-            quantity: if cylinder.is_some() {
-                Quantity::Theta
-            } else {
-                Quantity::Time
-            },
-            index: cylinder.unwrap_or(0),
+            quantity: Quantity::Time,
+            index: 0,
             time: time.to_f64(),
         })
     }

@@ -29,7 +29,8 @@ use crate::error::StepError;
 use crate::float::Float;
 use crate::forces::{finite_omega, u_at, ForceSink, Forces};
 use crate::params::{Control, Params, Walls};
-use crate::steppers::{StepContext, Stepper};
+use crate::state::Rotation;
+use crate::steppers::{trapezoid, StepContext, Stepper};
 use crate::tolerance::{ulps, NEWTON_ULPS};
 
 /// A regularisation `reg(x)` of `sgn(x)`: odd, increasing, `|reg| <= 1`, slope at most 1.
@@ -345,12 +346,13 @@ fn finite_compression<F: Float>(c: F, t: F) -> Result<F, StepError> {
 impl<F: Float, G: Law<F>, const L: usize> Stepper<F, L> for Regularized<F, G, Forward> {
     const NAME: &'static str = "regularized";
 
-    fn advance<S: Compression<F>, W: Walls<F>, K: ForceSink<F, L>>(
+    fn advance<S: Compression<F>, W: Walls<F>, A: Rotation<F, L>, K: ForceSink<F, L>>(
         &mut self,
         ctx: &StepContext<'_, F, W>,
         schedule: &S,
         old: &[F; L],
         new: &mut [F; L],
+        angles: &mut A,
         sink: &mut K,
     ) -> Result<(), StepError> {
         let (dt, t) = (ctx.dt, ctx.time);
@@ -372,6 +374,7 @@ impl<F: Float, G: Law<F>, const L: usize> Stepper<F, L> for Regularized<F, G, Fo
         }
         // the forces are those checked above; only the new velocities are new
         finite_omega(&next, t)?;
+        trapezoid(angles, old, &next, dt, t)?;
         x.report(sink);
         *new = next;
         Ok(())
@@ -383,12 +386,13 @@ impl<F: Float, G: Law<F>, const L: usize> Stepper<F, L> for Regularized<F, G, Ba
 
     /// Backward Euler over the step; a step whose Newton iteration fails is retried as 2, 4,
     /// ... up to 64 backward-Euler sub-steps.
-    fn advance<S: Compression<F>, W: Walls<F>, K: ForceSink<F, L>>(
+    fn advance<S: Compression<F>, W: Walls<F>, A: Rotation<F, L>, K: ForceSink<F, L>>(
         &mut self,
         ctx: &StepContext<'_, F, W>,
         schedule: &S,
         old: &[F; L],
         new: &mut [F; L],
+        angles: &mut A,
         sink: &mut K,
     ) -> Result<(), StepError> {
         let (dt, t) = (ctx.dt, ctx.time);
@@ -410,6 +414,7 @@ impl<F: Float, G: Law<F>, const L: usize> Stepper<F, L> for Regularized<F, G, Ba
                 }
                 // the record's compression is the step's mean
                 x.compression = c;
+                trapezoid(angles, old, &w, dt, t)?;
                 x.report(sink);
                 *new = w;
                 return Ok(());

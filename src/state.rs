@@ -23,6 +23,23 @@ pub trait Rotation<F: Float, const L: usize>: Clone + core::fmt::Debug {
     /// The first cylinder (1-based) whose angle [`Rotation::advance`] would make NaN or
     /// infinite, if any; the step is refused then and nothing changes.
     fn first_non_finite(&self, old: &[F; L], new: &[F; L], half_dt: F) -> Option<usize>;
+
+    /// Whether angles are kept at all (`false` for [`NoAngles`]: a stepper then need not
+    /// compute the increments of [`Rotation::advance_by`]).
+    const KEPT: bool = true;
+
+    /// Advances by the increments `inc` (`inc[j]` the integral of `omega'_{j+1}` over the
+    /// step; a stepper that splits its step sums its pieces). Default: [`Rotation::advance`]
+    /// from zero to `inc` with `half_dt = 1`, which adds `inc` exactly.
+    fn advance_by(&mut self, inc: &[F; L]) {
+        self.advance(&[F::ZERO; L], inc, F::ONE);
+    }
+
+    /// The first cylinder (1-based) whose angle [`Rotation::advance_by`] would make NaN or
+    /// infinite, if any.
+    fn first_non_finite_by(&self, inc: &[F; L]) -> Option<usize> {
+        self.first_non_finite(&[F::ZERO; L], inc, F::ONE)
+    }
 }
 
 /// Angles are not kept (zero-sized, no cost). Default.
@@ -30,6 +47,7 @@ pub trait Rotation<F: Float, const L: usize>: Clone + core::fmt::Debug {
 pub struct NoAngles;
 
 impl<F: Float, const L: usize> Rotation<F, L> for NoAngles {
+    const KEPT: bool = false;
     #[inline(always)]
     fn start() -> Self {
         NoAngles
@@ -45,10 +63,11 @@ impl<F: Float, const L: usize> Rotation<F, L> for NoAngles {
 /// Reduced rotation angles `theta'_i = integral of omega'_i dt'` (multiply by
 /// `v_p^2 / (g R)` for radians, see [`crate::SiScales`]).
 ///
-/// The step holds the acceleration constant over `[t'_n, t'_n + dt]`, so `omega'` is linear in
-/// time there and the trapezoid `theta' += dt (omega'_n + omega'_{n+1}) / 2` is its exact
-/// integral (for the implicit stepper, exact except in a step that it splits at a change of
-/// contact state). The sum is compensated (Neumaier): the rounding error of every addition
+/// The steppers advance the angles ([`crate::Stepper::advance`]): a step that holds the
+/// acceleration constant over `[t'_n, t'_n + dt]` has `omega'` linear in time there, and the
+/// trapezoid `theta' += dt (omega'_n + omega'_{n+1}) / 2` is its exact integral; the implicit
+/// stepper sums the exact integrals of the pieces of a step that it splits (at a change of
+/// contact state, or at a knot of the drive, where `omega'` is quadratic in time). The sum is compensated (Neumaier): the rounding error of every addition
 /// is carried in a second array, so `10^7` steps lose no more than a few ulps instead of
 /// `10^7` roundings.
 #[derive(Clone, Copy, Debug, PartialEq)]

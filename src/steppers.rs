@@ -9,10 +9,11 @@
 //!   (with its stability bound) or implicit (backward Euler).
 
 use crate::drives::Compression;
-use crate::error::StepError;
+use crate::error::{Quantity, StepError};
 use crate::float::Float;
 use crate::forces::{solve, solve_checked, u_at, ForceSink, Forces, Update};
 use crate::params::{Control, Params, Walls};
+use crate::state::{NoAngles, Rotation};
 
 /// What a stepper sees of the chain for one step.
 #[derive(Debug)]
@@ -33,16 +34,43 @@ pub trait Stepper<F: Float, const L: usize>: Clone + core::fmt::Debug {
     const NAME: &'static str;
 
     /// Writes the angular velocities at `t'_n + dt` into `new` (which holds a copy of `old` on
-    /// entry) and reports the step's forces to `sink`. On error the stepper's own state is
-    /// unchanged (the chain restores `new`).
-    fn advance<S: Compression<F>, W: Walls<F>, K: ForceSink<F, L>>(
+    /// entry), advances `angles` by the integral of `omega'` over the step (the trapezoid
+    /// [`trapezoid`] for a step with constant acceleration) and reports the step's forces to
+    /// `sink`. On error the stepper's own state and `angles` are unchanged (the chain restores
+    /// `new`).
+    fn advance<S: Compression<F>, W: Walls<F>, A: Rotation<F, L>, K: ForceSink<F, L>>(
         &mut self,
         ctx: &StepContext<'_, F, W>,
         schedule: &S,
         old: &[F; L],
         new: &mut [F; L],
+        angles: &mut A,
         sink: &mut K,
     ) -> Result<(), StepError>;
+}
+
+/// Advances `angles` over a step of length `dt` with constant acceleration from `old` to `new`
+/// by the trapezoid `theta' += dt (old + new) / 2` (its exact integral), or refuses the step
+/// ([`StepError::NotFinite`] of [`Quantity::Theta`], dated `time`) if an angle would become
+/// NaN or infinite; `angles` are unchanged then.
+#[inline(always)]
+pub fn trapezoid<F: Float, A: Rotation<F, L>, const L: usize>(
+    angles: &mut A,
+    old: &[F; L],
+    new: &[F; L],
+    dt: F,
+    time: F,
+) -> Result<(), StepError> {
+    let half_dt = dt * F::HALF;
+    if let Some(cylinder) = angles.first_non_finite(old, new, half_dt) {
+        return Err(StepError::NotFinite {
+            quantity: Quantity::Theta,
+            index: cylinder,
+            time: time.to_f64(),
+        });
+    }
+    angles.advance(old, new, half_dt);
+    Ok(())
 }
 
 /// The paper's explicit sign-ansatz step (zero-sized, the default). Bit-for-bit the scheme of
@@ -54,16 +82,18 @@ impl<F: Float, const L: usize> Stepper<F, L> for Sign {
     const NAME: &'static str = "sign";
 
     #[inline(always)]
-    fn advance<S: Compression<F>, W: Walls<F>, K: ForceSink<F, L>>(
+    fn advance<S: Compression<F>, W: Walls<F>, A: Rotation<F, L>, K: ForceSink<F, L>>(
         &mut self,
         ctx: &StepContext<'_, F, W>,
         schedule: &S,
         old: &[F; L],
         new: &mut [F; L],
+        angles: &mut A,
         sink: &mut K,
     ) -> Result<(), StepError> {
         let c = schedule.at(ctx.time);
-        solve_checked(ctx, c, old, sink, new).map_err(|e| chatter(ctx, schedule, old, c, e))
+        solve_checked(ctx, c, old, sink, new).map_err(|e| chatter(ctx, schedule, old, c, e))?;
+        trapezoid(angles, old, new, ctx.dt, ctx.time)
     }
 }
 
@@ -106,7 +136,7 @@ fn chatter<F: Float, W: Walls<F>, S: Compression<F>, const L: usize>(
     let mut new = *old;
     if chatter
         || implicit
-            .advance(ctx, schedule, old, &mut new, &mut ())
+            .advance(ctx, schedule, old, &mut new, &mut NoAngles, &mut ())
             .is_ok()
     {
         return StepError::ChatterLiftOff {

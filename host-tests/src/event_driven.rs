@@ -158,6 +158,24 @@ impl Trajectory {
         let c = self.drive.at(t);
         s.tan0.iter().zip(&s.tan1).map(|(a, b)| a + c * b).collect()
     }
+    /// The reduced angles `theta'(t) = integral_0^t omega'` from zero at `t' = 0` (clamped to
+    /// the computed range): over each segment `omega0 tau + a0 tau^2 / 2 + a1 integral
+    /// integral C`, the drive's double integral exact ([`Schedule::double_integral`]).
+    pub fn theta_at(&self, t: f64) -> Vec<f64> {
+        let mut theta = vec![0.0; self.segments.first().map_or(0, |s| s.omega0.len())];
+        for s in &self.segments {
+            if s.t0 >= t {
+                break;
+            }
+            let t1 = s.t1.min(t);
+            let tau = t1 - s.t0;
+            let d = self.drive.double_integral(s.t0, t1);
+            for (j, th) in theta.iter_mut().enumerate() {
+                *th += s.omega0[j] * tau + 0.5 * s.a0[j] * tau * tau + s.a1[j] * d;
+            }
+        }
+        theta
+    }
     /// `omega'(t)` (clamped to the computed range).
     pub fn omega_at(&self, t: f64) -> Vec<f64> {
         let k = self.segments.partition_point(|s| s.t1 < t);
@@ -209,6 +227,42 @@ impl Schedule {
                 rollchain::Compression::mean_over(&r, t0, t) * (t - t0)
             }
             Schedule::Random(r) => rollchain::Compression::at(&r, t0) * (t - t0),
+        }
+    }
+    /// `integral_{t0}^{t} integral_{t0}^{s} C(r) dr ds`, exact: in closed form for the cosine,
+    /// by Simpson's rule on the pieces between knots for the random drive (the inner integral
+    /// is quadratic on each, so the rule is exact).
+    fn double_integral(&self, t0: f64, t: f64) -> f64 {
+        let tau = t - t0;
+        match *self {
+            Schedule::Cosine { c0, amp, w } if amp != 0.0 && w != 0.0 => {
+                // (cos(w t0) - cos(w t)) = 2 sin(w (t + t0) / 2) sin(w tau / 2)
+                let dcos = 2.0 * (w * (t + t0) / 2.0).sin() * (w * tau / 2.0).sin();
+                0.5 * c0 * tau * tau + amp / w * (dcos / w - tau * (w * t0).sin())
+            }
+            Schedule::Cosine { c0, amp, w } => {
+                let c = if w == 0.0 { c0 + amp } else { c0 };
+                0.5 * c * tau * tau
+            }
+            Schedule::Random(r) => {
+                let h = r.knot_spacing();
+                let first = ((t0 - r.knot_time(0)) / h).floor() as i64 + 1;
+                let mut cuts = vec![t0];
+                cuts.extend(
+                    (first..)
+                        .map(|k| r.knot_time(k))
+                        .take_while(|&tk| tk < t)
+                        .filter(|&tk| tk > t0),
+                );
+                cuts.push(t);
+                let inner = |s: f64| self.integral(t0, s);
+                cuts.windows(2)
+                    .map(|p| {
+                        (p[1] - p[0]) / 6.0
+                            * (inner(p[0]) + 4.0 * inner(0.5 * (p[0] + p[1])) + inner(p[1]))
+                    })
+                    .sum()
+            }
         }
     }
     /// Whether `C` changes in time (then forces may reach their bounds between events).

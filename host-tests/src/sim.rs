@@ -3,8 +3,8 @@
 
 use rollchain::{
     Angles, Backward, Chain, Compression, Constant, Control, Fluctuating, ForceSink, Forces,
-    Forward, Implicit, Oscillating, Params, Ramp, Regularized, Sign, StepContext, StepError,
-    Stepper, Tanh, WallFriction, Walls,
+    Forward, Implicit, Oscillating, Params, Ramp, Regularized, Rotation, Sign, StepContext,
+    StepError, Stepper, Tanh, WallFriction, Walls,
 };
 
 /// Largest chain length the host programs accept.
@@ -201,21 +201,22 @@ impl<const L: usize> AnyStepper<L> {
 impl<const L: usize> Stepper<f64, L> for AnyStepper<L> {
     const NAME: &'static str = "any";
 
-    fn advance<S: Compression<f64>, W: Walls<f64>, K: ForceSink<f64, L>>(
+    fn advance<S: Compression<f64>, W: Walls<f64>, A: Rotation<f64, L>, K: ForceSink<f64, L>>(
         &mut self,
         ctx: &StepContext<'_, f64, W>,
         schedule: &S,
         old: &[f64; L],
         new: &mut [f64; L],
+        angles: &mut A,
         sink: &mut K,
     ) -> Result<(), StepError> {
         match self {
-            AnyStepper::Sign(s) => s.advance(ctx, schedule, old, new, sink),
-            AnyStepper::Implicit(s) => s.advance(ctx, schedule, old, new, sink),
-            AnyStepper::Ramp(s) => s.advance(ctx, schedule, old, new, sink),
-            AnyStepper::Tanh(s) => s.advance(ctx, schedule, old, new, sink),
-            AnyStepper::RampImplicit(s) => s.advance(ctx, schedule, old, new, sink),
-            AnyStepper::TanhImplicit(s) => s.advance(ctx, schedule, old, new, sink),
+            AnyStepper::Sign(s) => s.advance(ctx, schedule, old, new, angles, sink),
+            AnyStepper::Implicit(s) => s.advance(ctx, schedule, old, new, angles, sink),
+            AnyStepper::Ramp(s) => s.advance(ctx, schedule, old, new, angles, sink),
+            AnyStepper::Tanh(s) => s.advance(ctx, schedule, old, new, angles, sink),
+            AnyStepper::RampImplicit(s) => s.advance(ctx, schedule, old, new, angles, sink),
+            AnyStepper::TanhImplicit(s) => s.advance(ctx, schedule, old, new, angles, sink),
         }
     }
 }

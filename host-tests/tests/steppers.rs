@@ -269,7 +269,8 @@ proptest! {
 
     /// Random scenes at constant compression (wall friction, left control and initial spins
     /// included): where the exact motion is admissible, the implicit stepper follows it to
-    /// round-off at any dt (events are located inside the step). Every draw starts spinning:
+    /// round-off at any dt (events are located inside the step), and so do the angles (each
+    /// piece of a split step integrated by its own trapezoid). Every draw starts spinning:
     /// from rest, 9 of 48 draws were a chain that never moves (from-rest starts are the
     /// paper's scenes, tested one by one).
     #[test]
@@ -299,8 +300,12 @@ proptest! {
         prop_assume!(reference.outcome.is_ok());
         let a_max = common::accel_bound(&scene, c + l as f64 * mu_plane);
         let tol = roundoff(scene.steps, l) + tolerance::rest_snap(l, t_end, a_max);
-        match stepper_error(&scene, &reference) {
-            Ok(e) => prop_assert!(e <= tol, "error {e} > {tol}"),
+        let tol_theta = t_end * tol + tolerance::compensated_angle(t_end * (2.0 + a_max * t_end));
+        match angle_and_velocity_errors(&scene, &reference) {
+            Ok((e, e_theta)) => {
+                prop_assert!(e <= tol, "error {e} > {tol}");
+                prop_assert!(e_theta <= tol_theta, "angle error {e_theta} > {tol_theta}");
+            }
             Err(err) => prop_assert!(false, "implicit failed where the exact motion is admissible: {err}"),
         }
     }
@@ -351,10 +356,13 @@ proptest! {
     /// steps at the knots and locates releases (linear in time) and captures (quadratic) inside
     /// them, so where the exact motion is admissible it follows it to round-off at any `dt`,
     /// with the tolerance of the constant-compression test (no allowance for releases; the
-    /// reference's rest snap dominates it). The largest `error / tolerance` of the 48 cases is
-    /// 0.0045 (1.9e-12 against 4.2e-10, 8 transitions). Planted, each fails: captures without
-    /// the velocities' curvature (2.5e-6), releases not located (7.1e-3), steps not split at
-    /// the knots (2.4e-3), the mean drive's states not checked at the piece's start (7.3e-3).
+    /// reference's rest snap dominates it); the angles too, each piece's exact integral
+    /// summed. The largest `error / tolerance` of the 48 cases is 0.0045 (1.9e-12 against
+    /// 4.2e-10, 8 transitions), 0.0012 for the angles (1.6e-11 against 1.3e-8). Planted, each
+    /// fails: captures without the velocities' curvature (2.5e-6), releases not located
+    /// (7.1e-3), steps not split at the knots (2.4e-3), the mean drive's states not checked at
+    /// the piece's start (7.3e-3); for the angles, the trapezoid over a split step (3.1e-4)
+    /// and a wrong sign in the cubic term of a piece's integral (3.2e-2).
     #[test]
     fn implicit_is_exact_under_the_random_drive(
         l in 1usize..=6,
@@ -386,11 +394,37 @@ proptest! {
         prop_assume!(reference.outcome.is_ok());
         let a_max = common::accel_bound(&scene, c + 4.0 * sigma + l as f64 * mu_plane);
         let tol = roundoff(scene.steps, l) + tolerance::rest_snap(l, t_end, a_max);
-        match stepper_error(&scene, &reference) {
-            Ok(e) => prop_assert!(e <= tol, "error {e} > {tol} ({} transitions)", reference.transitions.len()),
+        // The angles integrate the velocities' error, and add the compensated sum's rounding.
+        let tol_theta = t_end * tol + tolerance::compensated_angle(t_end * (2.0 + a_max * t_end));
+        match angle_and_velocity_errors(&scene, &reference) {
+            Ok((e, e_theta)) => {
+                prop_assert!(e <= tol, "error {e} > {tol} ({} transitions)", reference.transitions.len());
+                prop_assert!(e_theta <= tol_theta, "angle error {e_theta} > {tol_theta}");
+            }
             Err(err) => prop_assert!(false, "implicit failed where the exact motion is admissible: {err}"),
         }
     }
+}
+
+/// The largest errors of `omega'` and of `theta'` over the run against the exact reference.
+fn angle_and_velocity_errors(
+    scene: &Scene,
+    reference: &event_driven::Trajectory,
+) -> Result<(f64, f64), StepError> {
+    let mut chain = build(scene).expect("valid scene");
+    let (mut worst, mut worst_theta) = (0.0f64, 0.0f64);
+    for n in 1..=scene.steps {
+        chain.step(None)?;
+        let t = n as f64 * scene.dt;
+        let e = reference.omega_at(t);
+        for (a, b) in chain.omega().iter().zip(&e) {
+            worst = worst.max((a - b).abs());
+        }
+        for (a, b) in chain.theta().iter().zip(&reference.theta_at(t)) {
+            worst_theta = worst_theta.max((a - b).abs());
+        }
+    }
+    Ok((worst, worst_theta))
 }
 
 /// Oscillating drive (Fig. 8's 1.58 + 0.2 cos(0.2 t'), 60 time units): the implicit step is

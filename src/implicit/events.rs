@@ -10,8 +10,8 @@ pub(super) enum Event<F, const L: usize> {
     /// A sliding contact comes to rest, its velocity linear in time up to `full` at the end.
     Linear(F, Rest, [F; L]),
     /// Under a linear drive: a sliding contact comes to rest (or, `None`, a stuck one leaves
-    /// its cone), with the solves at the ends of the piece.
-    Ramp(F, Option<Rest>, Ends<F, L>),
+    /// its cone).
+    Ramp(F, Option<Rest>),
 }
 
 impl<F: Float, const L: usize> Event<F, L> {
@@ -23,12 +23,14 @@ impl<F: Float, const L: usize> Event<F, L> {
     }
 
     /// Sets every contact that comes to rest at the event exactly to rest in `w` (the
-    /// velocities at the event; `before` those at the start of the step).
+    /// velocities at the event; `before` those at the start of the step, `ends` the solves at
+    /// the ends of a linear drive's piece).
     pub(super) fn snap<W: Walls<F>>(
         &self,
         p: &Params<F, W>,
         m: &Implicit<L>,
         before: &[F; L],
+        ends: Option<&Ends<F, L>>,
         w: &mut [F; L],
     ) {
         match self {
@@ -38,11 +40,13 @@ impl<F: Float, const L: usize> Event<F, L> {
                     other.snap(p, m, w);
                 }
             }
-            Event::Ramp(s, which, ends) => {
+            Event::Ramp(s, which) => {
                 if let Some(which) = which {
                     which.snap(p, m, w);
                 }
-                rests_at(p, m, before, ends, *s, |r| r.snap(p, m, w));
+                if let Some(ends) = ends {
+                    rests_at(p, m, before, ends, *s, |r| r.snap(p, m, w));
+                }
             }
         }
     }

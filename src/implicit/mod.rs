@@ -69,7 +69,8 @@ use crate::error::{Quantity, StepError};
 use crate::float::Float;
 use crate::forces::{u_at, ForceSink, Forces};
 use crate::params::{Control, Params, Walls};
-use crate::steppers::{StepContext, Stepper};
+use crate::state::Rotation;
+use crate::steppers::{trapezoid, StepContext, Stepper};
 use crate::tolerance::{ulps, PIVOT_ULPS, SWEEP_ULPS};
 
 /// One linear solve's model and interval: the step's context, the compression `c` over the
@@ -225,15 +226,35 @@ impl<const L: usize> Implicit<L> {
     }
 }
 
+/// The piece of the step that starts at `t` (step `[start, end]` of length `dt`): up to the
+/// drive's next knot inside the step, or the step's end. Returns the knot (if the drive is
+/// linear between knots), the piece's end and its length.
+fn piece<F: Float, S: Compression<F>>(schedule: &S, t: F, start: F, dt: F) -> (Option<F>, F, F) {
+    let end = start + dt;
+    let knot = schedule.linear_until(t);
+    let stop = match knot {
+        Some(k) if k < end => k,
+        _ => end,
+    };
+    // A whole step is `dt` itself (not `end - start`, which may differ in round-off).
+    let h = if t == start && stop == end {
+        dt
+    } else {
+        stop - t
+    };
+    (knot, stop, h)
+}
+
 impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
     const NAME: &'static str = "implicit";
 
-    fn advance<S: Compression<F>, W: Walls<F>, K: ForceSink<F, L>>(
+    fn advance<S: Compression<F>, W: Walls<F>, A: Rotation<F, L>, K: ForceSink<F, L>>(
         &mut self,
         ctx: &StepContext<'_, F, W>,
         schedule: &S,
         old: &[F; L],
         new: &mut [F; L],
+        angles: &mut A,
         sink: &mut K,
     ) -> Result<(), StepError> {
         let p = ctx.params;
@@ -248,23 +269,16 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
         let mut w = *old;
         let mut x = Solution::zero();
         let mut c;
+        // The integral of omega' over the pieces so far (only if angles are kept), and whether
+        // the step was one piece of constant acceleration (then the trapezoid, as ever).
+        let mut inc = [F::ZERO; L];
+        let mut whole = true;
         // Each split consumes one change of contact state, so 2 L + 2 splits cover a step
         // in which every contact changes once.
         let max_split = 2 * L + 2;
         let mut split = 0;
         loop {
-            // The piece: up to the drive's next knot inside the step, or the step's end.
-            let knot = schedule.linear_until(t);
-            let stop = match knot {
-                Some(k) if k < end => k,
-                _ => end,
-            };
-            // A whole step is `dt` itself (not `end - start`, which may differ in round-off).
-            let h = if t == start && stop == end {
-                ctx.dt
-            } else {
-                stop - t
-            };
+            let (knot, stop, h) = piece(schedule, t, start, ctx.dt);
             c = schedule.mean_over(t, if knot.is_some() { stop } else { t + h });
             if !c.is_finite() {
                 return Err(StepError::NotFinite {
@@ -282,31 +296,35 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
             let mut trial = m;
             let frozen = if last { None } else { Some(&frozen) };
             x = implicit_solve(iv, &w, &mut trial, x, frozen)?;
-            let ramp = match knot {
-                Some(_) if !last => Some(Ramp {
-                    iv,
-                    c0: schedule.at(t),
-                    c1: schedule.at(stop),
-                }),
-                _ => None,
-            };
-            let event = match ramp {
-                Some(r) if r.c0 != r.c1 => r.event(&w, &m, &mut trial, &mut x, frozen)?,
+            let (c0, c1) = (schedule.at(t), schedule.at(stop));
+            let mut ends = None;
+            let event = match knot {
+                Some(_) if !last && c0 != c1 => {
+                    let (e, found) =
+                        Ramp { iv, c0, c1 }.event(&w, &m, &mut trial, &mut x, frozen)?;
+                    ends = Some(e);
+                    found.map(|(s, which)| Event::Ramp(s, which))
+                }
                 _ if last => None,
                 _ => first_crossing(p, &trial, &w, &x.omega)
                     .map(|(theta, which)| Event::Linear(theta, which, x.omega)),
             };
+            whole &= event.is_none() && ends.is_none() && stop == end;
             if let Some(event) = event {
                 // An event inside the piece: advance to that instant with the current states,
                 // then go on from there.
-                let h1 = h * event.theta();
+                let theta = event.theta();
+                let h1 = h * theta;
                 let c1 = schedule.mean_over(t, t + h1);
                 let part = Interval { ctx, c: c1, h: h1 };
                 solve_states(part, &w, &trial, &mut x).map_err(|d| d.at(t))?;
+                if A::KEPT {
+                    pieces::integral(&mut inc, h, theta, &w, ends.as_ref(), &x.omega);
+                }
                 m = trial;
                 let before = w;
                 w = x.omega;
-                event.snap(p, &m, &before, &mut w);
+                event.snap(p, &m, &before, ends.as_ref(), &mut w);
                 t += h1;
                 split += 1;
                 if end - t > F::ZERO {
@@ -315,6 +333,9 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
                 break;
             }
             x.admissible(start)?;
+            if A::KEPT {
+                pieces::integral(&mut inc, h, F::ONE, &w, ends.as_ref(), &x.omega);
+            }
             m = trial;
             w = x.omega;
             if stop < end {
@@ -322,6 +343,17 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
                 continue;
             }
             break;
+        }
+        if whole {
+            trapezoid(angles, old, &w, ctx.dt, start)?;
+        } else if let Some(cylinder) = angles.first_non_finite_by(&inc) {
+            return Err(StepError::NotFinite {
+                quantity: Quantity::Theta,
+                index: cylinder,
+                time: start.to_f64(),
+            });
+        } else {
+            angles.advance_by(&inc);
         }
         // The record reports the step's mean acceleration and the last sub-step's compression.
         let inv_dt = F::ONE / ctx.dt;

@@ -11,7 +11,7 @@
 //!
 //! Both instants are solved in closed form, and the earliest one splits the step.
 
-use super::events::{Event, Rest};
+use super::events::Rest;
 use super::states::implicit_solve;
 use super::sweep::solve_states;
 use super::*;
@@ -56,7 +56,7 @@ impl<F: Float, W: Walls<F>> Ramp<'_, F, W> {
         trial: &mut Implicit<L>,
         x: &mut Solution<F, L>,
         frozen: Option<&Frozen<L>>,
-    ) -> Result<Option<Event<F, L>>, StepError> {
+    ) -> Result<(Ends<F, L>, Option<Found<F>>), StepError> {
         let p = self.iv.ctx.params;
         let t = self.iv.ctx.time;
         let mut ends = self.ends(w, trial)?;
@@ -73,16 +73,44 @@ impl<F: Float, W: Walls<F>> Ramp<'_, F, W> {
             solve_states(self.iv, w, trial, x).map_err(|d| d.at(t))?;
             ends = self.ends(w, trial)?;
         }
-        match first_event(p, trial, w, &ends) {
-            Some((s, which)) => Ok(Some(Event::Ramp(s, which, ends))),
-            None => {
-                ends.start.admissible(t)?;
-                ends.end.admissible(t)?;
-                Ok(None)
-            }
+        let found = first_event(p, trial, w, &ends);
+        if found.is_none() {
+            ends.start.admissible(t)?;
+            ends.end.admissible(t)?;
         }
+        Ok((ends, found))
     }
 }
+
+/// Adds to `inc` the integral of `omega'` over the fraction `theta` of a piece of length `h`
+/// that starts at `w`: `h (w theta + d_0 theta^2 / 2 + (d_1 - d_0) theta^3 / 6)` on a linear
+/// drive's piece (`ends`), otherwise the trapezoid `h theta (w + w1) / 2` to the velocities
+/// `w1` at `theta`.
+pub(super) fn integral<F: Float, const L: usize>(
+    inc: &mut [F; L],
+    h: F,
+    theta: F,
+    w: &[F; L],
+    ends: Option<&Ends<F, L>>,
+    w1: &[F; L],
+) {
+    let third = F::ONE / F::from_f64(3.0);
+    let sixth = F::HALF * third;
+    for j in 0..L {
+        inc[j] += match ends {
+            Some(e) => {
+                let d0 = e.start.omega[j] - w[j];
+                let d1 = e.end.omega[j] - w[j];
+                h * theta * (w[j] + theta * (F::HALF * d0 + theta * sixth * (d1 - d0)))
+            }
+            None => F::HALF * (h * theta) * (w[j] + w1[j]),
+        };
+    }
+}
+
+/// An event found in a piece: its fraction `s` of the piece, and the contact that comes to rest
+/// there (`None`: a stuck contact leaves its cone).
+pub(super) type Found<F> = (F, Option<Rest>);
 
 /// A contact's relative velocity as a quadratic in `s`: `u0 + b s + c s^2`.
 #[derive(Clone, Copy)]
@@ -269,8 +297,8 @@ pub(super) fn first_event<F: Float, W: Walls<F>, const L: usize>(
     m: &Implicit<L>,
     w: &[F; L],
     ends: &Ends<F, L>,
-) -> Option<(F, Option<Rest>)> {
-    let mut best: Option<(F, Option<Rest>)> = None;
+) -> Option<Found<F>> {
+    let mut best: Option<Found<F>> = None;
     let mut take = |s: F, what: Option<Rest>| {
         if best.map_or(true, |(b, _)| s < b) {
             best = Some((s, what));
