@@ -12,7 +12,7 @@ use proptest::prelude::*;
 use rollchain::{
     Chain, Constant, Control, Forces, Implicit, Params, Ramp, Regularized, StepError, Tanh,
 };
-use rollchain_host::event_driven;
+use rollchain_host::event_driven::{self, EventError};
 use rollchain_host::oracle;
 use rollchain_host::sim::{build, DynForces, LawChoice, Scene, StepperChoice};
 
@@ -425,6 +425,93 @@ fn angle_and_velocity_errors(
         }
     }
     Ok((worst, worst_theta))
+}
+
+/// The scene where the state iteration alone cycles (L = 5, mu = 0.305, mu' = 0.382,
+/// mu'' = 0.158, total 2.636, from rest): the complete search finds the exact motion,
+/// `omega'_1 = 0.348 t'` until cylinder 1 rolls at `t' = 2.871`, the others at `-+0.0503 t'`.
+#[test]
+fn the_search_completes_the_state_iteration() {
+    let mut scene = Scene::new(5, 0.305, 0.382, 2.636, 0.1, 60);
+    scene.mu_wall = 0.158;
+    let scene = scene.with_stepper(StepperChoice::Implicit);
+    let reference = event_driven::integrate(&scene, 6.1);
+    assert!(reference.outcome.is_ok(), "{:?}", reference.outcome);
+    let w = reference.omega_at(1.0);
+    assert!(
+        (w[0] - 0.348).abs() < 5e-4 && (w[1] + 0.0503).abs() < 5e-5,
+        "{w:?}"
+    );
+    let a_max = common::accel_bound(&scene, 2.636 + 5.0 * 0.382);
+    let tol = roundoff(scene.steps, 5) + tolerance::rest_snap(5, 6.0, a_max);
+    let e = stepper_error(&scene, &reference).expect("the exact motion is admissible");
+    assert!(e <= tol, "error {e} > {tol}");
+    // A scene (found by the proptest below) whose only consistent states at rest lift
+    // cylinder 7: the step names that force, as the exact reference does, where the iteration
+    // alone reported `NoConvergence`.
+    let mut scene = Scene::new(7, 0.2213917167801973, 0.39342353113016704, 0.0, 0.1, 10);
+    scene.compression = 7.0 * scene.mu_plane + 0.6468845418807726;
+    scene.mu_wall = 0.3062722938550661;
+    let scene = scene.with_stepper(StepperChoice::Implicit);
+    let reference = event_driven::integrate(&scene, 1.0);
+    assert!(
+        matches!(reference.outcome, Err(EventError::LiftsOff { cylinder: 7, time, .. }) if time == 0.0),
+        "{:?}",
+        reference.outcome
+    );
+    let first = build(&scene).expect("valid scene").step(None);
+    assert!(
+        matches!(first, Err(StepError::LiftsOff { cylinder: 7, .. })),
+        "{first:?}"
+    );
+}
+
+proptest! {
+    #![proptest_config(common::config(400))]
+
+    /// Random scenes from rest (L = 2-7, wall friction, `mu'` up to 0.45): where the exact
+    /// motion is admissible, the implicit stepper follows it to round-off; where the state
+    /// iteration alone does not settle, the complete search finds the states; where the exact
+    /// motion is inadmissible from the start, the first step names the negative force
+    /// (`ChainOpens` or `LiftsOff`, not `NoConvergence`). Without the search the 177th case
+    /// fails (`NoConvergence` at t' = 0, L = 6); 2 x 2000 cases with other seeds pass.
+    #[test]
+    fn implicit_finds_the_states_of_random_scenes_from_rest(
+        l in 2usize..=7,
+        mu in 0.0f64..0.6,
+        mu_plane in 0.05f64..0.45,
+        mu_wall in 0.0f64..0.45,
+        extra in 0.1f64..3.0,
+        left in any::<bool>(),
+    ) {
+        let c = l as f64 * mu_plane + extra;
+        let t_end = 10.0;
+        let mut scene = Scene::new(l, mu, mu_plane, c, 0.1, 100);
+        scene.mu_wall = mu_wall;
+        if left {
+            scene.control = Control::Left;
+            scene.compression = extra;
+        }
+        let scene = scene.with_stepper(StepperChoice::Implicit);
+        let reference = event_driven::integrate(&scene, t_end + 0.1);
+        if let Err(EventError::Opens { time, .. } | EventError::LiftsOff { time, .. }) = reference.outcome {
+            // No admissible motion from the start: the step names the negative force.
+            if time == 0.0 {
+                let first = build(&scene).expect("valid scene").step(None);
+                prop_assert!(
+                    matches!(first, Err(StepError::ChainOpens { .. } | StepError::LiftsOff { .. })),
+                    "{first:?} where the exact motion is inadmissible: {:?}", reference.outcome
+                );
+            }
+        }
+        prop_assume!(reference.outcome.is_ok());
+        let a_max = common::accel_bound(&scene, c + l as f64 * mu_plane);
+        let tol = roundoff(scene.steps, l) + tolerance::rest_snap(l, t_end, a_max);
+        match stepper_error(&scene, &reference) {
+            Ok(e) => prop_assert!(e <= tol, "error {e} > {tol}"),
+            Err(err) => prop_assert!(false, "implicit failed where the exact motion is admissible: {err}"),
+        }
+    }
 }
 
 /// Oscillating drive (Fig. 8's 1.58 + 0.2 cos(0.2 t'), 60 time units): the implicit step is

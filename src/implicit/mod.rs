@@ -37,7 +37,12 @@
 //! Contacts that move at the start of the step slide with the sign of their velocity; for those
 //! at rest, a sliding contact whose new relative velocity has the wrong sign sticks and a stuck
 //! contact whose force leaves the cone slides against it, until nothing changes (at most
-//! `max_iterations` solves, otherwise [`StepError::NoConvergence`]).
+//! `max_iterations` solves). Where that iteration cycles (a few per cent of random scenes from
+//! rest), a complete search takes over: every combination of states of the contacts at rest,
+//! in odometer order from the iteration's, each the start of a short iteration, until one is
+//! consistent and admissible (at most `3^n` candidates for `n` contacts at rest). If only
+//! inadmissible consistent states exist, the step names the force that goes negative
+//! ([`StepError::LiftsOff`], [`StepError::ChainOpens`]); if none, [`StepError::NoConvergence`].
 //!
 //! # Events inside the step
 //!

@@ -223,10 +223,113 @@ fn resolve<F: Float, const L: usize>(
     flips.apply(&mut v.next) || changed
 }
 
-/// The active-set iteration (see the module docs). On success `m` holds the consistent
-/// states.
+/// The active-set iteration (see the module docs), completed by [`search`] where it does not
+/// settle. On success `m` holds the consistent states.
 /// Errors are dated at the start of the whole step, `iv.ctx.time`.
 pub(super) fn implicit_solve<F: Float, W: Walls<F>, const L: usize>(
+    iv: Interval<'_, F, W>,
+    omega: &[F; L],
+    m: &mut Implicit<L>,
+    first: Solution<F, L>,
+    frozen: Option<&Frozen<L>>,
+) -> Result<Solution<F, L>, StepError> {
+    match iterate(iv, omega, m, first, frozen) {
+        Err(StepError::NoConvergence { iterations, time }) => match frozen {
+            Some(f) => search(iv, omega, m, f).map_err(|e| match e {
+                StepError::NoConvergence { .. } => StepError::NoConvergence { iterations, time },
+                e => e,
+            }),
+            None => Err(StepError::NoConvergence { iterations, time }),
+        },
+        r => r,
+    }
+}
+
+/// Iterations of [`iterate`] from each candidate of [`search`] (enough for the saturation
+/// flips of a hyperstatic cluster around a candidate that is otherwise consistent).
+const SEARCH_ITERATIONS: u16 = 4;
+
+/// The complete search behind the iteration: every combination of states (stuck, sliding
+/// either way) of the frictional contacts at rest at the start (those in `frozen` keep the sign
+/// of their velocity), in odometer order from `m`'s states, each the start of a short
+/// [`iterate`]. The first admissible consistent states found are taken (`m` updated); if the
+/// only consistent states are inadmissible, the first one's error names the force that goes
+/// negative; if there are none, [`StepError::NoConvergence`]. At most `3^n` candidates for `n`
+/// contacts at rest; only reached where the iteration does not settle.
+fn search<F: Float, W: Walls<F>, const L: usize>(
+    iv: Interval<'_, F, W>,
+    omega: &[F; L],
+    m: &mut Implicit<L>,
+    frozen: &Frozen<L>,
+) -> Result<Solution<F, L>, StepError> {
+    let t = iv.ctx.time;
+    let p = iv.ctx.params;
+    let origin = *m;
+    let mut cand = origin;
+    cand.max_iterations = SEARCH_ITERATIONS;
+    let mut inadmissible = None;
+    loop {
+        let mut x = Solution::zero();
+        let mut trial = cand;
+        if solve_states(iv, omega, &cand, &mut x).is_ok() {
+            if let Ok(x) = iterate(iv, omega, &mut trial, x, Some(frozen)) {
+                match x.admissible(t) {
+                    Ok(()) => {
+                        trial.max_iterations = origin.max_iterations;
+                        *m = trial;
+                        return Ok(x);
+                    }
+                    Err(e) => {
+                        inadmissible.get_or_insert(e);
+                    }
+                }
+            }
+        }
+        if !next_candidate(p, &mut cand, &origin, frozen) {
+            break;
+        }
+    }
+    Err(inadmissible.unwrap_or(StepError::NoConvergence {
+        iterations: origin.max_iterations as u32,
+        time: t.to_f64(),
+    }))
+}
+
+/// Advances the odometer over the states of the frictional contacts at rest (plane contacts,
+/// contacts `0..L-1`, the right wall): each digit cycles stuck -> sliding + -> sliding - from
+/// its value in `origin`; `false` once every combination has been visited.
+fn next_candidate<F: Float, W: Walls<F>, const L: usize>(
+    p: &Params<F, W>,
+    cand: &mut Implicit<L>,
+    origin: &Implicit<L>,
+    frozen: &Frozen<L>,
+) -> bool {
+    let z = F::ZERO;
+    // stuck (0) -> +1 -> -1 -> stuck
+    let turn = |v: &mut i8, o: i8| {
+        *v = match *v {
+            0 => 1,
+            1 => -1,
+            _ => 0,
+        };
+        *v != o
+    };
+    for j in 0..L {
+        if p.mu_plane() != z && !frozen.plane[j] && turn(&mut cand.plane[j], origin.plane[j]) {
+            return true;
+        }
+    }
+    for k in 0..L {
+        let mu = if k == 0 { p.mu_wall() } else { p.mu() };
+        if mu != z && !frozen.contact[k] && turn(&mut cand.contact[k], origin.contact[k]) {
+            return true;
+        }
+    }
+    p.mu_wall() != z && !frozen.right && turn(&mut cand.right, origin.right)
+}
+
+/// The active-set iteration proper: at most `m.max_iterations` solves.
+fn iterate<F: Float, W: Walls<F>, const L: usize>(
     iv: Interval<'_, F, W>,
     omega: &[F; L],
     m: &mut Implicit<L>,
