@@ -249,13 +249,18 @@ pub(super) fn implicit_solve<F: Float, W: Walls<F>, const L: usize>(
 /// flips of a hyperstatic cluster around a candidate that is otherwise consistent).
 const SEARCH_ITERATIONS: u16 = 4;
 
-/// The complete search behind the iteration: every combination of states (stuck, sliding
-/// either way) of the frictional contacts at rest at the start (those in `frozen` keep the sign
-/// of their velocity), in odometer order from `m`'s states, each the start of a short
-/// [`iterate`]. The first admissible consistent states found are taken (`m` updated); if the
-/// only consistent states are inadmissible, the first one's error names the force that goes
-/// negative; if there are none, [`StepError::NoConvergence`]. At most `3^n` candidates for `n`
-/// contacts at rest; only reached where the iteration does not settle.
+/// Candidates that [`search`] tries at most: `3^9`, every combination of states of up to 9
+/// contacts at rest.
+const SEARCH_BUDGET: u32 = 19_683;
+
+/// The complete search behind the iteration, over the states (stuck, sliding either way) of
+/// the frictional contacts at rest at the start (those in `frozen` keep the sign of their
+/// velocity): first every candidate one or two changes away from `m`'s states, then every
+/// combination in odometer order from them, each the start of a short [`iterate`], within
+/// [`SEARCH_BUDGET`] candidates (so complete for up to 9 contacts at rest). The first
+/// admissible consistent states found are taken (`m` updated); if the only consistent states
+/// are inadmissible, the first one's error names the force that goes negative; if there are
+/// none, [`StepError::NoConvergence`]. Only reached where the iteration does not settle.
 fn search<F: Float, W: Walls<F>, const L: usize>(
     iv: Interval<'_, F, W>,
     omega: &[F; L],
@@ -265,25 +270,53 @@ fn search<F: Float, W: Walls<F>, const L: usize>(
     let t = iv.ctx.time;
     let p = iv.ctx.params;
     let origin = *m;
-    let mut cand = origin;
-    cand.max_iterations = SEARCH_ITERATIONS;
+    let mut base = origin;
+    base.max_iterations = SEARCH_ITERATIONS;
     let mut inadmissible = None;
-    loop {
+    let mut tried = 0u32;
+    // One candidate: Some(x) if it leads to admissible consistent states.
+    let mut attempt = |cand: &Implicit<L>, tried: &mut u32| {
+        *tried += 1;
         let mut x = Solution::zero();
-        let mut trial = cand;
-        if solve_states(iv, omega, &cand, &mut x).is_ok() {
-            if let Ok(x) = iterate(iv, omega, &mut trial, x, Some(frozen)) {
-                match x.admissible(t) {
-                    Ok(()) => {
-                        trial.max_iterations = origin.max_iterations;
-                        *m = trial;
-                        return Ok(x);
-                    }
-                    Err(e) => {
-                        inadmissible.get_or_insert(e);
-                    }
+        let mut trial = *cand;
+        solve_states(iv, omega, cand, &mut x).ok()?;
+        let x = iterate(iv, omega, &mut trial, x, Some(frozen)).ok()?;
+        match x.admissible(t) {
+            Ok(()) => Some((trial, x)),
+            Err(e) => {
+                inadmissible.get_or_insert(e);
+                None
+            }
+        }
+    };
+    let slots = 2 * L + 1;
+    let free = |i: usize| free_slot(p, frozen, i);
+    // One and two changes away from the iteration's states.
+    'near: for a in (0..slots).filter(|&i| free(i)) {
+        for b in (a..slots).filter(|&i| free(i)) {
+            for turns in 1..=if a == b { 2 } else { 4 } {
+                let mut cand = base;
+                let (ta, tb) = if a == b {
+                    (turns, 0)
+                } else {
+                    (1 + (turns - 1) % 2, 1 + (turns - 1) / 2)
+                };
+                turn_slot(&mut cand, a, ta);
+                turn_slot(&mut cand, b, tb);
+                if tried >= SEARCH_BUDGET {
+                    break 'near;
+                }
+                if let Some((trial, x)) = attempt(&cand, &mut tried) {
+                    return Ok(found(m, trial, origin, x));
                 }
             }
+        }
+    }
+    // Everything, in odometer order.
+    let mut cand = base;
+    while tried < SEARCH_BUDGET {
+        if let Some((trial, x)) = attempt(&cand, &mut tried) {
+            return Ok(found(m, trial, origin, x));
         }
         if !next_candidate(p, &mut cand, &origin, frozen) {
             break;
@@ -295,37 +328,83 @@ fn search<F: Float, W: Walls<F>, const L: usize>(
     }))
 }
 
-/// Advances the odometer over the states of the frictional contacts at rest (plane contacts,
-/// contacts `0..L-1`, the right wall): each digit cycles stuck -> sliding + -> sliding - from
-/// its value in `origin`; `false` once every combination has been visited.
+/// Takes the search's states `trial` (with the iteration budget of `origin`) into `m`.
+fn found<F, const L: usize>(
+    m: &mut Implicit<L>,
+    mut trial: Implicit<L>,
+    origin: Implicit<L>,
+    x: Solution<F, L>,
+) -> Solution<F, L> {
+    trial.max_iterations = origin.max_iterations;
+    *m = trial;
+    x
+}
+
+/// Whether slot `i` of the search (plane contacts `0..L`, contacts `L..2L`, the right wall
+/// `2L`) is a frictional contact at rest.
+fn free_slot<F: Float, W: Walls<F>, const L: usize>(
+    p: &Params<F, W>,
+    frozen: &Frozen<L>,
+    i: usize,
+) -> bool {
+    let z = F::ZERO;
+    if i < L {
+        p.mu_plane() != z && !frozen.plane[i]
+    } else if i < 2 * L {
+        let k = i - L;
+        let mu = if k == 0 { p.mu_wall() } else { p.mu() };
+        mu != z && !frozen.contact[k]
+    } else {
+        p.mu_wall() != z && !frozen.right
+    }
+}
+
+/// Turns the state of slot `i` `n` times along stuck -> sliding + -> sliding - -> stuck.
+fn turn_slot<const L: usize>(m: &mut Implicit<L>, i: usize, n: u32) {
+    let v = if i < L {
+        &mut m.plane[i]
+    } else if i < 2 * L {
+        &mut m.contact[i - L]
+    } else {
+        &mut m.right
+    };
+    for _ in 0..n {
+        *v = next_state(*v);
+    }
+}
+
+/// stuck (0) -> +1 -> -1 -> stuck.
+fn next_state(v: i8) -> i8 {
+    match v {
+        0 => 1,
+        1 => -1,
+        _ => 0,
+    }
+}
+
+/// Advances the odometer over the states of the frictional contacts at rest (the slots of
+/// [`free_slot`]): each digit turns from its value in `origin`; `false` once every combination
+/// has been visited.
 fn next_candidate<F: Float, W: Walls<F>, const L: usize>(
     p: &Params<F, W>,
     cand: &mut Implicit<L>,
     origin: &Implicit<L>,
     frozen: &Frozen<L>,
 ) -> bool {
-    let z = F::ZERO;
-    // stuck (0) -> +1 -> -1 -> stuck
-    let turn = |v: &mut i8, o: i8| {
-        *v = match *v {
-            0 => 1,
-            1 => -1,
-            _ => 0,
+    for i in (0..2 * L + 1).filter(|&i| free_slot(p, frozen, i)) {
+        turn_slot(cand, i, 1);
+        let (now, was) = if i < L {
+            (cand.plane[i], origin.plane[i])
+        } else if i < 2 * L {
+            (cand.contact[i - L], origin.contact[i - L])
+        } else {
+            (cand.right, origin.right)
         };
-        *v != o
-    };
-    for j in 0..L {
-        if p.mu_plane() != z && !frozen.plane[j] && turn(&mut cand.plane[j], origin.plane[j]) {
+        if now != was {
             return true;
         }
     }
-    for k in 0..L {
-        let mu = if k == 0 { p.mu_wall() } else { p.mu() };
-        if mu != z && !frozen.contact[k] && turn(&mut cand.contact[k], origin.contact[k]) {
-            return true;
-        }
-    }
-    p.mu_wall() != z && !frozen.right && turn(&mut cand.right, origin.right)
+    false
 }
 
 /// The active-set iteration proper: at most `m.max_iterations` solves.
