@@ -1,6 +1,7 @@
 //! std host harness for the `rollchain` kernel: run-time sized chains, the analytic oracle,
 //! the paper's scenes and their plots.
 
+pub mod analysis;
 pub mod dense_solve;
 pub mod event_driven;
 pub mod files;
