@@ -126,6 +126,9 @@ pub struct Report {
     pub cylinder: Vec<Cylinder>,
     /// Phase fractions.
     pub phase: Phase,
+    /// `(f_m, S(f_m))`, `m = 0 .. N/2`, per cylinder (for the figures; not in the JSON).
+    #[serde(skip)]
+    pub spectra: Vec<Vec<(f64, f64)>>,
 }
 
 /// The fewest samples the analysis takes: the spectrum fit needs two frequencies.
@@ -156,6 +159,7 @@ pub fn analyze(series: &Series, opt: &Options) -> Result<Report, AnalysisError> 
         .map(|p| cross_correlation(&p[0], &p[1]))
         .collect();
     let k_var = (n / 10).clamp(2, 200).min(n - 1);
+    let mut spectra = Vec::with_capacity(l);
     let cylinder = series
         .theta
         .iter()
@@ -169,6 +173,7 @@ pub fn analyze(series: &Series, opt: &Options) -> Result<Report, AnalysisError> 
                 &f[1..=m_max].iter().map(|x| x.ln()).collect::<Vec<_>>(),
                 &s[1..=m_max].iter().map(|x| x.ln()).collect::<Vec<_>>(),
             );
+            spectra.push(f.iter().copied().zip(s.iter().copied()).collect());
             let variance = variance_curve(th, dt, k_var);
             let half = (variance.len() / 2).max(2);
             let (x, y): (Vec<f64>, Vec<f64>) =
@@ -193,6 +198,7 @@ pub fn analyze(series: &Series, opt: &Options) -> Result<Report, AnalysisError> 
         cross_correlation,
         cylinder,
         phase: phase(&totals, theta_max),
+        spectra,
     })
 }
 

@@ -2,6 +2,7 @@
 //! the paper's scenes and their plots.
 
 pub mod analysis;
+pub mod angle_files;
 pub mod dense_solve;
 pub mod event_driven;
 pub mod files;

@@ -835,3 +835,179 @@ fn forces_are_the_stepper_s_own() {
         assert!((t1 + 0.05).abs() <= tol, "{stepper}: T_1 = {t1}");
     }
 }
+
+/// The exact keys of `analyze --json`, its top level, one cylinder and the phase.
+fn assert_analysis_keys(v: &serde_json::Value) {
+    let keys = |v: &serde_json::Value| -> Vec<String> {
+        let mut k: Vec<String> = v.as_object().unwrap().keys().cloned().collect();
+        k.sort();
+        k
+    };
+    assert_eq!(
+        keys(v),
+        [
+            "cross_correlation",
+            "cylinder",
+            "cylinders",
+            "interval",
+            "phase",
+            "samples"
+        ]
+    );
+    assert_eq!(
+        keys(&v["cylinder"][0]),
+        [
+            "autocorrelation",
+            "bartlett",
+            "spectrum_slope",
+            "tau_bar_lower_bound",
+            "two_d",
+            "variance"
+        ]
+    );
+    assert_eq!(
+        keys(&v["phase"]),
+        ["p_L1", "t_I", "t_III_minus", "t_III_plus", "theta_max"]
+    );
+}
+
+/// `analyze` reads `simulate`'s CSV as it is and a table of measured angles (other columns,
+/// seconds and degrees) it has never seen: the stated JSON, with the sizes of the issue
+/// (`L - 1` cross-correlations, `max_lag + 1` lags, `L + 1` values of `p(L_1)` summing to 1);
+/// on the table, a steady pattern `+ - +` held throughout, `C = -1, -1` and `p(1) = 1` to
+/// round-off (1e-12: sums of 200 products of size one); `--out` writes the CSV files and the
+/// five figures.
+#[test]
+fn analyze_simulated_and_measured_angles() {
+    let dir = tmpdir("analyze");
+    let csv = dir.join("sim.csv");
+    let out = rollchain(&fig7(&[
+        "--steps",
+        "4000",
+        "--stepper",
+        "implicit",
+        "--every",
+        "10",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v = json_of(&rollchain(&[
+        "analyze",
+        csv.to_str().unwrap(),
+        "--max-lag",
+        "7",
+        "--json",
+    ]));
+    assert_analysis_keys(&v);
+    assert_eq!(v["samples"], 401);
+    assert_eq!(v["cylinders"], 4);
+    assert_eq!(v["cross_correlation"].as_array().unwrap().len(), 3);
+    assert_eq!(
+        v["cylinder"][2]["autocorrelation"]
+            .as_array()
+            .unwrap()
+            .len(),
+        8
+    );
+    let p: Vec<f64> = serde_json::from_value(v["phase"]["p_L1"].clone()).unwrap();
+    assert_eq!(p.len(), 5);
+    assert!((p.iter().sum::<f64>() - 1.0).abs() < 1e-12, "{p:?}");
+    // A measured table: frame number, time in s every 9 s, angles in degrees, a comment.
+    let table = dir.join("measured.csv");
+    let omega_p = 0.34;
+    let mut text = String::from("frame,t,theta1,theta2,theta3,comment\n");
+    for j in 0..200 {
+        let th = omega_p * 9.0 * j as f64;
+        text.push_str(&format!("{j},{},{th},{},{th},ok\n", 9.0 * j as f64, -th));
+    }
+    std::fs::write(&table, text).unwrap();
+    let figs = dir.join("figs");
+    let v = json_of(&rollchain(&[
+        "analyze",
+        table.to_str().unwrap(),
+        "--time-unit",
+        "s",
+        "--angle-unit",
+        "deg",
+        "--omega-p",
+        "0.34",
+        "--out",
+        figs.to_str().unwrap(),
+        "--json",
+    ]));
+    assert_analysis_keys(&v);
+    assert_eq!(v["interval"], 9.0);
+    let c: Vec<f64> = serde_json::from_value(v["cross_correlation"].clone()).unwrap();
+    assert!(c.iter().all(|x| (x + 1.0).abs() < 1e-12), "{c:?}");
+    let p: Vec<f64> = serde_json::from_value(v["phase"]["p_L1"].clone()).unwrap();
+    let want = [0.0, 1.0, 0.0, 0.0];
+    assert!(
+        p.iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-12),
+        "{p:?}"
+    );
+    for f in [
+        "cross_correlation.csv",
+        "autocorrelation.csv",
+        "variance.csv",
+        "phase.csv",
+        "p_L1.csv",
+        "fig3_cross_correlation.svg",
+        "fig13_autocorrelation.svg",
+        "fig14_spectrum.svg",
+        "fig15_variance.svg",
+        "fig17_p_L1.svg",
+    ] {
+        let text = std::fs::read_to_string(figs.join(f)).unwrap();
+        if f.ends_with(".svg") {
+            roxmltree::Document::parse(&text).unwrap();
+        }
+    }
+}
+
+/// `analyze` refuses, with exit status 2, one line naming what is wrong and no output file: a
+/// time step off the grid (its row), a file without angle columns, a bad option.
+#[test]
+fn analyze_refuses_bad_input() {
+    let dir = tmpdir("analyze-bad");
+    let bad = dir.join("uneven.csv");
+    let mut text = String::from("t,theta1\n");
+    for j in 0..100 {
+        let t = if j == 50 { 50.5 } else { j as f64 };
+        text.push_str(&format!("{t},{}\n", j as f64));
+    }
+    std::fs::write(&bad, text).unwrap();
+    let figs = dir.join("figs");
+    let no_angles = dir.join("no_angles.csv");
+    std::fs::write(&no_angles, "t,omega1\n0,1\n1,1\n").unwrap();
+    let good = dir.join("good.csv");
+    let mut text = String::from("t,theta1,theta2\n");
+    for j in 0..100 {
+        text.push_str(&format!("{j},{j},{}\n", -(j as f64)));
+    }
+    std::fs::write(&good, text).unwrap();
+    let cases: [(&[&str], &str); 5] = [
+        (&[bad.to_str().unwrap()], "row 51"),
+        (&[no_angles.to_str().unwrap()], "theta1"),
+        (&[good.to_str().unwrap(), "--omega-p", "-1"], "omega-p"),
+        (&[good.to_str().unwrap(), "--cylinder", "3"], "--cylinder 3"),
+        (&[good.to_str().unwrap(), "--lag", "0"], "lag = 0"),
+    ];
+    for (args, needle) in cases {
+        let mut a = vec!["analyze"];
+        a.extend_from_slice(args);
+        a.extend_from_slice(&["--out", figs.to_str().unwrap()]);
+        let out = rollchain(&a);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains(needle) && err.lines().count() == 1,
+            "{args:?}: {err}"
+        );
+        assert!(!figs.exists(), "{args:?} left {figs:?}");
+    }
+}
