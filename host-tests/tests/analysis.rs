@@ -299,3 +299,49 @@ fn bad_input_is_refused() {
         Err(AnalysisError::TooShort { samples: 11, .. })
     ));
 }
+
+/// The numbers that Sec. IV computes, derived from their inputs (`docs/errata.md`, E4):
+/// `omega_p = v_p / R`, the angle per snapshot, `tau_bar >= D / omega_p^2` (Eq. (22)), and the
+/// fractions of Eq. (23)'s exponential intervals below 1e-2 s and above 9 s. Each printed value
+/// is checked to the digits it is printed with; the last one is a fraction, not a percentage.
+#[test]
+fn section_iv_numbers_from_their_inputs() {
+    let (v_p, r, snapshot, two_d): (f64, f64, f64, f64) = (75e-6, 12.5e-3, 9.0, 0.04);
+    let omega_p = (v_p / r).to_degrees(); // deg/s
+    assert!((omega_p - 0.34).abs() < 0.005, "omega_p = {omega_p}");
+    assert!(
+        (omega_p * snapshot - 3.1).abs() < 0.05,
+        "{}",
+        omega_p * snapshot
+    );
+    let tau_bar = 0.5 * two_d / (omega_p * omega_p);
+    assert!((tau_bar - 0.169).abs() < 5e-4, "tau_bar >= {tau_bar}");
+    // printed 0.16 s: within the one digit of 2D ~ 0.04 (0.035 .. 0.045 give 0.148 .. 0.190)
+    assert!(0.5 * 0.035 / (omega_p * omega_p) < 0.16 && 0.16 < 0.5 * 0.045 / (omega_p * omega_p));
+    let below = |tau: f64, tb: f64| 1.0 - (-tau / tb).exp();
+    assert!(
+        (below(1e-2, 0.16) - 0.06).abs() < 0.005,
+        "{}",
+        below(1e-2, 0.16)
+    );
+    assert!(
+        (below(1e-2, tau_bar) - 0.06).abs() < 0.005,
+        "{}",
+        below(1e-2, tau_bar)
+    );
+    let above = |tb: f64| (-9.0 / tb).exp();
+    // the printed 1e-24, as a fraction, is tau_bar = 0.163 s; as a percentage it would need
+    // tau_bar = 9 / ln(1e26) = 0.150 s, below the bound
+    let tb_fraction = 9.0 / 1e24f64.ln();
+    let tb_percent = 9.0 / 1e26f64.ln();
+    assert!((above(tb_fraction) - 1e-24).abs() < 1e-30);
+    assert!(
+        tb_fraction > 0.16 && tb_percent < 0.16,
+        "{tb_fraction} {tb_percent}"
+    );
+    assert!(
+        (above(0.16) / 3.7e-25 - 1.0).abs() < 0.01,
+        "{}",
+        above(0.16)
+    );
+}
