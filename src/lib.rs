@@ -29,5 +29,5 @@ pub use model::Model;
 pub use params::{Control, Frictionless, Params, WallFriction, Walls};
 pub use regularized::{Backward, Forward, Law, Ramp, Regularized, Tanh};
 pub use state::{Angles, NoAngles, Rotation, State};
-pub use steppers::{Sign, StepContext, Stepper};
+pub use steppers::{trapezoid, Sign, StepContext, Stepper};
 pub use units::SiScales;

@@ -112,7 +112,7 @@ fn equidistant(t: &[f64], name: &str) -> Result<f64, ReadError> {
     let interval = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
     for (row, w) in t.windows(2).enumerate() {
         let step = w[1] - w[0];
-        if !((step - interval).abs() <= 1e-6 * interval.abs()) {
+        if (step - interval).abs() > 1e-6 * interval.abs() {
             return Err(ReadError::NotEquidistant {
                 path: name.to_string(),
                 row: row + 2,
