@@ -160,7 +160,8 @@ impl Trajectory {
     }
     /// The reduced angles `theta'(t) = integral_0^t omega'` from zero at `t' = 0` (clamped to
     /// the computed range): over each segment `omega0 tau + a0 tau^2 / 2 + a1 integral
-    /// integral C`, the drive's double integral exact (closed form for the cosine, Simpson on the random drive's pieces).
+    /// integral C`, the drive's double integral exact (closed form for the cosine, Simpson on
+    /// the random drive's pieces).
     pub fn theta_at(&self, t: f64) -> Vec<f64> {
         let mut theta = vec![0.0; self.segments.first().map_or(0, |s| s.omega0.len())];
         for s in &self.segments {
