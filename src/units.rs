@@ -39,6 +39,22 @@ impl<F: Float> SiScales<F> {
             plane_speed: positive("plane_speed", plane_speed)?,
         })
     }
+    /// Radius `R` (m).
+    pub fn radius(&self) -> F {
+        self.radius
+    }
+    /// Mass `m` (kg).
+    pub fn mass(&self) -> F {
+        self.mass
+    }
+    /// Gravity `g` (m/s^2).
+    pub fn gravity(&self) -> F {
+        self.gravity
+    }
+    /// Plane speed `v_p` (m/s).
+    pub fn plane_speed(&self) -> F {
+        self.plane_speed
+    }
     /// Seconds from reduced time: `t = t' v_p / g`.
     pub fn seconds(&self, t_reduced: F) -> F {
         t_reduced * self.plane_speed / self.gravity

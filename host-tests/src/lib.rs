@@ -5,6 +5,8 @@ pub mod analysis;
 pub mod angle_files;
 pub mod dense_solve;
 pub mod event_driven;
+pub mod experiment;
+pub mod experiment_report;
 pub mod files;
 pub mod oracle;
 pub mod plot;

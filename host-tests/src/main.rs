@@ -152,6 +152,34 @@ enum Command {
     /// 2D (Fig. 15), phase fractions and p(L_1) (Figs. 16-17).
     #[command(after_help = EXIT_CODES)]
     Analyze(AnalyzeArgs),
+    /// Simulate one of the paper's experiments (fig2, fig12, fig16) in SI units over its whole
+    /// duration, measure it like the camera, analyse it: angles.csv, the figures of Figs. 2-3
+    /// and 12-17, and table.md (the paper's features beside the simulation's).
+    #[command(after_help = EXIT_CODES)]
+    Experiment(ExperimentArgs),
+}
+
+#[derive(Args, Debug)]
+struct ExperimentArgs {
+    /// The set-up.
+    #[arg(value_enum)]
+    name: rollchain_host::experiment::Name,
+    /// Output directory.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+fn experiment(a: ExperimentArgs) -> Result<(), Failure> {
+    use rollchain_host::experiment;
+    let setup = experiment::Setup::of(a.name);
+    let outcome = experiment::simulate(&setup).map_err(|e| Failure::Run(e.into()))?;
+    let report = experiment::analyse(&setup, &outcome).map_err(|e| Failure::Run(e.into()))?;
+    let transitions = experiment::transitions(&setup).map_err(|e| Failure::Run(e.into()))?;
+    let table =
+        rollchain_host::experiment_report::write(&a.out, &setup, &outcome, &report, &transitions)
+            .map_err(|e| Failure::Run(e.into()))?;
+    println!("{table}");
+    Ok(())
 }
 
 #[derive(Args, Debug)]
@@ -641,6 +669,7 @@ fn main() -> ExitCode {
         Command::Oracle(a) => oracle(a),
         Command::Precision(a) => precision(a),
         Command::Analyze(a) => analyze(a),
+        Command::Experiment(a) => experiment(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -2,16 +2,15 @@
 //! (`first_crossing`), contacts that reach rest together (`simultaneous`), and the snap of a
 //! contact that comes to rest (`Rest::snap`).
 
-use super::pieces::{rests_at, Ends};
+use super::pieces::{rests_at, Ends, Hit};
 use super::*;
 
 /// An event inside a (sub-)step, at the fraction `theta` of it.
 pub(super) enum Event<F, const L: usize> {
     /// A sliding contact comes to rest, its velocity linear in time up to `full` at the end.
     Linear(F, Rest, [F; L]),
-    /// Under a linear drive: a sliding contact comes to rest (or, `None`, a stuck one leaves
-    /// its cone).
-    Ramp(F, Option<Rest>),
+    /// Under a linear drive: a sliding contact comes to rest, or a stuck one leaves its cone.
+    Ramp(F, Hit),
 }
 
 impl<F: Float, const L: usize> Event<F, L> {
@@ -40,8 +39,8 @@ impl<F: Float, const L: usize> Event<F, L> {
                     other.snap(p, m, w);
                 }
             }
-            Event::Ramp(s, which) => {
-                if let Some(which) = which {
+            Event::Ramp(s, hit) => {
+                if let Hit::Rest(which) = hit {
                     which.snap(p, m, w);
                 }
                 if let Some(ends) = ends {
@@ -53,7 +52,7 @@ impl<F: Float, const L: usize> Event<F, L> {
 }
 
 /// A contact that comes to rest: plane contact of cylinder `j` (0-based) or contact `k`.
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, Debug)]
 pub(super) enum Rest {
     Plane(usize),
     Contact(usize),

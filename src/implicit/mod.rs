@@ -49,7 +49,8 @@
 //! If a moving contact's velocity, linear in time for fixed states, reaches zero inside the step,
 //! the step is split there: the states hold up to that instant (one more solve over the
 //! fraction, with the schedule's mean over it), and the rest of the step starts again from the
-//! new state (at most `2 L + 2` splits, then one unsplit implicit step). At constant compression
+//! new state (at most `2 L + 2` splits per step, or per piece of a drive between knots, then
+//! one unsplit implicit step). At constant compression
 //! the step is therefore exact to round-off whatever `dt`.
 //!
 //! # Drives linear between knots
@@ -179,6 +180,18 @@ impl<const L: usize> Implicit<L> {
     }
 }
 
+impl<const L: usize> Implicit<L> {
+    /// Sets the contact `which` (plane contact `j`, contact `k`, the right wall `k = L`) to
+    /// slide with `sign`.
+    fn release(&mut self, which: events::Rest, sign: i8) {
+        match which {
+            events::Rest::Plane(j) => self.plane[j] = sign,
+            events::Rest::Contact(k) if k == L => self.right = sign,
+            events::Rest::Contact(k) => self.contact[k] = sign,
+        }
+    }
+}
+
 /// Contacts whose state is fixed by their velocity at the start of a (sub-)step.
 struct Frozen<const L: usize> {
     plane: [bool; L],
@@ -278,8 +291,8 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
         // the step was one piece of constant acceleration (then the trapezoid, as ever).
         let mut inc = [F::ZERO; L];
         let mut whole = true;
-        // Each split consumes one change of contact state, so 2 L + 2 splits cover a step
-        // in which every contact changes once.
+        // Each split consumes one change of contact state, so 2 L + 2 splits cover a step (or
+        // a piece of the drive between knots) in which every contact changes once.
         let max_split = 2 * L + 2;
         let mut split = 0;
         loop {
@@ -308,7 +321,7 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
                     let (e, found) =
                         Ramp { iv, c0, c1 }.event(&w, &m, &mut trial, &mut x, frozen)?;
                     ends = Some(e);
-                    found.map(|(s, which)| Event::Ramp(s, which))
+                    found.map(|(s, hit)| Event::Ramp(s, hit))
                 }
                 _ if last => None,
                 _ => first_crossing(p, &trial, &w, &x.omega)
@@ -327,6 +340,10 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
                     pieces::integral(&mut inc, h, theta, &w, ends.as_ref(), &x.omega);
                 }
                 m = trial;
+                if let Event::Ramp(_, pieces::Hit::Release(which, sign)) = event {
+                    // Continuity: the released contact slides, every other keeps its state.
+                    m.release(which, sign);
+                }
                 let before = w;
                 w = x.omega;
                 event.snap(p, &m, &before, ends.as_ref(), &mut w);
@@ -344,7 +361,9 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
             m = trial;
             w = x.omega;
             if stop < end {
+                // A new piece of the drive: its own budget of splits.
                 t = stop;
+                split = 0;
                 continue;
             }
             break;

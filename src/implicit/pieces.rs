@@ -46,9 +46,10 @@ impl<F: Float, W: Walls<F>> Ramp<'_, F, W> {
 
     /// The earliest event of the piece for the states `trial` that the mean drive gave (from
     /// the states `m` before the iteration, whose solve is `x`). If those states do not hold at
-    /// the start of the piece, the iteration is run again with the drive at the start
-    /// (`trial` and `x` are updated). Without an event, the forces at both ends must be
-    /// admissible (they are affine in `C`, so they are inside the piece too).
+    /// the start of the piece, the iteration is run again with the drive at the start, and
+    /// where that leaves a stuck force on the edge of its cone, leaving it, with the drive a
+    /// hair after the start (`trial` and `x` are updated). Without an event, the forces at
+    /// both ends must be admissible (they are affine in `C`, so they are inside the piece too).
     pub(super) fn event<const L: usize>(
         &self,
         w: &[F; L],
@@ -58,28 +59,58 @@ impl<F: Float, W: Walls<F>> Ramp<'_, F, W> {
         frozen: Option<&Frozen<L>>,
     ) -> Result<(Ends<F, L>, Option<Found<F>>), StepError> {
         let p = self.iv.ctx.params;
-        let t = self.iv.ctx.time;
         let mut ends = self.ends(w, trial)?;
         if !hold_at_start(p, trial, w, &ends) {
-            let iv0 = Interval {
-                c: self.c0,
-                ..self.iv
-            };
-            let mut states = *m;
-            let mut first = Solution::zero();
-            solve_states(iv0, w, &states, &mut first).map_err(|d| d.at(t))?;
-            implicit_solve(iv0, w, &mut states, first, frozen)?;
-            *trial = states;
-            solve_states(self.iv, w, trial, x).map_err(|d| d.at(t))?;
-            ends = self.ends(w, trial)?;
+            ends = self.iterate_at(F::ZERO, w, m, trial, x, frozen)?;
         }
-        let found = first_event(p, trial, w, &ends);
+        let mut found = first_event(p, trial, w, &ends);
+        if matches!(found, Some((s, Hit::Release(..))) if s <= immediate::<F>()) {
+            // A stuck force on the edge of its cone at the start, leaving it: the states just
+            // after the start, from the drive a hair later (an event inside that hair, of
+            // `2^-30` of the piece, would be taken at its end).
+            let from = *trial;
+            ends = self.iterate_at(immediate::<F>(), w, &from, trial, x, frozen)?;
+            found = first_event(p, trial, w, &ends).filter(|&(s, _)| s > immediate::<F>());
+        }
+        let t = self.iv.ctx.time;
         if found.is_none() {
             ends.start.admissible(t)?;
             ends.end.admissible(t)?;
         }
         Ok((ends, found))
     }
+}
+
+impl<F: Float, W: Walls<F>> Ramp<'_, F, W> {
+    /// Runs the iteration with the drive at the fraction `s` of the piece, from the states `m`
+    /// (into `trial`), and solves the mean (`x`) and the ends for those states.
+    fn iterate_at<const L: usize>(
+        &self,
+        s: F,
+        w: &[F; L],
+        m: &Implicit<L>,
+        trial: &mut Implicit<L>,
+        x: &mut Solution<F, L>,
+        frozen: Option<&Frozen<L>>,
+    ) -> Result<Ends<F, L>, StepError> {
+        let t = self.iv.ctx.time;
+        let at = Interval {
+            c: self.c0 + (self.c1 - self.c0) * s,
+            ..self.iv
+        };
+        let mut states = *m;
+        let mut first = Solution::zero();
+        solve_states(at, w, &states, &mut first).map_err(|d| d.at(t))?;
+        implicit_solve(at, w, &mut states, first, frozen)?;
+        *trial = states;
+        solve_states(self.iv, w, trial, x).map_err(|d| d.at(t))?;
+        self.ends(w, trial)
+    }
+}
+
+/// A release this early in a piece (a fraction `2^-30`) is taken at its start.
+fn immediate<F: Float>() -> F {
+    F::from_f64(1.0 / 1_073_741_824.0)
 }
 
 /// Adds to `inc` the integral of `omega'` over the fraction `theta` of a piece of length `h`
@@ -108,9 +139,17 @@ pub(super) fn integral<F: Float, const L: usize>(
     }
 }
 
-/// An event found in a piece: its fraction `s` of the piece, and the contact that comes to rest
-/// there (`None`: a stuck contact leaves its cone).
-pub(super) type Found<F> = (F, Option<Rest>);
+/// What happens at an event of a piece.
+#[derive(Clone, Copy, Debug)]
+pub(super) enum Hit {
+    /// A sliding contact comes to rest.
+    Rest(Rest),
+    /// A stuck contact leaves its cone and slides with this sign of its relative velocity.
+    Release(Rest, i8),
+}
+
+/// An event found in a piece: its fraction `s` of the piece, and what happens.
+pub(super) type Found<F> = (F, Hit);
 
 /// A contact's relative velocity as a quadratic in `s`: `u0 + b s + c s^2`.
 #[derive(Clone, Copy)]
@@ -282,16 +321,20 @@ pub(super) fn hold_at_start<F: Float, W: Walls<F>, const L: usize>(
             let (lo, hi, tol) = margins(p, which, &ends.start);
             ok &= sat || (lo >= -tol && hi >= -tol);
         } else {
+            // At rest and sliding: it must move the sliding way, by its first-order term, or
+            // by its second where the first vanishes (a contact released at the start: its
+            // relative acceleration starts from zero, to round-off of the piece's increments).
             let q = Quadratic::of(which, w, ends);
             let s = F::from_f64(state as f64);
-            ok &= q.u0.abs() > q.tol || s * q.b >= -q.tol;
+            let flat = F::from_f64(64.0) * q.tol;
+            ok &= q.u0.abs() > q.tol || s * q.b > flat || (q.b.abs() <= flat && s * q.c >= F::ZERO);
         }
     });
     ok
 }
 
 /// The earliest event inside the piece, as the fraction `s` in `(0, 1)`: a sliding contact
-/// coming to rest (`Some(rest)`) or a stuck one leaving its cone (`None`).
+/// coming to rest or a stuck one leaving its cone.
 pub(super) fn first_event<F: Float, W: Walls<F>, const L: usize>(
     p: &Params<F, W>,
     m: &Implicit<L>,
@@ -299,7 +342,7 @@ pub(super) fn first_event<F: Float, W: Walls<F>, const L: usize>(
     ends: &Ends<F, L>,
 ) -> Option<Found<F>> {
     let mut best: Option<Found<F>> = None;
-    let mut take = |s: F, what: Option<Rest>| {
+    let mut take = |s: F, what: Hit| {
         if best.map_or(true, |(b, _)| s < b) {
             best = Some((s, what));
         }
@@ -307,14 +350,18 @@ pub(super) fn first_event<F: Float, W: Walls<F>, const L: usize>(
     contacts(p, m, &ends.start, |which, state, sat| {
         if state != STUCK {
             if let Some(s) = Quadratic::of(which, w, ends).rest(state) {
-                take(s, Some(which));
+                take(s, Hit::Rest(which));
             }
         } else if !sat {
             let (lo0, hi0, tol) = margins(p, which, &ends.start);
             let (lo1, hi1, _) = margins(p, which, &ends.end);
-            for (g0, g1) in [(lo0, lo1), (hi0, hi1)] {
+            // `mu N - T < 0`: T too large; a plane contact then slides with `S = +mu' R`
+            // (sign +), a cylinder or wall contact with `T = -mu sigma N`, sigma = -1.
+            let plane = matches!(which, Rest::Plane(_));
+            let (up, down) = if plane { (1, -1) } else { (-1, 1) };
+            for (g0, g1, sign) in [(lo0, lo1, up), (hi0, hi1, down)] {
                 if g0 > F::ZERO && g1 < -tol {
-                    take(g0 / (g0 - g1), None);
+                    take(g0 / (g0 - g1), Hit::Release(which, sign));
                 }
             }
         }
