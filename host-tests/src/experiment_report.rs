@@ -52,8 +52,8 @@ fn angles_csv(o: &Outcome) -> String {
 /// The set-up in one line, for the figures' headings.
 fn describe(s: &Setup) -> String {
     format!(
-        "L = {}, R = {} mm, m = {} g, v_p = {} µm/s, block {} g (μ_b = {}), μ = {}, μ′ = {}, push \
-         {:.4} m g ± {:.0} %, T = {} s",
+        "L = {}, R = {} mm, m = {:.1} g, v_p = {} µm/s, block {:.1} g (μ_b = {}), μ = {}, μ′ = {}, \
+         push: mean {:.4} m g, log-normal (log deviation {}), T = {} s",
         s.cylinders,
         s.scales.radius() * 1e3,
         s.scales.mass() * 1e3,
@@ -63,7 +63,7 @@ fn describe(s: &Setup) -> String {
         s.mu,
         s.mu_plane,
         s.push(),
-        100.0 * s.noise,
+        s.noise,
         s.correlation_time
     )
 }
@@ -239,6 +239,15 @@ fn table(s: &Setup, o: &Outcome, r: &Report, tr: &[Transition]) -> String {
         o.fractions[l + 1]
     );
     let _ = writeln!(t, "| changes of steady pattern | - | {} |", o.changes);
+    let in_transients = o.fractions[l + 1] * s.duration;
+    let per_change = in_transients / (o.changes.max(1) as f64);
+    let _ = writeln!(
+        t,
+        "| mean time out of a steady pattern per change (steps caught in a transient) | T′_trans << 10^3 | {:.0} ({:.2e} s; {:.0} s in all) |",
+        s.scales.reduced_time(per_change),
+        per_change,
+        in_transients
+    );
     for x in tr {
         let _ = writeln!(
             t,

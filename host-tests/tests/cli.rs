@@ -1011,3 +1011,56 @@ fn analyze_refuses_bad_input() {
         assert!(!figs.exists(), "{args:?} left {figs:?}");
     }
 }
+
+/// `experiment fig2 --out DIR` writes the measured angles in the columns `analyze` reads, the
+/// figures of Figs. 2, 3, 12-17 and the table; `analyze` on its `angles.csv` (seconds, degrees,
+/// `--omega-p` of the set-up) gives the same `p(L_1)` as the table's analysis, to the digits
+/// printed.
+#[test]
+fn experiment_writes_angles_figures_and_table() {
+    let dir = tmpdir("experiment");
+    let out = rollchain(&["experiment", "fig2", "--out", dir.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for f in [
+        "angles.csv",
+        "table.md",
+        "fig2_polar.svg",
+        "fig3_cross_correlation.svg",
+        "fig12_angles.svg",
+        "fig13_autocorrelation.svg",
+        "fig14_spectrum.svg",
+        "fig15_variance.svg",
+        "fig16_total_angles.svg",
+        "fig17_p_L1.svg",
+    ] {
+        let text = std::fs::read_to_string(dir.join(f)).unwrap();
+        if f.ends_with(".svg") {
+            roxmltree::Document::parse(&text).unwrap();
+        }
+    }
+    let table = std::fs::read_to_string(dir.join("table.md")).unwrap();
+    let omega_p = (75e-6f64 / 12.5e-3).to_degrees().to_string();
+    let v = json_of(&rollchain(&[
+        "analyze",
+        dir.join("angles.csv").to_str().unwrap(),
+        "--time-unit",
+        "s",
+        "--angle-unit",
+        "deg",
+        "--omega-p",
+        &omega_p,
+        "--json",
+    ]));
+    assert_eq!(v["cylinders"], 10);
+    assert_eq!(v["samples"], 764);
+    let p: Vec<f64> = serde_json::from_value(v["phase"]["p_L1"].clone()).unwrap();
+    let printed: Vec<String> = p.iter().map(|x| format!("{x:.2}")).collect();
+    assert!(
+        table.contains(&printed.join(", ")),
+        "{printed:?} not in\n{table}"
+    );
+}
