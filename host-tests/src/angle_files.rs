@@ -252,7 +252,10 @@ fn figures(out: &Path, r: &Report, u: Units, cyl: usize) -> Result<(), PlotError
     let n = r.samples;
     let dt = r.interval;
     let p = u.prime();
-    let info = format!("N = {n} samples, δt{p} = {dt}{}", u.t());
+    let info = format!(
+        "N = {n} samples, δt{p} = {dt}{}",
+        u.t().replace(['(', ')'], "")
+    );
     // Fig. 3
     let pts: Vec<(f64, f64)> = r
         .cross_correlation
@@ -321,10 +324,11 @@ fn figures(out: &Path, r: &Report, u: Units, cyl: usize) -> Result<(), PlotError
         &out.join("fig15_variance.svg"),
         format!("Fig. 15: variance of ΔΘ(Δt) against Δt, cylinder {cyl}"),
         vec![format!(
-            "c_0 of Eq. (21); fit over Δt{p} ≤ {x1}: 2D = {:.4e}, τ̄ ≥ D / ω_p² = {:.4e}{}; {info}",
+            "c_0 of Eq. (21); fit over Δt{p} ≤ {x1}{}: 2D = {:.4e}, τ̄ ≥ D / ω_p² = {:.4e}{}; {info}",
+            u.t().replace(['(', ')'], ""),
             c.two_d,
             c.tau_bar_lower_bound,
-            u.t()
+            u.t().replace(['(', ')'], "")
         )],
         &format!("Δt{p}{}", u.t()),
         Panel {
