@@ -341,19 +341,13 @@ fn figures(out: &Path, r: &Report, u: Units, cyl: usize) -> Result<(), PlotError
             y_range: None,
         },
     )?;
-    // Fig. 17
-    let pl: Vec<(f64, f64)> = r
-        .phase
-        .p_l1
-        .iter()
-        .enumerate()
-        .map(|(l, &q)| (l as f64, q))
-        .collect();
+    // Fig. 17, as a histogram.
+    let pl = histogram(&r.phase.p_l1);
     figure(
         &out.join("fig17_p_L1.svg"),
         "Fig. 17: length distribution of phase I from the total angles".into(),
         vec![format!(
-            "p(L_1) = t_I(L_1) − t_I(L_1 + 1), Eqs. (24)-(27); Θ_{{max}} = ω_p T = {:.4e}; {info}",
+            "p(L_1) = t_I(L_1) − t_I(L_1 + 1), Eqs. (24)-(27), one bar per L_1; Θ_{{max}} = ω_p T = {:.4e}; {info}",
             r.phase.theta_max
         )],
         "L_1",
@@ -364,6 +358,17 @@ fn figures(out: &Path, r: &Report, u: Units, cyl: usize) -> Result<(), PlotError
             y_range: None,
         },
     )
+}
+
+/// The outline of a histogram with one bar of width one per index: `(x, y)` points.
+pub fn histogram(p: &[f64]) -> Vec<(f64, f64)> {
+    let mut pts = vec![(-0.5, 0.0)];
+    for (l, &q) in p.iter().enumerate() {
+        let x = l as f64;
+        pts.extend([(x - 0.5, q), (x + 0.5, q)]);
+    }
+    pts.push((p.len() as f64 - 0.5, 0.0));
+    pts
 }
 
 fn mean_xy(v: &[(f64, f64)]) -> (f64, f64) {

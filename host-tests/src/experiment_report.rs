@@ -68,6 +68,17 @@ fn describe(s: &Setup) -> String {
     )
 }
 
+/// `p(L_1)` that Eqs. (24)-(27) infer from the measured total angles.
+fn report_p(o: &Outcome, s: &Setup) -> Vec<f64> {
+    let totals: Vec<f64> = o
+        .measured
+        .iter()
+        .map(|th| th[th.len() - 1] - th[0])
+        .collect();
+    let duration = o.t.last().copied().unwrap_or(0.0);
+    crate::analysis::phase(&totals, s.omega_p() * duration).p_l1
+}
+
 fn figures(out: &Path, s: &Setup, o: &Outcome) -> Result<(), WriteError> {
     let t_end = *o.t.last().unwrap_or(&1.0);
     let w = s.omega_p();
@@ -130,6 +141,32 @@ fn figures(out: &Path, s: &Setup, o: &Outcome) -> Result<(), WriteError> {
             ],
         }],
         (960, 700),
+    )?;
+    // Fig. 17 beside the truth: p(L_1) inferred from the total angles, and the true time
+    // fractions of the simulation.
+    let l = s.cylinders;
+    plot::lines(
+        &out.join("fig17_inferred_and_true.svg"),
+        &Heading {
+            title:
+                "Fig. 17: p(L_1) from the total angles (Eqs. (24)-(27)) and the true time fractions"
+                    .into(),
+            subtitle: sub.clone(),
+        },
+        "L_1",
+        &[Column {
+            heading: String::new(),
+            panels: vec![Panel {
+                y_label: "p(L_1)".into(),
+                series: vec![
+                    plot::Series::new("from Θ", angle_files::histogram(&report_p(o, s)), 0),
+                    plot::Series::new("true", angle_files::histogram(&o.fractions[..=l]), 1),
+                ],
+                weight: 1,
+                y_range: None,
+            }],
+        }],
+        (960, 560),
     )?;
     // Fig. 16: every cylinder's total angle.
     let series = o

@@ -1036,6 +1036,7 @@ fn experiment_writes_angles_figures_and_table() {
         "fig15_variance.svg",
         "fig16_total_angles.svg",
         "fig17_p_L1.svg",
+        "fig17_inferred_and_true.svg",
     ] {
         let text = std::fs::read_to_string(dir.join(f)).unwrap();
         if f.ends_with(".svg") {
