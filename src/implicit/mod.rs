@@ -180,18 +180,6 @@ impl<const L: usize> Implicit<L> {
     }
 }
 
-impl<const L: usize> Implicit<L> {
-    /// Sets the contact `which` (plane contact `j`, contact `k`, the right wall `k = L`) to
-    /// slide with `sign`.
-    fn release(&mut self, which: events::Rest, sign: i8) {
-        match which {
-            events::Rest::Plane(j) => self.plane[j] = sign,
-            events::Rest::Contact(k) if k == L => self.right = sign,
-            events::Rest::Contact(k) => self.contact[k] = sign,
-        }
-    }
-}
-
 /// Contacts whose state is fixed by their velocity at the start of a (sub-)step.
 struct Frozen<const L: usize> {
     plane: [bool; L],
@@ -340,10 +328,6 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
                     pieces::integral(&mut inc, h, theta, &w, ends.as_ref(), &x.omega);
                 }
                 m = trial;
-                if let Event::Ramp(_, pieces::Hit::Release(which, sign)) = event {
-                    // Continuity: the released contact slides, every other keeps its state.
-                    m.release(which, sign);
-                }
                 let before = w;
                 w = x.omega;
                 event.snap(p, &m, &before, ends.as_ref(), &mut w);

@@ -64,7 +64,7 @@ impl<F: Float, W: Walls<F>> Ramp<'_, F, W> {
             ends = self.iterate_at(F::ZERO, w, m, trial, x, frozen)?;
         }
         let mut found = first_event(p, trial, w, &ends);
-        if matches!(found, Some((s, Hit::Release(..))) if s <= immediate::<F>()) {
+        if matches!(found, Some((s, Hit::Release)) if s <= immediate::<F>()) {
             // A stuck force on the edge of its cone at the start, leaving it: the states just
             // after the start, from the drive a hair later (an event inside that hair, of
             // `2^-30` of the piece, would be taken at its end).
@@ -144,8 +144,8 @@ pub(super) fn integral<F: Float, const L: usize>(
 pub(super) enum Hit {
     /// A sliding contact comes to rest.
     Rest(Rest),
-    /// A stuck contact leaves its cone and slides with this sign of its relative velocity.
-    Release(Rest, i8),
+    /// A stuck contact leaves its cone.
+    Release,
 }
 
 /// An event found in a piece: its fraction `s` of the piece, and what happens.
@@ -355,13 +355,9 @@ pub(super) fn first_event<F: Float, W: Walls<F>, const L: usize>(
         } else if !sat {
             let (lo0, hi0, tol) = margins(p, which, &ends.start);
             let (lo1, hi1, _) = margins(p, which, &ends.end);
-            // `mu N - T < 0`: T too large; a plane contact then slides with `S = +mu' R`
-            // (sign +), a cylinder or wall contact with `T = -mu sigma N`, sigma = -1.
-            let plane = matches!(which, Rest::Plane(_));
-            let (up, down) = if plane { (1, -1) } else { (-1, 1) };
-            for (g0, g1, sign) in [(lo0, lo1, up), (hi0, hi1, down)] {
+            for (g0, g1) in [(lo0, lo1), (hi0, hi1)] {
                 if g0 > F::ZERO && g1 < -tol {
-                    take(g0 / (g0 - g1), Hit::Release(which, sign));
+                    take(g0 / (g0 - g1), Hit::Release);
                 }
             }
         }
