@@ -54,30 +54,39 @@ fn the_log_normal_push_is_piecewise_linear_and_positive() {
     );
 }
 
-/// The experiment's run is exact at any step: Fig. 2's set-up over 900 s with 9 and with 3
-/// steps per snapshot (1 s and 3 s, about 1.3e5 and 3.9e5 reduced time units, each holding
-/// knots of the drive and pattern changes) gives the same angles at every snapshot, to the
-/// round-off (1e-11 deg on angles of some 300 deg, a few hundred roundings of 1e-14 deg;
-/// measured 3e-13 over 288 pattern changes; steps not split at the knots: 60 deg). With the
-/// push's log deviation 0.2: at the set-up's 0.8 the two
-/// runs part after some hundred pattern changes (an open problem: where the contact problem has
-/// several consistent solutions, the stepper's choice can still depend on where a step starts).
+/// The experiments' runs are exact at any step: each set-up over its whole 6870 s, with its
+/// own push (log deviation 0.8), with 9 steps per snapshot and with 1 (1 s and 9 s, about
+/// 1.3e5 and 1.2e6 reduced time units, each step holding knots of the drive and pattern
+/// changes), gives the same angles at every snapshot to the round-off of their sums: some
+/// 7e4 pieces each add a rounding of the reduced angle (up to 6e8, an ulp of 1.2e-7, which is
+/// 3e-13 deg), 8e-11 deg as a random walk; bound 1e-9 deg, measured at most 2.2e-11.
+/// Planted, each caught: a release whose margin starts just beyond one round-off below zero
+/// not taken at once (0.43 deg on `fig16`); a release due within the time's resolution not
+/// taken at once (0.99 deg on `fig2`: the zero-length splits exhaust the step's budget); the
+/// budget of splits per step, not per piece of the drive (4.5 deg on `fig2`).
 #[test]
 fn the_whole_run_is_exact_at_any_step() {
-    let mut s = Setup::of(Name::Fig2);
-    s.duration = 900.0;
-    s.noise = 0.2;
-    let fine = simulate(&s).unwrap();
-    s.substeps = 3;
-    let coarse = simulate(&s).unwrap();
-    let worst = fine
-        .exact
-        .iter()
-        .zip(&coarse.exact)
-        .flat_map(|(a, b)| a.iter().zip(b).map(|(x, y)| (x - y).abs()))
-        .fold(0.0f64, f64::max);
-    assert!(worst < 1e-11, "largest angle difference {worst} deg");
-    assert!(fine.changes > 20, "only {} pattern changes", fine.changes);
+    for name in [Name::Fig2, Name::Fig12, Name::Fig16] {
+        let mut s = Setup::of(name);
+        let fine = simulate(&s).unwrap();
+        s.substeps = 1;
+        let coarse = simulate(&s).unwrap();
+        let worst = fine
+            .exact
+            .iter()
+            .zip(&coarse.exact)
+            .flat_map(|(a, b)| a.iter().zip(b).map(|(x, y)| (x - y).abs()))
+            .fold(0.0f64, f64::max);
+        assert!(
+            worst < 1e-9,
+            "{name:?}: largest angle difference {worst} deg"
+        );
+        assert!(
+            fine.changes > 3000,
+            "{name:?}: {} pattern changes",
+            fine.changes
+        );
+    }
 }
 
 /// Eqs. (24)-(27) on the measured total angles against the true time fractions of each

@@ -116,8 +116,9 @@ impl Rest {
     }
 }
 
-/// The moving contacts whose velocity, linear from `w0` to `w1`, reaches zero at `theta`
-/// (within `1e-9` of it, relative).
+/// The moving contacts whose velocity, linear from `w0` to `w1`, is at rest at `theta` too
+/// (within its round-off there, `64 eps (1 + |u_0| + |u_1|)`: a tolerance on the velocity,
+/// not on the instant, so that it does not grow with the step).
 fn simultaneous<F: Float, W: Walls<F>, const L: usize>(
     p: &Params<F, W>,
     m: &Implicit<L>,
@@ -125,14 +126,15 @@ fn simultaneous<F: Float, W: Walls<F>, const L: usize>(
     w1: &[F; L],
     theta: F,
 ) -> impl Iterator<Item = Rest> {
-    let near = F::from_f64(1e-9) * (F::ONE + theta);
+    let eps = ulps::<F>(SWEEP_ULPS);
     let hit = |sigma: i8, u0: F, u1: F| {
         if sigma == STUCK {
             return false;
         }
         let s = F::from_f64(sigma as f64);
         let (a, b) = (s * u0, s * u1);
-        a > F::ZERO && b < F::ZERO && (a / (a - b) - theta).abs() <= near
+        let tol = eps * (F::ONE + a.abs() + b.abs());
+        a > F::ZERO && b < F::ZERO && (a + (b - a) * theta).abs() <= tol
     };
     let mut planes = [false; L];
     let mut contacts = [false; L];

@@ -62,7 +62,11 @@
 //! `pieces`, from two more solves, at the drive's values at the piece's ends). The states that
 //! the mean drive gives are kept if they hold at the piece's start (otherwise the iteration
 //! runs again with the drive there), and the earliest capture (a root of the quadratic) or
-//! release (a root of the margin) splits the piece. The step is then exact to round-off at
+//! release (a root of the margin) splits the piece. A stuck force that starts a piece on the
+//! edge of its cone (within 16 round-offs, or due within the time's own resolution) and leaves
+//! it is released at once, with the states found a hair later, where its margin is 64
+//! round-offs below zero: a hair set by the drive's rate, not by the piece's length, so that
+//! the choice does not depend on where a step ends. The step is then exact to round-off at
 //! any `dt` under these drives too. Under any other drive (the cosine) releases are taken at
 //! the start of the step whose mean force leaves the cone: second order in `dt`.
 
@@ -307,7 +311,7 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
             let event = match knot {
                 Some(_) if !last && c0 != c1 => {
                     let (e, found) =
-                        Ramp { iv, c0, c1 }.event(&w, &m, &mut trial, &mut x, frozen)?;
+                        Ramp { iv, c0, c1, t }.event(&w, &m, &mut trial, &mut x, frozen)?;
                     ends = Some(e);
                     found.map(|(s, hit)| Event::Ramp(s, hit))
                 }

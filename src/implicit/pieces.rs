@@ -24,12 +24,13 @@ pub(super) struct Ends<F, const L: usize> {
 }
 
 /// A piece of the step over which the drive is linear: the mean solve's interval (its `c` the
-/// mean, its `h` the piece's length) and the drive at the two ends.
+/// mean, its `h` the piece's length), the drive at the two ends and the piece's start `t`.
 #[derive(Clone, Copy)]
 pub(super) struct Ramp<'a, F: Float, W: Walls<F>> {
     pub(super) iv: Interval<'a, F, W>,
     pub(super) c0: F,
     pub(super) c1: F,
+    pub(super) t: F,
 }
 
 impl<F: Float, W: Walls<F>> Ramp<'_, F, W> {
@@ -64,13 +65,15 @@ impl<F: Float, W: Walls<F>> Ramp<'_, F, W> {
             ends = self.iterate_at(F::ZERO, w, m, trial, x, frozen)?;
         }
         let mut found = first_event(p, trial, w, &ends);
-        if matches!(found, Some((s, Hit::Release)) if s <= immediate::<F>()) {
+        // The shortest fraction of the piece that moves the time `t` on (4 ulps of it).
+        let res = F::from_f64(4.0) * F::EPSILON * (F::ONE + self.t.abs()) / self.iv.h;
+        if let Some(hair) = edge_release(p, trial, &ends, res) {
             // A stuck force on the edge of its cone at the start, leaving it: the states just
-            // after the start, from the drive a hair later (an event inside that hair, of
-            // `2^-30` of the piece, would be taken at its end).
+            // after the start, from the drive a hair later (where its margin is `4 EDGE` round-offs
+            // below zero; an event inside the hair would be taken at its end).
             let from = *trial;
-            ends = self.iterate_at(immediate::<F>(), w, &from, trial, x, frozen)?;
-            found = first_event(p, trial, w, &ends).filter(|&(s, _)| s > immediate::<F>());
+            ends = self.iterate_at(hair, w, &from, trial, x, frozen)?;
+            found = first_event(p, trial, w, &ends).filter(|&(s, _)| s > hair);
         }
         let t = self.iv.ctx.time;
         if found.is_none() {
@@ -106,11 +109,6 @@ impl<F: Float, W: Walls<F>> Ramp<'_, F, W> {
         solve_states(self.iv, w, trial, x).map_err(|d| d.at(t))?;
         self.ends(w, trial)
     }
-}
-
-/// A release this early in a piece (a fraction `2^-30`) is taken at its start.
-fn immediate<F: Float>() -> F {
-    F::from_f64(1.0 / 1_073_741_824.0)
 }
 
 /// Adds to `inc` the integral of `omega'` over the fraction `theta` of a piece of length `h`
@@ -356,7 +354,10 @@ pub(super) fn first_event<F: Float, W: Walls<F>, const L: usize>(
             let (lo0, hi0, tol) = margins(p, which, &ends.start);
             let (lo1, hi1, _) = margins(p, which, &ends.end);
             for (g0, g1) in [(lo0, lo1), (hi0, hi1)] {
-                if g0 > F::ZERO && g1 < -tol {
+                // On the edge at the start (within round-off, either side), and leaving it:
+                // released at once.
+                if g0 >= -F::from_f64(EDGE) * tol && g1 < -tol {
+                    let g0 = if g0 > F::ZERO { g0 } else { F::ZERO };
                     take(g0 / (g0 - g1), Hit::Release);
                 }
             }
@@ -365,7 +366,45 @@ pub(super) fn first_event<F: Float, W: Walls<F>, const L: usize>(
     best
 }
 
-/// The sliding contacts that come to rest at `s` too (within `1e-9` of it, relative).
+/// A cone margin within `EDGE` round-offs of zero is on the edge of its cone: the split at a
+/// release leaves the margin at the next piece's start within a few round-offs of zero (of
+/// either sign: measured up to 1.0008 of them on the experiment `fig16`).
+const EDGE: f64 = 16.0;
+
+/// Where a stuck contact is on the edge of its cone at the start of the piece and leaves it
+/// (below `-tol` at the end): its margin within `EDGE` round-offs `tol` of zero, either side,
+/// or reaching zero within the time's own resolution (the fraction `res` of the piece).
+/// Returns the hair of the piece after which every such margin is `4 EDGE tol` below zero (at
+/// least `res`, at most the whole piece): set by the drive's rate, not as a fraction of the
+/// piece, so that the states chosen do not depend on where the step ends.
+fn edge_release<F: Float, W: Walls<F>, const L: usize>(
+    p: &Params<F, W>,
+    m: &Implicit<L>,
+    ends: &Ends<F, L>,
+    res: F,
+) -> Option<F> {
+    let mut hair: Option<F> = None;
+    contacts(p, m, &ends.start, |which, state, sat| {
+        if state == STUCK && !sat {
+            let (lo0, hi0, tol) = margins(p, which, &ends.start);
+            let (lo1, hi1, _) = margins(p, which, &ends.end);
+            for (g0, g1) in [(lo0, lo1), (hi0, hi1)] {
+                let edge = F::from_f64(EDGE) * tol;
+                if g0 >= -edge && g1 < -tol && (g0 <= edge || g0 <= (g0 - g1) * res) {
+                    let s = (g0 + F::from_f64(4.0) * edge) / (g0 - g1);
+                    let s = if s > res { s } else { res };
+                    let s = if s < F::ONE { s } else { F::ONE };
+                    hair = Some(hair.map_or(s, |h| if s > h { s } else { h }));
+                }
+            }
+        }
+    });
+    hair
+}
+
+/// The sliding contacts that come to rest at `s` too: their velocity there within its
+/// round-off (a tolerance on the velocity, not on the instant, so it does not grow with the
+/// piece).
 pub(super) fn rests_at<F: Float, W: Walls<F>, const L: usize>(
     p: &Params<F, W>,
     m: &Implicit<L>,
@@ -374,13 +413,12 @@ pub(super) fn rests_at<F: Float, W: Walls<F>, const L: usize>(
     s: F,
     mut f: impl FnMut(Rest),
 ) {
-    let near = F::from_f64(1e-9) * (F::ONE + s);
     contacts(p, m, &ends.start, |which, state, _| {
         if state != STUCK {
-            if let Some(r) = Quadratic::of(which, w, ends).rest(state) {
-                if (r - s).abs() <= near {
-                    f(which);
-                }
+            let q = Quadratic::of(which, w, ends);
+            let sg = F::from_f64(state as f64);
+            if q.rest(state).is_some() && q.signed(sg, s).abs() <= q.tol {
+                f(which);
             }
         }
     });
