@@ -168,14 +168,15 @@ fn figures(out: &Path, s: &Setup, o: &Outcome) -> Result<(), WriteError> {
         }],
         (960, 560),
     )?;
-    // Fig. 16: every cylinder's total angle.
-    let series = o
-        .measured
-        .iter()
+    // Fig. 16: every cylinder's total angle; cylinders whose measured angles coincide at every
+    // snapshot (the counter-rotating ones of phase II) share one curve and one legend entry.
+    let series = coinciding(&o.measured)
+        .into_iter()
         .enumerate()
-        .map(|(i, th)| {
+        .map(|(k, group)| {
+            let th = &o.measured[group[0]];
             let pts = o.t.iter().zip(th).map(|(&t, &a)| (t, a)).collect();
-            plot::Series::new(format!("Θ_{{{}}}", i + 1), pts, i)
+            plot::Series::new(format!("Θ_{{{}}}", cylinder_list(&group)), pts, k)
         })
         .collect();
     plot::lines(
@@ -197,6 +198,33 @@ fn figures(out: &Path, s: &Setup, o: &Outcome) -> Result<(), WriteError> {
         (960, 640),
     )?;
     Ok(())
+}
+
+/// The cylinders (0-based) grouped by identical series, each group in order of its first.
+fn coinciding(series: &[Vec<f64>]) -> Vec<Vec<usize>> {
+    let mut groups: Vec<Vec<usize>> = Vec::new();
+    for (i, th) in series.iter().enumerate() {
+        match groups.iter_mut().find(|g| series[g[0]] == *th) {
+            Some(g) => g.push(i),
+            None => groups.push(vec![i]),
+        }
+    }
+    groups
+}
+
+/// `6,8,10` as the 1-based numbers of 0-based `cylinders`, a run of four or more at equal
+/// spacing shortened to `6,8,…,14`.
+fn cylinder_list(cylinders: &[usize]) -> String {
+    let n: Vec<usize> = cylinders.iter().map(|c| c + 1).collect();
+    let even = n.len() >= 4 && n.windows(2).all(|w| w[1] - w[0] == n[1] - n[0]);
+    if even {
+        format!("{},{},…,{}", n[0], n[1], n[n.len() - 1])
+    } else {
+        n.iter()
+            .map(|c| c.to_string())
+            .collect::<Vec<_>>()
+            .join(",")
+    }
 }
 
 /// The paper's features beside the simulation's values.

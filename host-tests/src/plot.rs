@@ -364,9 +364,16 @@ fn column(area: &Area, col: &Column, x_label: &str) -> Result<(), PlotError> {
     }
     let parts = area.split_by_breakpoints([] as [i32; 0], cuts);
     let (x, _) = bounds(col.panels.iter().flat_map(|p| &p.series));
+    // one legend width for the column, so that its panels' x axes line up
+    let key = col
+        .panels
+        .iter()
+        .flat_map(|p| &p.series)
+        .map(|s| legend_width(&s.label))
+        .fold(LEGEND_WIDTH, f64::max);
     for (k, (part, panel)) in parts.iter().zip(&col.panels).enumerate() {
         let label = (k + 1 == col.panels.len()).then_some(x_label);
-        draw_panel(part, panel, x, label)?;
+        draw_panel(part, panel, x, label, key)?;
     }
     Ok(())
 }
@@ -376,10 +383,11 @@ fn draw_panel(
     panel: &Panel,
     (x0, x1): (f64, f64),
     x_label: Option<&str>,
+    key_width: f64,
 ) -> Result<(), PlotError> {
     // the legend, where there is one, goes right of the axes: it hides no curve
     let (w, _) = area.dim_in_pixel();
-    let (area, key) = area.split_horizontally(w - px(LEGEND_WIDTH));
+    let (area, key) = area.split_horizontally(w - px(key_width));
     if panel.series.len() > 1 {
         let entries: Vec<Entry> = panel.series.iter().map(|s| entry(s, true)).collect();
         legend(&key, &entries, false)?;
@@ -440,8 +448,30 @@ fn curves<'a>(
     Ok(())
 }
 
-/// Width of the legend column right of a panel, px.
+/// Width of the legend column right of a panel, px (at least; wider for longer labels).
 const LEGEND_WIDTH: f64 = 70.0;
+
+/// The legend width that `label` needs, px: its stroke sample and gaps (36 px), then 8 px per
+/// character of the 13 px font and 5.5 px per subscript character (`_X`, `_{XY}`).
+fn legend_width(label: &str) -> f64 {
+    let (mut width, mut chars) = (36.0, label.chars().peekable());
+    while let Some(c) = chars.next() {
+        match c {
+            '_' if chars.peek() == Some(&'{') => {
+                chars.next();
+                for d in chars.by_ref() {
+                    if d == '}' {
+                        break;
+                    }
+                    width += 5.5;
+                }
+            }
+            '_' => width += if chars.next().is_some() { 5.5 } else { 0.0 },
+            _ => width += 8.0,
+        }
+    }
+    width
+}
 
 /// A legend entry: label, stroke, dash, and whether it shows a point marker.
 struct Entry {
