@@ -4,5 +4,5 @@ import { readFileSync } from "node:fs";
 const bytes = readFileSync(process.argv[2]);
 const { instance } = await WebAssembly.instantiate(bytes, {});
 for (let c = 0; c < instance.exports.cases(); c++) {
-  console.log(BigInt.asUintN(64, instance.exports.digest(c)).toString());
+  console.log(BigInt.asUintN(64, instance.exports.digest_case(c)).toString());
 }

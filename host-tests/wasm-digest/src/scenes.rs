@@ -1,0 +1,144 @@
+//! The fixed scenes: parameters, drive, stepper and number of steps of each case. Forces in
+//! units of `m g`, time in reduced units `t' = t g / v_p`.
+
+use rollchain::{
+    Angles, Chain, Compression, Constant, Control, Float, Fluctuating, Implicit, Oscillating,
+    Params, Ramp, Regularized, Stepper, Tanh, WallFriction,
+};
+
+/// The chain type of every scene: wall friction by value (zero where a scene has none) and
+/// angles kept.
+pub type SceneChain<F, const L: usize, S, M> = Chain<F, L, S, WallFriction<F>, Angles<F, L>, M>;
+
+/// What a host does with a scene's chain, fresh from its initial state, and the number of
+/// steps the scene runs.
+pub trait Visit {
+    /// What the visit gives (a digest, an instruction count).
+    type Out;
+    /// Visit one scene.
+    fn visit<F: Float, const L: usize, S: Compression<F>, M: Stepper<F, L>>(
+        &mut self,
+        chain: SceneChain<F, L, S, M>,
+        steps: u64,
+    ) -> Self::Out;
+}
+
+/// Number of cases.
+pub const CASES: u32 = 11;
+
+/// The case fed live ([`crate::Live`]); [`scene`] gives `None` for it.
+pub const LIVE: u32 = 10;
+
+/// Short names of the cases, for the hosts' output.
+pub const NAMES: [&str; CASES as usize] = [
+    "fig7_f64_sign",
+    "fig8_cosine_f64_sign",
+    "fig8_cosine_f32_sign",
+    "l16_wall_left_f64_sign",
+    "fig8_cosine_f64_implicit",
+    "fig8_cosine_f32_implicit",
+    "fig6_f64_regularized_implicit_tanh",
+    "fig7_random_f64_sign",
+    "fig7_random_left_f32_implicit",
+    "fig6_f32_regularized_explicit_ramp",
+    "live_queue_f32_sign",
+];
+
+fn chain<F: Float, const L: usize, S: Compression<F>>(
+    mu: f64,
+    mu_plane: f64,
+    mu_wall: f64,
+    control: Control,
+    drive: Result<S, rollchain::ParamError>,
+    dt: f64,
+) -> Option<SceneChain<F, L, S, rollchain::Sign>> {
+    let p =
+        Params::with_wall_friction(F::from_f64(mu), F::from_f64(mu_plane), F::from_f64(mu_wall))
+            .ok()?;
+    Chain::new(p, control, drive.ok()?, F::from_f64(dt))
+        .ok()
+        .map(|c| c.with_angles())
+}
+
+fn cosine<F: Float>() -> Result<Oscillating<F>, rollchain::ParamError> {
+    Oscillating::new(F::from_f64(1.58), F::from_f64(0.2), F::from_f64(0.2))
+}
+
+/// Visit case `case`: `None` for an unknown case, the live case, or parameters the kernel
+/// refuses.
+///
+/// 0: Fig. 7 at 1.4 (f64); 1: Fig. 8, 1.58 + 0.2 cos(0.2 t') (f64, libm cos); 2: the same in
+/// f32; 3: L = 16 with wall friction and left control (f64); 4: case 1 with the implicit
+/// stepper (f64); 5: the same in f32; 6: Fig. 6's pair with the implicit regularised tanh law
+/// (f64, libm tanh); 7: Fig. 7's chain under the random drive 1.58 +- 0.05, T' = 5, seed 7
+/// (f64, libm log, sqrt, cos); 8: the same drive on the left force, implicit stepper, in f32;
+/// 9: Fig. 6's pair with the explicit regularised ramp law (f32); 10: live input.
+pub fn scene<V: Visit>(case: u32, v: &mut V) -> Option<V::Out> {
+    // one function per case, none inlined: a host's stack holds one scene's chain, not all
+    match case {
+        0 => fig7(v),
+        1 => cosine_sign::<f64, V>(v),
+        2 => cosine_sign::<f32, V>(v),
+        3 => wall_left(v),
+        4 => cosine_implicit::<f64, V>(v),
+        5 => cosine_implicit::<f32, V>(v),
+        6 => regularized_implicit(v),
+        7 => random_sign(v),
+        8 => random_left_implicit(v),
+        9 => regularized_explicit(v),
+        _ => None,
+    }
+}
+
+#[inline(never)]
+fn fig7<V: Visit>(v: &mut V) -> Option<V::Out> {
+    let c = chain::<f64, 4, _>(0.4, 0.3, 0.0, Control::Total, Constant::new(1.4), 0.01)?;
+    Some(v.visit(c, 6000))
+}
+
+#[inline(never)]
+fn cosine_sign<F: Float, V: Visit>(v: &mut V) -> Option<V::Out> {
+    let c = chain::<F, 4, _>(0.4, 0.3, 0.0, Control::Total, cosine(), 0.015)?;
+    Some(v.visit(c, 20_000))
+}
+
+#[inline(never)]
+fn wall_left<V: Visit>(v: &mut V) -> Option<V::Out> {
+    let c = chain::<f64, 16, _>(0.1, 0.2, 0.1, Control::Left, Constant::new(0.5), 0.01)?;
+    Some(v.visit(c, 3000))
+}
+
+#[inline(never)]
+fn cosine_implicit<F: Float, V: Visit>(v: &mut V) -> Option<V::Out> {
+    let c = chain::<F, 4, _>(0.4, 0.3, 0.0, Control::Total, cosine(), 0.015)?;
+    Some(v.visit(c.with_stepper(Implicit::<4>::default()), 20_000))
+}
+
+#[inline(never)]
+fn regularized_implicit<V: Visit>(v: &mut V) -> Option<V::Out> {
+    let c = chain::<f64, 2, _>(0.4, 0.3, 0.0, Control::Total, Constant::new(4.0), 0.01)?;
+    let r = Regularized::<f64, Tanh>::implicit(1e-3).ok()?;
+    Some(v.visit(c.with_stepper(r), 2000))
+}
+
+#[inline(never)]
+fn random_sign<V: Visit>(v: &mut V) -> Option<V::Out> {
+    let d = Fluctuating::new(1.58, 0.05, 5.0, 7);
+    let c = chain::<f64, 4, _>(0.4, 0.3, 0.0, Control::Total, d, 0.015)?;
+    Some(v.visit(c, 20_000))
+}
+
+#[inline(never)]
+fn random_left_implicit<V: Visit>(v: &mut V) -> Option<V::Out> {
+    let d = Fluctuating::new(0.79f32, 0.025, 5.0, 7);
+    let c = chain::<f32, 4, _>(0.4, 0.3, 0.0, Control::Left, d, 0.015)?;
+    Some(v.visit(c.with_stepper(Implicit::<4>::default()), 20_000))
+}
+
+#[inline(never)]
+fn regularized_explicit<V: Visit>(v: &mut V) -> Option<V::Out> {
+    // explicit stability: dt' < eps / (2 mu C + 2 mu C + mu') ~ 0.05 / 3.5
+    let c = chain::<f32, 2, _>(0.4, 0.3, 0.0, Control::Total, Constant::new(4.0), 0.005)?;
+    let r = Regularized::<f32, Ramp>::explicit(0.05).ok()?;
+    Some(v.visit(c.with_stepper(r), 4000))
+}

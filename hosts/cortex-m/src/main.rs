@@ -1,0 +1,158 @@
+//! rollchain on a Cortex-M4F: QEMU's mps2-an386 board, output by semihosting.
+//!
+//! `cargo run --release` in `hosts/cortex-m` builds the image and runs it under QEMU (see
+//! `.cargo/config.toml`). It prints, one line each:
+//! * `calibration R`: instructions counted per instruction executed (1 when SysTick's 40
+//!   instructions per tick hold);
+//! * `digest CASE NAME D instr_per_step N stack B`: the digest of every state of each fixed
+//!   scene (`rollchain-digest`, compared by `.ci/run` with the native and wasm32 ones), the
+//!   mean instructions per step, and the peak stack of the run in bytes;
+//! * `cost ...`: instructions per step and stack per stepper, float type and L
+//!   ([`costs`]);
+//! * `micromath ...`: the f32 cosine drive with `micromath` against `libm` ([`micro`]);
+//! * `live ...`: the live-input run fed from an interrupt through a `heapless` queue
+//!   ([`live`]).
+//!
+//! It exits QEMU with status 0 when every run succeeded and the live digest equals the
+//! directly fed one, 1 otherwise.
+#![no_std]
+#![no_main]
+
+mod clock;
+mod costs;
+mod live;
+mod micro;
+mod stack;
+
+use core::sync::atomic::{AtomicBool, Ordering};
+use cortex_m_rt::{entry, exception};
+use cortex_m_semihosting::{debug, hprintln};
+use rollchain::{Compression, Float, Stepper};
+use rollchain_digest::{scene, Digest, SceneChain, Visit, CASES, LIVE, NAMES};
+
+/// SysTick's role: counting wraps for [`clock::Clock`] (false) or producing live samples.
+static LIVE_ON: AtomicBool = AtomicBool::new(false);
+
+#[exception]
+fn SysTick() {
+    if LIVE_ON.load(Ordering::Relaxed) {
+        live::produce();
+    } else {
+        clock::WRAPS.fetch_add(1, Ordering::Relaxed);
+    }
+}
+
+/// Mean instructions per step of a scene (the same steps as its digest run, without the
+/// folding).
+struct Meter<'a>(&'a clock::Clock);
+
+impl Visit for Meter<'_> {
+    type Out = Option<u64>;
+    fn visit<F: Float, const L: usize, S: Compression<F>, M: Stepper<F, L>>(
+        &mut self,
+        mut chain: SceneChain<F, L, S, M>,
+        steps: u64,
+    ) -> Option<u64> {
+        let (n, ok) = self.0.instructions(|| chain.run(steps));
+        ok.ok()?;
+        Some(n / steps)
+    }
+}
+
+fn scenes(clock: &clock::Clock) -> bool {
+    let mut ok = true;
+    for case in 0..CASES {
+        if case == LIVE {
+            continue;
+        }
+        let (stack, d) = stack::peak(|| scene(case, &mut Digest));
+        let cost = scene(case, &mut Meter(clock)).flatten();
+        let name = NAMES[case as usize];
+        match (d, cost) {
+            (Some(d), Some(n)) if d != 0 => {
+                hprintln!(
+                    "digest {} {} {} instr_per_step {} stack {}",
+                    case,
+                    name,
+                    d,
+                    n,
+                    stack
+                )
+            }
+            _ => {
+                hprintln!("digest {} {} failed", case, name);
+                ok = false;
+            }
+        }
+    }
+    ok
+}
+
+fn micromath(clock: &clock::Clock) -> bool {
+    match micro::compare(clock) {
+        Some(r) => {
+            hprintln!(
+                "micromath drive_instr libm {} micromath {} step_instr libm {} micromath {} max_dC {:e} max_domega {:e}",
+                r.drive.0, r.drive.1, r.step.0, r.step.1, r.max_dc, r.max_domega
+            );
+            true
+        }
+        None => {
+            hprintln!("micromath failed");
+            false
+        }
+    }
+}
+
+fn live_input(syst: cortex_m::peripheral::SYST) -> bool {
+    LIVE_ON.store(true, Ordering::Relaxed);
+    let Some((r, _)) = live::run(syst) else {
+        hprintln!("live failed");
+        return false;
+    };
+    LIVE_ON.store(false, Ordering::Relaxed);
+    hprintln!(
+        "digest {} {} {} waits {} full {} direct {}",
+        LIVE,
+        NAMES[LIVE as usize],
+        r.digest,
+        r.waits,
+        r.full,
+        r.direct
+    );
+    r.digest == r.direct && r.digest != 0 && r.waits > 0 && r.full > 0
+}
+
+#[entry]
+fn main() -> ! {
+    let Some(cp) = cortex_m::Peripherals::take() else {
+        exit(false)
+    };
+    let clock = clock::Clock::start(cp.SYST);
+    let ratio = clock.calibrate();
+    hprintln!("calibration {}", ratio);
+    let mut ok = (ratio - 1.0).abs() < 4e-5;
+    ok &= scenes(&clock);
+    ok &= costs::all(&clock);
+    ok &= micromath(&clock);
+    ok &= live_input(clock.free());
+    exit(ok)
+}
+
+fn exit(ok: bool) -> ! {
+    hprintln!("{}", if ok { "ok" } else { "FAILED" });
+    debug::exit(if ok {
+        debug::EXIT_SUCCESS
+    } else {
+        debug::EXIT_FAILURE
+    });
+    loop {
+        cortex_m::asm::wfi();
+    }
+}
+
+#[panic_handler]
+fn panic(info: &core::panic::PanicInfo) -> ! {
+    hprintln!("panic: {}", info);
+    exit(false)
+}
