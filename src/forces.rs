@@ -516,7 +516,8 @@ pub(crate) fn finite_omega<F: Float, const L: usize>(
 pub(crate) fn u_at<F: Float, const L: usize>(omega: &[F; L], k: usize) -> F {
     if k == 0 {
         omega[0]
-    } else if k == L {
+    } else if k >= L {
+        // k == L; `>=` lets the compiler see that the arm below indexes within the array
         omega[L - 1]
     } else {
         omega[k - 1] + omega[k]

@@ -128,7 +128,8 @@ fn chatter<F: Float, W: Walls<F>, S: Compression<F>, const L: usize>(
         .iter()
         .fold(F::ZERO, |m, a| if a.abs() > m { a.abs() } else { m });
     let band = F::TWO * ctx.dt * a_max;
-    let j = cylinder - 1;
+    // cylinder is in 1..=L; clamped so that the compiler drops the bounds checks below
+    let j = cylinder.saturating_sub(1).min(L - 1);
     let near_rest = |u: F| u.abs() <= band;
     let (left, right) = (u_at(old, j), u_at(old, j + 1));
     let chatter = near_rest(left) || near_rest(right) || near_rest(F::ONE - old[j]);

@@ -72,6 +72,7 @@ impl Rest {
     ) {
         // Cluster [a, b] of cylinder j, and whether a stuck ground holds it.
         let span = |j: usize| {
+            let j = j.min(L - 1); // j < L already; the compiler can then drop the bounds checks
             let stuck = |k: usize| p.mu() != F::ZERO && m.contact[k] == STUCK;
             let (mut a, mut b) = (j, j);
             while a > 0 && stuck(a) {
@@ -80,7 +81,8 @@ impl Rest {
             while b + 1 < L && stuck(b + 1) {
                 b += 1;
             }
-            let mut held = (a..=b).any(|k| p.mu_plane() != F::ZERO && m.plane[k] == STUCK);
+            let plane = m.plane.get(a..=b).unwrap_or(&[]); // a <= b < L: never empty
+            let mut held = p.mu_plane() != F::ZERO && plane.contains(&STUCK);
             held |= a == 0 && p.mu_wall() != F::ZERO && m.contact[0] == STUCK;
             held |= b == L - 1 && p.mu_wall() != F::ZERO && m.right == STUCK;
             (a, b, held)
@@ -95,7 +97,8 @@ impl Rest {
         match self {
             Rest::Plane(j) => set(w, j, F::ONE),
             Rest::Contact(0) => set(w, 0, F::ZERO),
-            Rest::Contact(k) if k == L => set(w, L - 1, F::ZERO),
+            // k <= L; `>=` lets the compiler see that k - 1 and k index within w below
+            Rest::Contact(k) if k >= L => set(w, L - 1, F::ZERO),
             Rest::Contact(k) => {
                 let (_, _, left_held) = span(k - 1);
                 let (_, _, right_held) = span(k);

@@ -169,8 +169,9 @@ impl<F: Float> Quadratic<F> {
             Rest::Plane(_) => -v[j],
             Rest::Contact(k) => u_at(v, k),
         };
+        // within the array (j < L, k <= L), clamped so that the compiler sees it
         let idx = match which {
-            Rest::Plane(j) => j,
+            Rest::Plane(j) => j.min(L - 1),
             Rest::Contact(k) => k.min(L - 1),
         };
         let mut d0 = [F::ZERO; L];
@@ -182,7 +183,7 @@ impl<F: Float> Quadratic<F> {
             scale += w[j].abs() + w0[j].abs() + w1[j].abs();
         }
         let u0 = match which {
-            Rest::Plane(j) => F::ONE - w[j],
+            Rest::Plane(_) => F::ONE - w[idx],
             Rest::Contact(k) => u_at(w, k),
         };
         let (b, b1) = (lin(&d0, idx), lin(&d1, idx));
@@ -270,9 +271,13 @@ fn margins<F: Float, W: Walls<F>, const L: usize>(
     x: &Solution<F, L>,
 ) -> (F, F, F) {
     let (mu, n, t) = match which {
-        Rest::Plane(j) => (p.mu_plane(), x.f.reaction[j], x.f.plane[j]),
+        // j < L and k <= L; clamped (`min`, `>=`) so that the compiler sees it
+        Rest::Plane(j) => {
+            let j = j.min(L - 1);
+            (p.mu_plane(), x.f.reaction[j], x.f.plane[j])
+        }
         Rest::Contact(0) => (p.mu_wall(), x.f.n_left, x.f.t_left),
-        Rest::Contact(k) if k == L => (p.mu_wall(), x.f.normal[L - 1], x.f.tangential[L - 1]),
+        Rest::Contact(k) if k >= L => (p.mu_wall(), x.f.normal[L - 1], x.f.tangential[L - 1]),
         Rest::Contact(k) => (p.mu(), x.f.normal[k - 1], x.f.tangential[k - 1]),
     };
     let tol = ulps::<F>(SWEEP_ULPS) * (F::ONE + n.abs() + t.abs() + x.f.compression.abs());

@@ -46,7 +46,7 @@ pub(super) fn eliminate<F: Float, const L: usize>(
     if r[2] == F::ZERO || !e[0].is_finite() || !e[1].is_finite() {
         return Err(Degenerate(cyl));
     }
-    elim[g] = e;
+    *elim.get_mut(g).ok_or(Degenerate(cyl))? = e; // g < L: a multiplier's index
     for v in carried.iter_mut() {
         **v = subst(**v, e);
     }
@@ -206,9 +206,11 @@ impl<F: Float, const L: usize> Sweep<F, L> {
                         if !(e[0].is_finite() && e[1].is_finite() && e[2].is_finite()) {
                             return Err(Degenerate(j + 1));
                         }
-                        self.elim[g] = e;
-                        self.next[g] = j + 1;
-                        self.used[j + 1] = true;
+                        // g < j + 1 < L (not the last cylinder): `get_mut` instead of
+                        // indexing leaves no panic path in the image
+                        *self.elim.get_mut(g).ok_or(Degenerate(j + 1))? = e;
+                        *self.next.get_mut(g).ok_or(Degenerate(j + 1))? = j + 1;
+                        *self.used.get_mut(j + 1).ok_or(Degenerate(j + 1))? = true;
                         self.lam = Some(j + 1);
                         self.tl = subst(self.tl, e);
                         self.nl = subst(self.nl, e);
@@ -263,7 +265,7 @@ impl<F: Float, const L: usize> Sweep<F, L> {
             return Err(Degenerate(j + 1));
         }
         self.lam = Some(j + 1);
-        self.used[j + 1] = true;
+        *self.used.get_mut(j + 1).ok_or(Degenerate(j + 1))? = true;
         Ok([F::ZERO, F::ZERO, F::ONE])
     }
 
@@ -294,19 +296,17 @@ impl<F: Float, const L: usize> Sweep<F, L> {
         for g in (0..L).rev() {
             if self.used[g] {
                 let e = self.elim[g];
-                let tail = if self.next[g] == NONE {
-                    F::ZERO
-                } else {
-                    e[2] * lam_val[self.next[g]]
-                };
+                // the next generation's index (< L), or NONE, which `get` reads as none
+                let tail = lam_val.get(self.next[g]).map_or(F::ZERO, |&l| e[2] * l);
                 lam_val[g] = e[0] + e[1] * nu + tail;
             }
         }
         let val = |f: Aff<F>, g: usize| -> F {
-            let l = if g == NONE || f[2] == F::ZERO {
+            // g is a multiplier's index (< L) or NONE, which `get` reads as no multiplier
+            let l = if f[2] == F::ZERO {
                 F::ZERO
             } else {
-                lam_val[g]
+                lam_val.get(g).copied().unwrap_or(F::ZERO)
             };
             f[0] + f[1] * nu + f[2] * l
         };
@@ -444,13 +444,15 @@ fn lock_clusters<F: Float, W: Walls<F>, const L: usize>(
         while b + 1 < L && x.cluster[b + 1] == a0 {
             b += 1;
         }
+        let b = b.min(L - 1); // b < L already; the compiler then drops the bounds checks
         let mut v0: Option<F> = None;
         if a0 == 0 && muw != z && m.contact[0] == STUCK {
             v0 = Some(F::ZERO);
         }
         if v0.is_none() {
-            for k in a0..=b {
-                if mup != z && m.plane[k] == STUCK && !x.sat_plane[k] {
+            let planes = m.plane.iter().zip(&x.sat_plane).enumerate();
+            for (k, (&state, &sat)) in planes.take(b + 1).skip(a0) {
+                if mup != z && state == STUCK && !sat {
                     let sign = if (k - a0) % 2 == 0 { F::ONE } else { -F::ONE };
                     v0 = Some(sign);
                     break;
@@ -461,8 +463,8 @@ fn lock_clusters<F: Float, W: Walls<F>, const L: usize>(
             v0 = Some(F::ZERO);
         }
         let mut v = v0.unwrap_or(x.omega[a0]);
-        for k in a0..=b {
-            x.omega[k] = v;
+        for w in x.omega.iter_mut().take(b + 1).skip(a0) {
+            *w = v;
             v = -v;
         }
         j = b + 1;

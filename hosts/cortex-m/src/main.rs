@@ -18,17 +18,12 @@
 #![no_std]
 #![no_main]
 
-mod clock;
-mod costs;
-mod live;
-mod micro;
-mod stack;
-
 use core::sync::atomic::{AtomicBool, Ordering};
 use cortex_m_rt::{entry, exception};
-use cortex_m_semihosting::{debug, hprintln};
+use cortex_m_semihosting::hprintln;
 use rollchain::{Compression, Float, Stepper};
 use rollchain_digest::{scene, Digest, SceneChain, Visit, CASES, LIVE, NAMES};
+use rollchain_firmware::{clock, costs, exit, live, micro, stack};
 
 /// SysTick's role: counting wraps for [`clock::Clock`] (false) or producing live samples.
 static LIVE_ON: AtomicBool = AtomicBool::new(false);
@@ -92,8 +87,9 @@ fn micromath(clock: &clock::Clock) -> bool {
     match micro::compare(clock) {
         Some(r) => {
             hprintln!(
-                "micromath drive_instr libm {} micromath {} step_instr libm {} micromath {} max_dC {:e} max_domega {:e}",
-                r.drive.0, r.drive.1, r.step.0, r.step.1, r.max_dc, r.max_domega
+                "micromath drive_instr libm {} micromath {} step_instr libm {} micromath {} max_dC {:e} domega_max_mean {:e} {:e} half_dt {:e} {:e} f64 {:e} {:e}",
+                r.drive.0, r.drive.1, r.step.0, r.step.1, r.max_dc, r.domega.0, r.domega.1,
+                r.domega_half_dt.0, r.domega_half_dt.1, r.domega_f64.0, r.domega_f64.1
             );
             true
         }
@@ -137,22 +133,4 @@ fn main() -> ! {
     ok &= micromath(&clock);
     ok &= live_input(clock.free());
     exit(ok)
-}
-
-fn exit(ok: bool) -> ! {
-    hprintln!("{}", if ok { "ok" } else { "FAILED" });
-    debug::exit(if ok {
-        debug::EXIT_SUCCESS
-    } else {
-        debug::EXIT_FAILURE
-    });
-    loop {
-        cortex_m::asm::wfi();
-    }
-}
-
-#[panic_handler]
-fn panic(info: &core::panic::PanicInfo) -> ! {
-    hprintln!("panic: {}", info);
-    exit(false)
 }

@@ -33,8 +33,33 @@ pub struct Report {
     pub step: (u64, u64),
     /// Largest `|C_micromath - C_libm|` at the step times.
     pub max_dc: f32,
-    /// Largest `|omega'_micromath - omega'_libm|` over cylinders and steps.
-    pub max_domega: f32,
+    /// `omega'_micromath - omega'_libm` over cylinders and steps: largest and mean modulus.
+    pub domega: (f32, f32),
+    /// For scale, the same for two libm runs: `dt'` against `dt' / 2` (the stepper's own
+    /// error), and f32 against f64 (round-off, sign changes of contacts moved by it).
+    pub domega_half_dt: (f32, f32),
+    /// See [`Report::domega_half_dt`].
+    pub domega_f64: (f32, f32),
+}
+
+/// Largest and mean `|x - y|` over pairs fed one at a time.
+#[derive(Default)]
+struct Spread {
+    max: f32,
+    sum: f32,
+    n: u32,
+}
+
+impl Spread {
+    fn add(&mut self, x: f32, y: f32) {
+        let d = (x - y).abs();
+        self.max = self.max.max(d);
+        self.sum += d;
+        self.n += 1;
+    }
+    fn get(&self) -> (f32, f32) {
+        (self.max, self.sum / self.n.max(1) as f32)
+    }
 }
 
 #[inline(never)]
@@ -73,20 +98,57 @@ pub fn compare(clock: &Clock) -> Option<Report> {
     let p = Params::new(0.4f32, 0.3).ok()?;
     let mut a = Chain::<f32, 4, _>::new(p, Control::Total, libm_drive, DT).ok()?;
     let mut b = Chain::<f32, 4, _>::new(p, Control::Total, MicroCosine, DT).ok()?;
-    let (mut max_dc, mut max_domega) = (0.0f32, 0.0f32);
+    let (mut max_dc, mut domega) = (0.0f32, Spread::default());
     for _ in 0..STEPS {
         let t = a.time();
         max_dc = max_dc.max((MicroCosine.at(t) - libm_drive.at(t)).abs());
         a.step().ok()?;
         b.step().ok()?;
         for (x, y) in a.omega().iter().zip(b.omega()) {
-            max_domega = max_domega.max((x - y).abs());
+            domega.add(*x, *y);
         }
     }
     Some(Report {
         drive,
         step,
         max_dc,
-        max_domega,
+        domega: domega.get(),
+        domega_half_dt: half_step_difference(libm_drive)?,
+        domega_f64: f64_difference()?,
     })
+}
+
+/// `omega'(dt') - omega'(dt' / 2)` of the libm run, at the times of the `dt'` run.
+fn half_step_difference(drive: Oscillating<f32>) -> Option<(f32, f32)> {
+    let p = Params::new(0.4f32, 0.3).ok()?;
+    let mut a = Chain::<f32, 4, _>::new(p, Control::Total, drive, DT).ok()?;
+    let mut h = Chain::<f32, 4, _>::new(p, Control::Total, drive, DT / 2.0).ok()?;
+    let mut d = Spread::default();
+    for _ in 0..STEPS {
+        a.step().ok()?;
+        h.run(2).ok()?;
+        for (x, y) in a.omega().iter().zip(h.omega()) {
+            d.add(*x, *y);
+        }
+    }
+    Some(d.get())
+}
+
+/// `omega'_f32 - omega'_f64` of the libm runs.
+fn f64_difference() -> Option<(f32, f32)> {
+    let p = Params::new(0.4f32, 0.3).ok()?;
+    let q = Params::new(0.4f64, 0.3).ok()?;
+    let drive = Oscillating::new(MEAN, AMPLITUDE, OMEGA).ok()?;
+    let wide = Oscillating::new(MEAN as f64, AMPLITUDE as f64, OMEGA as f64).ok()?;
+    let mut a = Chain::<f32, 4, _>::new(p, Control::Total, drive, DT).ok()?;
+    let mut b = Chain::<f64, 4, _>::new(q, Control::Total, wide, DT as f64).ok()?;
+    let mut d = Spread::default();
+    for _ in 0..STEPS {
+        a.step().ok()?;
+        b.step().ok()?;
+        for (x, y) in a.omega().iter().zip(b.omega()) {
+            d.add(*x, *y as f32);
+        }
+    }
+    Some(d.get())
 }
