@@ -63,13 +63,85 @@ impl<F: Float> Compression<F> for Constant<F> {
     }
 }
 
+/// The cosine and sine an [`Oscillating`] drive evaluates (zero-sized): [`Libm`] by default;
+/// with the `micromath` feature, `Micromath`, a faster approximation for f32.
+pub trait Trig<F>: Copy + Default {
+    /// `cos(x)`, `x` in radians.
+    fn cos(x: F) -> F;
+    /// `sin(x)`, `x` in radians.
+    fn sin(x: F) -> F;
+    /// `sin(x) / x` (1 at 0); default: `1 - x^2 / 6` below `|x| = 1e-4`, where it is exact to
+    /// round-off, `sin(x) / x` above.
+    #[inline(always)]
+    fn sinc(x: F) -> F
+    where
+        F: Float,
+    {
+        if x.abs() < F::from_f64(1e-4) {
+            F::ONE - x * x / F::from_f64(6.0)
+        } else {
+            Self::sin(x) / x
+        }
+    }
+}
+
+/// `libm`'s cosine and sine, the reference on every target (zero-sized; the default).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Libm;
+
+impl<F: Float> Trig<F> for Libm {
+    #[inline(always)]
+    fn cos(x: F) -> F {
+        x.cos()
+    }
+    #[inline(always)]
+    fn sin(x: F) -> F {
+        x.sin()
+    }
+}
+
+/// `micromath`'s parabolic approximation of the f32 cosine and sine (zero-sized; feature
+/// `micromath`). Its documented error is at most 0.002 absolute (measured here: 1.1e-3 over
+/// Fig. 8's drive); f32 arithmetic only, so the same bits on every target. On a Cortex-M4F
+/// (single-precision FPU) one cosine costs some 70 instructions against some 1300 for `libm`'s
+/// `cosf`, which reduces its argument in double precision (README, Hosts: the verdict).
+#[cfg(feature = "micromath")]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Micromath;
+
+#[cfg(feature = "micromath")]
+impl Trig<f32> for Micromath {
+    #[inline(always)]
+    fn cos(x: f32) -> f32 {
+        micromath::F32Ext::cos(x)
+    }
+    #[inline(always)]
+    fn sin(x: f32) -> f32 {
+        micromath::F32Ext::sin(x)
+    }
+    /// The Taylor series to `x^6` below `|x| = 0.5` (error below 1e-8): the approximation's
+    /// slope at 0 is 0.987, so `sin(x) / x` would be off by 1.3 % for small `x`, the usual
+    /// argument of a step's mean.
+    #[inline(always)]
+    fn sinc(x: f32) -> f32 {
+        if x.abs() < 0.5 {
+            let x2 = x * x;
+            1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0))
+        } else {
+            micromath::F32Ext::sin(x) / x
+        }
+    }
+}
+
 /// `C(t') = mean + amplitude cos(angular_frequency t')`, the drive of the paper's Figs. 8-11
-/// (`angular_frequency = 2 pi nu` in units of `g / v_p`).
+/// (`angular_frequency = 2 pi nu` in units of `g / v_p`), its cosine from `T` ([`Libm`] by
+/// default; [`Oscillating::with_trig`] picks another).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Oscillating<F> {
+pub struct Oscillating<F, T = Libm> {
     mean: F,
     amplitude: F,
     angular_frequency: F,
+    trig: T,
 }
 
 impl<F: Float> Oscillating<F> {
@@ -79,7 +151,20 @@ impl<F: Float> Oscillating<F> {
             mean: finite("compression", mean)?,
             amplitude: finite("amplitude", amplitude)?,
             angular_frequency: non_negative("angular_frequency", angular_frequency)?,
+            trig: Libm,
         })
+    }
+}
+
+impl<F: Float, T: Trig<F>> Oscillating<F, T> {
+    /// The same drive with its cosine and sine from `U`.
+    pub fn with_trig<U: Trig<F>>(self) -> Oscillating<F, U> {
+        Oscillating {
+            mean: self.mean,
+            amplitude: self.amplitude,
+            angular_frequency: self.angular_frequency,
+            trig: U::default(),
+        }
     }
     /// Mean compression.
     pub fn mean(&self) -> F {
@@ -95,10 +180,10 @@ impl<F: Float> Oscillating<F> {
     }
 }
 
-impl<F: Float> Compression<F> for Oscillating<F> {
+impl<F: Float, T: Trig<F>> Compression<F> for Oscillating<F, T> {
     #[inline]
     fn at(&self, t: F) -> F {
-        self.mean + self.amplitude * (self.angular_frequency * t).cos()
+        self.mean + self.amplitude * T::cos(self.angular_frequency * t)
     }
     /// Exact: `mean + A cos(w tm) sin(w h) / (w h)` with `tm = (t0 + t1) / 2`,
     /// `h = (t1 - t0) / 2` (no cancellation for small steps).
@@ -106,13 +191,7 @@ impl<F: Float> Compression<F> for Oscillating<F> {
     fn mean_over(&self, t0: F, t1: F) -> F {
         let w = self.angular_frequency;
         let h = F::HALF * (t1 - t0);
-        let x = w * h;
-        let sinc = if x.abs() < F::from_f64(1e-4) {
-            F::ONE - x * x / F::from_f64(6.0)
-        } else {
-            x.sin() / x
-        };
-        self.mean + self.amplitude * (w * F::HALF * (t0 + t1)).cos() * sinc
+        self.mean + self.amplitude * T::cos(w * F::HALF * (t0 + t1)) * T::sinc(w * h)
     }
 }
 

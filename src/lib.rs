@@ -19,7 +19,9 @@ mod tolerance;
 mod units;
 
 pub use chain::Chain;
-pub use drives::{Compression, Constant, Oscillating, PiecewiseLinear};
+#[cfg(feature = "micromath")]
+pub use drives::Micromath;
+pub use drives::{Compression, Constant, Libm, Oscillating, PiecewiseLinear, Trig};
 pub use error::{ParamError, ParamProblem, Quantity, StepError};
 pub use float::Float;
 pub use fluctuating::Fluctuating;

@@ -2,8 +2,8 @@
 //! units of `m g`, time in reduced units `t' = t g / v_p`.
 
 use rollchain::{
-    Angles, Chain, Compression, Constant, Control, Float, Fluctuating, Implicit, Oscillating,
-    Params, Ramp, Regularized, Stepper, Tanh, WallFriction,
+    Angles, Chain, Compression, Constant, Control, Float, Fluctuating, Implicit, Micromath,
+    Oscillating, Params, Ramp, Regularized, Stepper, Tanh, WallFriction,
 };
 
 /// The chain type of every scene: wall friction by value (zero where a scene has none) and
@@ -24,7 +24,7 @@ pub trait Visit {
 }
 
 /// Number of cases.
-pub const CASES: u32 = 11;
+pub const CASES: u32 = 12;
 
 /// The case fed live ([`crate::Live`]); [`scene`] gives `None` for it.
 pub const LIVE: u32 = 10;
@@ -42,6 +42,7 @@ pub const NAMES: [&str; CASES as usize] = [
     "fig7_random_left_f32_implicit",
     "fig6_f32_regularized_explicit_ramp",
     "live_queue_f32_sign",
+    "fig8_cosine_f32_sign_micromath",
 ];
 
 fn chain<F: Float, const L: usize, S: Compression<F>>(
@@ -72,7 +73,8 @@ fn cosine<F: Float>() -> Result<Oscillating<F>, rollchain::ParamError> {
 /// stepper (f64); 5: the same in f32; 6: Fig. 6's pair with the implicit regularised tanh law
 /// (f64, libm tanh); 7: Fig. 7's chain under the random drive 1.58 +- 0.05, T' = 5, seed 7
 /// (f64, libm log, sqrt, cos); 8: the same drive on the left force, implicit stepper, in f32;
-/// 9: Fig. 6's pair with the explicit regularised ramp law (f32); 10: live input.
+/// 9: Fig. 6's pair with the explicit regularised ramp law (f32); 10: live input; 11: case 2
+/// with micromath's cosine.
 pub fn scene<V: Visit>(case: u32, v: &mut V) -> Option<V::Out> {
     // one function per case, none inlined: a host's stack holds one scene's chain, not all
     match case {
@@ -86,6 +88,7 @@ pub fn scene<V: Visit>(case: u32, v: &mut V) -> Option<V::Out> {
         7 => random_sign(v),
         8 => random_left_implicit(v),
         9 => regularized_explicit(v),
+        11 => cosine_micromath(v),
         _ => None,
     }
 }
@@ -141,4 +144,11 @@ fn regularized_explicit<V: Visit>(v: &mut V) -> Option<V::Out> {
     let c = chain::<f32, 2, _>(0.4, 0.3, 0.0, Control::Total, Constant::new(4.0), 0.005)?;
     let r = Regularized::<f32, Ramp>::explicit(0.05).ok()?;
     Some(v.visit(c.with_stepper(r), 4000))
+}
+
+#[inline(never)]
+fn cosine_micromath<V: Visit>(v: &mut V) -> Option<V::Out> {
+    let d = cosine::<f32>().map(|d| d.with_trig::<Micromath>());
+    let c = chain::<f32, 4, _>(0.4, 0.3, 0.0, Control::Total, d, 0.015)?;
+    Some(v.visit(c, 20_000))
 }

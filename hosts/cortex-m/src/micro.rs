@@ -1,29 +1,17 @@
-//! `micromath` against `libm` for the f32 cosine drive `C(t') = 1.58 + 0.2 cos(0.2 t')`
+//! `micromath` (the kernel's `Micromath` trig, feature `micromath`) against `libm` for the f32 cosine drive `C(t') = 1.58 + 0.2 cos(0.2 t')`
 //! (units of m g) on Fig. 8's chain (digest case 2: L = 4, mu = 0.4, mu' = 0.3, total
 //! control, dt' = 0.015, sign stepper, 20000 steps). Both chains are stepped side by side;
 //! the report gives the instructions of one drive evaluation and of one step with each
 //! cosine, and the largest differences in `C` and in `omega'` (units of v_p / R) over the run.
 
 use crate::clock::Clock;
-use micromath::F32Ext;
-use rollchain::{Chain, Compression, Control, Oscillating, Params};
+use rollchain::{Chain, Compression, Control, Micromath, Oscillating, Params};
 
 const MEAN: f32 = 1.58;
 const AMPLITUDE: f32 = 0.2;
 const OMEGA: f32 = 0.2;
 const STEPS: u64 = 20_000;
 const DT: f32 = 0.015;
-
-/// The cosine drive with `micromath`'s cosine (its documented error is about 1e-3 absolute).
-#[derive(Clone, Copy)]
-pub struct MicroCosine;
-
-impl Compression<f32> for MicroCosine {
-    #[inline]
-    fn at(&self, t: f32) -> f32 {
-        MEAN + AMPLITUDE * F32Ext::cos(OMEGA * t)
-    }
-}
 
 /// What the comparison gives.
 pub struct Report {
@@ -87,21 +75,16 @@ fn step_cost<S: Compression<f32>>(clock: &Clock, s: S) -> Option<u64> {
 /// Run the comparison; `None` if a chain refused its parameters or a step failed.
 pub fn compare(clock: &Clock) -> Option<Report> {
     let libm_drive = Oscillating::new(MEAN, AMPLITUDE, OMEGA).ok()?;
-    let drive = (
-        drive_cost(clock, &libm_drive),
-        drive_cost(clock, &MicroCosine),
-    );
-    let step = (
-        step_cost(clock, libm_drive)?,
-        step_cost(clock, MicroCosine)?,
-    );
+    let fast = libm_drive.with_trig::<Micromath>();
+    let drive = (drive_cost(clock, &libm_drive), drive_cost(clock, &fast));
+    let step = (step_cost(clock, libm_drive)?, step_cost(clock, fast)?);
     let p = Params::new(0.4f32, 0.3).ok()?;
     let mut a = Chain::<f32, 4, _>::new(p, Control::Total, libm_drive, DT).ok()?;
-    let mut b = Chain::<f32, 4, _>::new(p, Control::Total, MicroCosine, DT).ok()?;
+    let mut b = Chain::<f32, 4, _>::new(p, Control::Total, fast, DT).ok()?;
     let (mut max_dc, mut domega) = (0.0f32, Spread::default());
     for _ in 0..STEPS {
         let t = a.time();
-        max_dc = max_dc.max((MicroCosine.at(t) - libm_drive.at(t)).abs());
+        max_dc = max_dc.max((fast.at(t) - libm_drive.at(t)).abs());
         a.step().ok()?;
         b.step().ok()?;
         for (x, y) in a.omega().iter().zip(b.omega()) {
