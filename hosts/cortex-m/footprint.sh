@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Flash and static RAM of each footprint image (one stepper, one float type, one L; nothing
 # else linked) and of the full firmware image, from `llvm-size` (rustup component llvm-tools),
-# as a Markdown table; each footprint image is also run under QEMU and must exit 0.
+# as a Markdown table; each footprint image is also run under QEMU and must exit 0, and no
+# image may link an allocator.
 # Run after `cargo build --release` here: `bash footprint.sh`.
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -15,6 +16,11 @@ for img in "$dir"/fp_* "$dir/rollchain-firmware"; do
     $1 == ".vector_table" || $1 == ".text" || $1 == ".rodata" || $1 == ".data" { f += $2 }
     $1 == ".data" || $1 == ".bss" || $1 == ".uninit" { r += $2 }
     END { print f, r }')
+  # no allocator is linked: the kernel needs no heap
+  if "$(dirname "$size")/llvm-nm" "$img" | grep -qE '__rust_alloc|__rg_alloc|__rdl_alloc'; then
+    echo "$img links an allocator" >&2
+    exit 1
+  fi
   runs="-"
   if [ "$(basename "$img")" != rollchain-firmware ]; then
     timeout 120 qemu-system-arm -M mps2-an386 -nographic -semihosting-config enable=on,target=native \
