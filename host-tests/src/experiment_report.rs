@@ -327,3 +327,26 @@ fn table(s: &Setup, o: &Outcome, r: &Report, tr: &[Transition]) -> String {
     }
     t
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Cylinders whose angle series are equal at every snapshot share a group, in first-seen
+    /// order; a series equal to none is a group of its own.
+    #[test]
+    fn coinciding_groups_equal_series() {
+        let (a, b, c) = (vec![0.0, 1.0], vec![0.0, -1.0], vec![0.0, 1.0 + 1e-12]);
+        let series = [a.clone(), b.clone(), a, c, b];
+        assert_eq!(coinciding(&series), vec![vec![0, 2], vec![1, 4], vec![3]]);
+    }
+
+    /// 1-based numbers, a run of four or more at equal spacing shortened with an ellipsis.
+    #[test]
+    fn cylinder_list_numbers_from_one_and_shortens_even_runs() {
+        assert_eq!(cylinder_list(&[5, 7, 9]), "6,8,10");
+        assert_eq!(cylinder_list(&[5, 7, 9, 11, 13]), "6,8,…,14");
+        assert_eq!(cylinder_list(&[0, 1, 3, 4]), "1,2,4,5");
+        assert_eq!(cylinder_list(&[2]), "3");
+    }
+}

@@ -774,6 +774,18 @@ mod tests {
         }
     }
 
+    /// A legend label's width counts what is drawn: 8 px a glyph, 5.5 px a subscript glyph
+    /// (`_x` or `_{...}`, the braces not drawn), after 36 px of line sample and gap.
+    #[test]
+    fn legend_width_counts_drawn_glyphs() {
+        assert_eq!(legend_width("ab"), 36.0 + 2.0 * 8.0);
+        assert_eq!(legend_width("Θ_1"), 36.0 + 8.0 + 5.5);
+        // "6,8,10" drawn as a subscript: six glyphs
+        assert_eq!(legend_width("Θ_{6,8,10}"), 36.0 + 8.0 + 6.0 * 5.5);
+        // a trailing '_' draws nothing
+        assert_eq!(legend_width("x_"), 36.0 + 8.0);
+    }
+
     /// Decimation keeps every sample within the tolerance of the kept polyline and drops what
     /// a straight run does not need.
     #[test]
