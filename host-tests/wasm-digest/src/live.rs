@@ -5,7 +5,7 @@
 //! interrupt, the other hosts directly, and both must give the same digest.
 
 use crate::{fold, BASIS};
-use rollchain::{Angles, Constant, Control, Model, Params, Sign, State};
+use rollchain::{Angles, Constant, Control, Model, ParamError, Params, Sign, State};
 
 /// Steps per sample (`dt' = 0.015`: 0.15 reduced time units per sample).
 pub const LIVE_HOLD: u32 = 10;
@@ -25,6 +25,8 @@ pub fn sample(k: u32) -> f32 {
 /// Fig. 7's chain (`L = 4`, `mu = 0.4`, `mu' = 0.3`, total control, f32, sign stepper) driven
 /// sample by sample.
 pub struct Live {
+    /// Built once: only the compression changes from sample to sample.
+    params: Result<Params<f32>, ParamError>,
     state: State<f32, 4, Angles<f32, 4>, Sign>,
     hash: u64,
     failed: bool,
@@ -40,6 +42,7 @@ impl Live {
     /// At rest, no state folded yet.
     pub fn new() -> Self {
         Self {
+            params: Params::new(0.4, 0.3),
             state: State::new().with_angles(),
             hash: BASIS,
             failed: false,
@@ -52,7 +55,8 @@ impl Live {
         if self.failed {
             return;
         }
-        let model = Params::new(0.4f32, 0.3)
+        let model = self
+            .params
             .and_then(|p| Model::new(p, Control::Total, Constant::new(c)?, 0.015));
         let Ok(model) = model else {
             self.failed = true;

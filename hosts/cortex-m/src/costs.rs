@@ -17,6 +17,14 @@ const STEADY: u64 = 1000;
 /// stable at dt' = 0.01 up to L = 64 (bound eps / (4 mu C + mu') ~ 0.026).
 const EPS: f64 = 0.01;
 
+/// The benches' scene from rest (`None` if the kernel refused it): also the footprint
+/// images' chain ([`crate::footprint`]).
+pub fn bench_chain<F: Float, const L: usize>() -> Option<Chain<F, L>> {
+    let p = Params::new(F::from_f64(0.05), F::from_f64(0.02)).ok()?;
+    let c = Constant::new(F::from_f64(0.02 * L as f64 + 0.5)).ok()?;
+    Chain::new(p, Control::Total, c, F::from_f64(0.01)).ok()
+}
+
 /// Mean instructions per step over the start and over the steady run (`None` if a step
 /// failed), and peak stack in bytes.
 #[inline(never)]
@@ -25,11 +33,7 @@ fn measure<F: Float, const L: usize, M: Stepper<F, L>>(
     m: M,
 ) -> (usize, Option<(u64, u64)>) {
     stack::peak(|| {
-        let p = Params::new(F::from_f64(0.05), F::from_f64(0.02)).ok()?;
-        let c = Constant::new(F::from_f64(0.02 * L as f64 + 0.5)).ok()?;
-        let mut chain = Chain::<F, L>::new(p, Control::Total, c, F::from_f64(0.01))
-            .ok()?
-            .with_stepper(m);
+        let mut chain = bench_chain::<F, L>()?.with_stepper(m);
         let (start, ok) = clock.instructions(|| chain.run(START));
         ok.ok()?;
         let (steady, ok) = clock.instructions(|| chain.run(STEADY));

@@ -66,12 +66,8 @@ macro_rules! footprint {
     ($f:ty, $l:literal, $m:expr) => {
         #[cortex_m_rt::entry]
         fn main() -> ! {
-            use rollchain::{Chain, Constant, Control, Float, Params};
             let run = || {
-                let p = Params::new(<$f>::from_f64(0.05), <$f>::from_f64(0.02)).ok()?;
-                let c = Constant::new(<$f>::from_f64(0.02 * $l as f64 + 0.5)).ok()?;
-                let mut chain = Chain::<$f, $l>::new(p, Control::Total, c, <$f>::from_f64(0.01))
-                    .ok()?
+                let mut chain = $crate::costs::bench_chain::<$f, $l>()?
                     .with_stepper($m)
                     .with_angles();
                 chain.run(1000).ok()?;

@@ -5,7 +5,7 @@
 //! cosine, and the largest differences in `C` and in `omega'` (units of v_p / R) over the run.
 
 use crate::clock::Clock;
-use rollchain::{Chain, Compression, Control, Micromath, Oscillating, Params};
+use rollchain::{Chain, Compression, Control, Float, Micromath, Oscillating, Params};
 
 const MEAN: f32 = 1.58;
 const AMPLITUDE: f32 = 0.2;
@@ -50,6 +50,12 @@ impl Spread {
     }
 }
 
+/// Fig. 8's chain (f32 or f64) under `drive` at step `dt`.
+fn fig8<F: Float, S: Compression<F>>(drive: S, dt: F) -> Option<Chain<F, 4, S>> {
+    let p = Params::new(F::from_f64(0.4), F::from_f64(0.3)).ok()?;
+    Chain::new(p, Control::Total, drive, dt).ok()
+}
+
 #[inline(never)]
 fn drive_cost<S: Compression<f32>>(clock: &Clock, s: &S) -> u64 {
     const N: u64 = 1000;
@@ -65,8 +71,7 @@ fn drive_cost<S: Compression<f32>>(clock: &Clock, s: &S) -> u64 {
 
 #[inline(never)]
 fn step_cost<S: Compression<f32>>(clock: &Clock, s: S) -> Option<u64> {
-    let p = Params::new(0.4f32, 0.3).ok()?;
-    let mut chain = Chain::<f32, 4, S>::new(p, Control::Total, s, DT).ok()?;
+    let mut chain = fig8(s, DT)?;
     let (n, ok) = clock.instructions(|| chain.run(STEPS));
     ok.ok()?;
     Some(n / STEPS)
@@ -78,9 +83,8 @@ pub fn compare(clock: &Clock) -> Option<Report> {
     let fast = libm_drive.with_trig::<Micromath>();
     let drive = (drive_cost(clock, &libm_drive), drive_cost(clock, &fast));
     let step = (step_cost(clock, libm_drive)?, step_cost(clock, fast)?);
-    let p = Params::new(0.4f32, 0.3).ok()?;
-    let mut a = Chain::<f32, 4, _>::new(p, Control::Total, libm_drive, DT).ok()?;
-    let mut b = Chain::<f32, 4, _>::new(p, Control::Total, fast, DT).ok()?;
+    let mut a = fig8(libm_drive, DT)?;
+    let mut b = fig8(fast, DT)?;
     let (mut max_dc, mut domega) = (0.0f32, Spread::default());
     for _ in 0..STEPS {
         let t = a.time();
@@ -103,9 +107,8 @@ pub fn compare(clock: &Clock) -> Option<Report> {
 
 /// `omega'(dt') - omega'(dt' / 2)` of the libm run, at the times of the `dt'` run.
 fn half_step_difference(drive: Oscillating<f32>) -> Option<(f32, f32)> {
-    let p = Params::new(0.4f32, 0.3).ok()?;
-    let mut a = Chain::<f32, 4, _>::new(p, Control::Total, drive, DT).ok()?;
-    let mut h = Chain::<f32, 4, _>::new(p, Control::Total, drive, DT / 2.0).ok()?;
+    let mut a = fig8(drive, DT)?;
+    let mut h = fig8(drive, DT / 2.0)?;
     let mut d = Spread::default();
     for _ in 0..STEPS {
         a.step().ok()?;
@@ -119,12 +122,10 @@ fn half_step_difference(drive: Oscillating<f32>) -> Option<(f32, f32)> {
 
 /// `omega'_f32 - omega'_f64` of the libm runs.
 fn f64_difference() -> Option<(f32, f32)> {
-    let p = Params::new(0.4f32, 0.3).ok()?;
-    let q = Params::new(0.4f64, 0.3).ok()?;
     let drive = Oscillating::new(MEAN, AMPLITUDE, OMEGA).ok()?;
     let wide = Oscillating::new(MEAN as f64, AMPLITUDE as f64, OMEGA as f64).ok()?;
-    let mut a = Chain::<f32, 4, _>::new(p, Control::Total, drive, DT).ok()?;
-    let mut b = Chain::<f64, 4, _>::new(q, Control::Total, wide, DT as f64).ok()?;
+    let mut a = fig8(drive, DT)?;
+    let mut b = fig8(wide, DT as f64)?;
     let mut d = Spread::default();
     for _ in 0..STEPS {
         a.step().ok()?;
