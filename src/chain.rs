@@ -8,6 +8,7 @@ use crate::drives::{Compression, Constant};
 use crate::error::{ParamError, StepError};
 use crate::float::Float;
 use crate::forces::Forces;
+use crate::length::{Fixed, Length, Runtime};
 use crate::model::Model;
 use crate::params::{Control, Frictionless, Params, Walls};
 use crate::state::{Angles, NoAngles, Rotation, State};
@@ -25,7 +26,9 @@ use crate::steppers::{Sign, Stepper};
 /// * `S`: compression schedule ([`Constant`] by default);
 /// * `W`: wall friction ([`Frictionless`] by default);
 /// * `A`: angle keeping ([`NoAngles`] by default, or [`Angles`]);
-/// * `M`: stepper ([`Sign`] by default, [`crate::Implicit`], [`crate::Regularized`]).
+/// * `M`: stepper ([`Sign`] by default, [`crate::Implicit`], [`crate::Regularized`]);
+/// * `N`: the number of cylinders: the capacity `L` ([`Fixed`] by default) or chosen at run
+///   time within it ([`Runtime`], [`Chain::with_length`]).
 ///
 /// [`Chain::into_parts`] gives the model and the state, to step many states over one model.
 ///
@@ -46,9 +49,10 @@ pub struct Chain<
     W: Walls<F> = Frictionless,
     A: Rotation<F, L> = NoAngles,
     M: Stepper<F, L> = Sign,
+    N: Length = Fixed,
 > {
     model: Model<F, S, W>,
-    state: State<F, L, A, M>,
+    state: State<F, L, A, M, N>,
 }
 
 impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>> Chain<F, L, S, W, NoAngles, Sign> {
@@ -63,13 +67,41 @@ impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>> Chain<F, L, S, W,
         let model = Model::new(params, control, schedule, dt)?;
         Ok(Self { model, state })
     }
+
+    /// The same chain as one of `n` cylinders, `1 <= n <= L`, in the storage of `L`: one
+    /// instantiation of capacity `L` then serves every length up to `L` (see
+    /// [`State::with_length`]; call it before [`Chain::with_angles`] and
+    /// [`Chain::with_stepper`]).
+    ///
+    /// ```
+    /// use rollchain::{Chain, Constant, Control, Params};
+    /// let p = Params::new(0.4, 0.3)?;
+    /// let c = Constant::new(1.4)?;
+    /// // Fig. 7's chain of four, in the storage of 256
+    /// let mut a = Chain::<f64, 256>::new(p, Control::Total, c, 0.01)?.with_length(4)?;
+    /// let mut b = Chain::<f64, 4>::new(p, Control::Total, c, 0.01)?;
+    /// a.run(1000)?;
+    /// b.run(1000)?;
+    /// assert_eq!(&a.omega()[..4], b.omega());
+    /// # Ok::<(), Box<dyn core::error::Error>>(())
+    /// ```
+    pub fn with_length(
+        self,
+        n: usize,
+    ) -> Result<Chain<F, L, S, W, NoAngles, Sign, Runtime>, ParamError> {
+        let state = self.state.with_length(n)?;
+        Ok(Chain {
+            model: self.model,
+            state,
+        })
+    }
 }
 
-impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>, M: Stepper<F, L>>
-    Chain<F, L, S, W, NoAngles, M>
+impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>, M: Stepper<F, L>, N: Length>
+    Chain<F, L, S, W, NoAngles, M, N>
 {
     /// Keep the rotation angles from now on (starting at zero).
-    pub fn with_angles(self) -> Chain<F, L, S, W, Angles<F, L>, M> {
+    pub fn with_angles(self) -> Chain<F, L, S, W, Angles<F, L>, M, N> {
         let state = self.state.with_angles();
         Chain {
             model: self.model,
@@ -78,11 +110,11 @@ impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>, M: Stepper<F, L>>
     }
 }
 
-impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>, A: Rotation<F, L>>
-    Chain<F, L, S, W, A, Sign>
+impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>, A: Rotation<F, L>, N: Length>
+    Chain<F, L, S, W, A, Sign, N>
 {
     /// Use another stepper from now on (e.g. [`crate::Implicit`]).
-    pub fn with_stepper<M: Stepper<F, L>>(self, stepper: M) -> Chain<F, L, S, W, A, M> {
+    pub fn with_stepper<M: Stepper<F, L>>(self, stepper: M) -> Chain<F, L, S, W, A, M, N> {
         let state = self.state.with_stepper(stepper);
         Chain {
             model: self.model,
@@ -91,8 +123,8 @@ impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>, A: Rotation<F, L>
     }
 }
 
-impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>, M: Stepper<F, L>>
-    Chain<F, L, S, W, Angles<F, L>, M>
+impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>, M: Stepper<F, L>, N: Length>
+    Chain<F, L, S, W, Angles<F, L>, M, N>
 {
     /// Reduced rotation angles `theta'_i` (index `i - 1`), compensated sum.
     pub fn angles(&self) -> [F; L] {
@@ -107,14 +139,16 @@ impl<
         W: Walls<F>,
         A: Rotation<F, L>,
         M: Stepper<F, L>,
-    > Chain<F, L, S, W, A, M>
+        N: Length,
+    > Chain<F, L, S, W, A, M, N>
 {
     /// A chain of a model and a state.
-    pub fn from_parts(model: Model<F, S, W>, state: State<F, L, A, M>) -> Self {
+    pub fn from_parts(model: Model<F, S, W>, state: State<F, L, A, M, N>) -> Self {
         Self { model, state }
     }
     /// The model and the state.
-    pub fn into_parts(self) -> (Model<F, S, W>, State<F, L, A, M>) {
+    #[allow(clippy::type_complexity)] // the chain's own two halves, each named by its type
+    pub fn into_parts(self) -> (Model<F, S, W>, State<F, L, A, M, N>) {
         (self.model, self.state)
     }
     /// The model: coefficients, control, schedule, time step.
@@ -122,7 +156,7 @@ impl<
         &self.model
     }
     /// The state: angular velocities, angles, step count, the stepper's state.
-    pub fn state(&self) -> &State<F, L, A, M> {
+    pub fn state(&self) -> &State<F, L, A, M, N> {
         &self.state
     }
 
@@ -143,9 +177,14 @@ impl<
         Ok(self)
     }
 
-    /// Reduced angular velocities `omega'_i = omega_i R / v_p` (index `i - 1`).
+    /// Reduced angular velocities `omega'_i = omega_i R / v_p` (index `i - 1`; zero past the
+    /// chain's length).
     pub fn omega(&self) -> &[F; L] {
         self.state.omega()
+    }
+    /// The number of cylinders `n`, `1 <= n <= L` (`L` unless made by [`Chain::with_length`]).
+    pub fn cylinders(&self) -> usize {
+        self.state.cylinders()
     }
     /// Reduced time `t' = n dt'`.
     pub fn time(&self) -> F {

@@ -17,6 +17,16 @@ pub enum ParamProblem {
     Singular,
     /// Times of a piecewise-linear table are not strictly increasing.
     NotIncreasing,
+    /// A chain length outside `1..=capacity` (the chain's storage `L`).
+    OutsideCapacity {
+        /// The capacity `L`.
+        capacity: usize,
+    },
+    /// A non-zero value for a slot past the chain's length.
+    PastLength {
+        /// The chain's number of cylinders.
+        cylinders: usize,
+    },
 }
 
 /// A rejected parameter: its name, its value and the problem.
@@ -79,6 +89,12 @@ impl fmt::Display for ParamError {
                 "must be below 1: the force recurrence's denominator 1 - mu_k mu' must stay positive"
             }
             ParamProblem::NotIncreasing => "is not above the previous time of the table",
+            ParamProblem::OutsideCapacity { capacity } => {
+                return write!(f, "must be between 1 and the capacity {capacity}");
+            }
+            ParamProblem::PastLength { cylinders } => {
+                return write!(f, "must be 0: the chain has {cylinders} cylinders");
+            }
         })
     }
 }

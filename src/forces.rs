@@ -21,6 +21,7 @@
 
 use crate::error::{Quantity, StepError};
 use crate::float::Float;
+use crate::length::Length;
 use crate::params::{sign_slot, Control, Params, Recurrence, Walls};
 use crate::steppers::StepContext;
 
@@ -82,11 +83,12 @@ impl<F: Float, const L: usize> Default for Forces<F, L> {
 }
 
 impl<F: Float, const L: usize> Forces<F, L> {
-    /// Reports the record to `sink`: the left wall, then cylinders `0..L` in order.
+    /// Reports the record to `sink`: the left wall, then cylinders `0..n` in order (`n <= L`
+    /// the chain's length).
     #[inline(always)]
-    pub(crate) fn report<K: ForceSink<F, L>>(&self, sink: &mut K) {
+    pub(crate) fn report<K: ForceSink<F, L>>(&self, sink: &mut K, n: usize) {
         sink.left_wall(self.n_left, self.t_left, self.compression);
-        for j in 0..L {
+        for j in 0..n.min(L) {
             let (n, t, r) = (self.normal[j], self.tangential[j], self.reaction[j]);
             sink.cylinder(j, n, t, r, self.plane[j], self.accel[j]);
         }
@@ -256,22 +258,23 @@ enum Side {
 /// dependency chains overlap. The end cylinders are peeled off (their tables differ) so the
 /// interior loop has no branch.
 #[inline(always)]
-fn two_ended<F: Float, W: Walls<F>, const L: usize>(
+fn two_ended<F: Float, W: Walls<F>>(
     p: &Params<F, W>,
+    n: usize,
     mut body: impl FnMut(Side, usize, &Recurrence<F>),
 ) {
-    let m = L / 2;
-    if L == 1 {
+    let m = n / 2;
+    if n <= 1 {
         body(Side::Right, 0, &p.single);
         return;
     }
     body(Side::Left, 0, &p.first);
-    body(Side::Right, L - 1, &p.last);
+    body(Side::Right, n - 1, &p.last);
     for k in 1..m {
         body(Side::Left, k, &p.inner);
-        body(Side::Right, L - 1 - k, &p.inner);
+        body(Side::Right, n - 1 - k, &p.inner);
     }
-    if L - m > m && m >= 1 {
+    if n - m > m && m >= 1 {
         body(Side::Right, m, &p.inner);
     }
 }
@@ -287,10 +290,10 @@ struct Carried {
 
 impl Carried {
     #[inline(always)]
-    fn start<F: Float, const L: usize>(omega: &[F; L]) -> Self {
+    fn start<F: Float, const L: usize>(omega: &[F; L], n: usize) -> Self {
         Self {
             left: sign_slot(omega[0]),
-            right: sign_slot(omega[L - 1]),
+            right: sign_slot(omega[n.min(L) - 1]),
         }
     }
 
@@ -301,13 +304,18 @@ impl Carried {
         &mut self,
         side: Side,
         omega: &[F; L],
+        n: usize,
         j: usize,
     ) -> (usize, usize, usize, usize) {
         let w = omega[j];
         let s = sign_slot(F::ONE - w);
         let (sl, sr) = match side {
             Side::Left => {
-                let next = if j + 1 < L { omega[j + 1] } else { F::ZERO };
+                let next = if j + 1 < n.min(L) {
+                    omega[j + 1]
+                } else {
+                    F::ZERO
+                };
                 let sr = sign_slot(w + next);
                 let sl = self.left;
                 self.left = sr;
@@ -336,19 +344,20 @@ impl Carried {
 /// is two independent chains of about `L / 2` dependent multiply-adds; the sign and table work
 /// overlaps with them.
 #[inline(always)]
-pub(crate) fn solve<F: Float, W: Walls<F>, K: ForceSink<F, L>, const L: usize>(
-    ctx: &StepContext<'_, F, W>,
+pub(crate) fn solve<F: Float, W: Walls<F>, N: Length, K: ForceSink<F, L>, const L: usize>(
+    ctx: &StepContext<'_, F, W, N>,
     c: F,
     omega: &[F; L],
     sink: &mut K,
     out: &mut [F; L],
 ) -> bool {
     let (p, update) = (ctx.params, ctx.update);
+    let n = ctx.n::<L>();
     // Pass 1.
     let (mut a, mut b, mut cr, mut d) = (F::ONE, F::ZERO, F::ONE, F::ZERO);
-    let mut carried = Carried::start(omega);
-    two_ended::<F, W, L>(p, |side, j, table| {
-        let (k, s, sl, sr) = carried.next(side, omega, j);
+    let mut carried = Carried::start(omega, n);
+    two_ended(p, n, |side, j, table| {
+        let (k, s, sl, sr) = carried.next(side, omega, n, j);
         match side {
             Side::Left => {
                 a = a * table.f[k];
@@ -370,11 +379,11 @@ pub(crate) fn solve<F: Float, W: Walls<F>, K: ForceSink<F, L>, const L: usize>(
         Control::Left => (c, (a * c + (b - d)) / cr),
     };
     let sigma_first = sign_slot(omega[0]);
-    let sigma_last = sign_slot(omega[L - 1]);
+    let sigma_last = sign_slot(omega[n - 1]);
     let (t0, t_last) = if W::FRICTIONLESS {
         (F::ZERO, F::ZERO)
     } else {
-        let (first, last) = if L == 1 {
+        let (first, last) = if n == 1 {
             (&p.single, &p.single)
         } else {
             (&p.first, &p.last)
@@ -386,16 +395,16 @@ pub(crate) fn solve<F: Float, W: Walls<F>, K: ForceSink<F, L>, const L: usize>(
     };
     sink.left_wall(n0, t0, c);
     // Pass 2: forces, accelerations and the update.
-    let m = L / 2;
+    let m = n / 2;
     let n_mid = a * n0 + b;
     let mut min_n = if n0 < n_last { n0 } else { n_last };
     let mut min_r = F::ONE;
     let mut nan = F::ZERO; // stays 0 unless a new omega is infinite or NaN
     let (mut n_left, mut t_left) = (n0, t0); // left chain: contact left of the next cylinder
     let (mut n_right, mut t_right) = (n_last, t_last); // right chain: contact right of the next
-    let mut carried = Carried::start(omega);
-    two_ended::<F, W, L>(p, |side, j, table| {
-        let (k, s, sl, sr) = carried.next(side, omega, j);
+    let mut carried = Carried::start(omega, n);
+    two_ended(p, n, |side, j, table| {
+        let (k, s, sl, sr) = carried.next(side, omega, n, j);
         // (N, T) of the cylinder's left contact and of its right contact
         let ((n_lc, t_lc), (n_rc, t_rc)) = match side {
             Side::Left => {
@@ -450,8 +459,14 @@ pub(crate) fn solve<F: Float, W: Walls<F>, K: ForceSink<F, L>, const L: usize>(
 
 /// [`solve`], with the failure named by [`diagnose`]: the sign ansatz's forces at `omega`.
 #[inline(always)]
-pub(crate) fn solve_checked<F: Float, W: Walls<F>, K: ForceSink<F, L>, const L: usize>(
-    ctx: &StepContext<'_, F, W>,
+pub(crate) fn solve_checked<
+    F: Float,
+    W: Walls<F>,
+    N: Length,
+    K: ForceSink<F, L>,
+    const L: usize,
+>(
+    ctx: &StepContext<'_, F, W, N>,
     c: F,
     omega: &[F; L],
     sink: &mut K,
@@ -469,8 +484,8 @@ pub(crate) fn solve_checked<F: Float, W: Walls<F>, K: ForceSink<F, L>, const L: 
 /// `N_k` or `R_i` ([`Forces::admissible`], strict).
 #[cold]
 #[inline(never)]
-pub(crate) fn diagnose<F: Float, W: Walls<F>, const L: usize>(
-    ctx: &StepContext<'_, F, W>,
+pub(crate) fn diagnose<F: Float, W: Walls<F>, N: Length, const L: usize>(
+    ctx: &StepContext<'_, F, W, N>,
     c: F,
     omega: &[F; L],
 ) -> StepError {
@@ -510,15 +525,17 @@ pub(crate) fn finite_omega<F: Float, const L: usize>(
     })
 }
 
-/// Relative velocity of contact `k` (units of `v_p`, the walls do not rotate):
-/// `u_0 = omega'_1`, `u_k = omega'_k + omega'_{k+1}`, `u_L = omega'_L` (the right wall).
+/// Relative velocity of contact `k` of a chain of `n <= L` cylinders (units of `v_p`, the
+/// walls do not rotate): `u_0 = omega'_1`, `u_k = omega'_k + omega'_{k+1}`, `u_n = omega'_n`
+/// (the right wall).
 #[inline(always)]
-pub(crate) fn u_at<F: Float, const L: usize>(omega: &[F; L], k: usize) -> F {
+pub(crate) fn u_at<F: Float, const L: usize>(omega: &[F; L], k: usize, n: usize) -> F {
+    let n = n.min(L);
     if k == 0 {
         omega[0]
-    } else if k >= L {
-        // k == L; `>=` lets the compiler see that the arm below indexes within the array
-        omega[L - 1]
+    } else if k >= n {
+        // k == n; `>=` lets the compiler see that the arm below indexes within the array
+        omega[n - 1]
     } else {
         omega[k - 1] + omega[k]
     }

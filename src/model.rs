@@ -15,6 +15,7 @@ use crate::drives::{Compression, Constant};
 use crate::error::{ParamError, Quantity, StepError};
 use crate::float::Float;
 use crate::forces::{solve_checked, ForceSink, Forces, Update};
+use crate::length::Length;
 use crate::params::{positive, Control, Frictionless, Params, Walls};
 use crate::state::{Rotation, State};
 use crate::steppers::{StepContext, Stepper};
@@ -79,31 +80,32 @@ impl<F: Float, S: Compression<F>, W: Walls<F>> Model<F, S, W> {
         &self.schedule
     }
     /// Reduced time `t' = n dt'` of a state after `n` steps.
-    pub fn time<const L: usize, A: Rotation<F, L>, M: Stepper<F, L>>(
+    pub fn time<const L: usize, A: Rotation<F, L>, M: Stepper<F, L>, N: Length>(
         &self,
-        state: &State<F, L, A, M>,
+        state: &State<F, L, A, M, N>,
     ) -> F {
         F::from_u64(state.steps) * self.dt
     }
 
     /// What a stepper sees for the step that starts at `time`.
     #[inline(always)]
-    fn context(&self, time: F) -> StepContext<'_, F, W> {
+    fn context<N: Length>(&self, time: F, len: N) -> StepContext<'_, F, W, N> {
         StepContext {
             params: &self.params,
             control: self.control,
             update: &self.update,
             time,
             dt: self.dt,
+            len,
         }
     }
 
     /// The sign ansatz's forces and accelerations at a state and its time, without stepping.
-    pub fn forces<const L: usize, A: Rotation<F, L>, M: Stepper<F, L>>(
+    pub fn forces<const L: usize, A: Rotation<F, L>, M: Stepper<F, L>, N: Length>(
         &self,
-        state: &State<F, L, A, M>,
+        state: &State<F, L, A, M, N>,
     ) -> Result<Forces<F, L>, StepError> {
-        let ctx = self.context(self.time(state));
+        let ctx = self.context(self.time(state), state.len);
         let c = self.schedule.at(ctx.time);
         let mut f = Forces::default();
         let mut next = state.omega;
@@ -113,9 +115,9 @@ impl<F: Float, S: Compression<F>, W: Walls<F>> Model<F, S, W> {
     /// One step of the state's stepper (for [`crate::Sign`], the explicit step of the paper,
     /// Sec. III C). On error the state is unchanged.
     #[inline]
-    pub fn step<const L: usize, A: Rotation<F, L>, M: Stepper<F, L>>(
+    pub fn step<const L: usize, A: Rotation<F, L>, M: Stepper<F, L>, N: Length>(
         &self,
-        state: &mut State<F, L, A, M>,
+        state: &mut State<F, L, A, M, N>,
     ) -> Result<(), StepError> {
         self.step_into(state, &mut ())
     }
@@ -123,18 +125,18 @@ impl<F: Float, S: Compression<F>, W: Walls<F>> Model<F, S, W> {
     /// [`Model::step`], also writing the step's forces into `forces` (left unspecified on
     /// error).
     #[inline]
-    pub fn step_observed<const L: usize, A: Rotation<F, L>, M: Stepper<F, L>>(
+    pub fn step_observed<const L: usize, A: Rotation<F, L>, M: Stepper<F, L>, N: Length>(
         &self,
-        state: &mut State<F, L, A, M>,
+        state: &mut State<F, L, A, M, N>,
         forces: &mut Forces<F, L>,
     ) -> Result<(), StepError> {
         self.step_into(state, forces)
     }
 
     /// `n` steps, stopping at the first error (the state is that before the failed step).
-    pub fn run<const L: usize, A: Rotation<F, L>, M: Stepper<F, L>>(
+    pub fn run<const L: usize, A: Rotation<F, L>, M: Stepper<F, L>, N: Length>(
         &self,
-        state: &mut State<F, L, A, M>,
+        state: &mut State<F, L, A, M, N>,
         n: u64,
     ) -> Result<(), StepError> {
         for _ in 0..n {
@@ -147,12 +149,18 @@ impl<F: Float, S: Compression<F>, W: Walls<F>> Model<F, S, W> {
     const IN_REGISTERS: usize = 8;
 
     #[inline(always)]
-    fn step_into<const L: usize, A: Rotation<F, L>, M: Stepper<F, L>, K: ForceSink<F, L>>(
+    fn step_into<
+        const L: usize,
+        A: Rotation<F, L>,
+        M: Stepper<F, L>,
+        N: Length,
+        K: ForceSink<F, L>,
+    >(
         &self,
-        st: &mut State<F, L, A, M>,
+        st: &mut State<F, L, A, M, N>,
         sink: &mut K,
     ) -> Result<(), StepError> {
-        let ctx = self.context(self.time(st));
+        let ctx = self.context(self.time(st), st.len);
         self.check_time(st, ctx.time)?;
         // Where the new state is written is a matter of speed only (the arithmetic is the same):
         // a short chain's new state stays in registers and is stored once; a long chain keeps a
@@ -191,9 +199,9 @@ impl<F: Float, S: Compression<F>, W: Walls<F>> Model<F, S, W> {
     /// The step's end time must be finite and its count representable (the steppers check
     /// `omega'`, the forces and the angles); otherwise the step is refused.
     #[inline(always)]
-    fn check_time<const L: usize, A: Rotation<F, L>, M: Stepper<F, L>>(
+    fn check_time<const L: usize, A: Rotation<F, L>, M: Stepper<F, L>, N: Length>(
         &self,
-        st: &State<F, L, A, M>,
+        st: &State<F, L, A, M, N>,
         time: F,
     ) -> Result<(), StepError> {
         let time_next = F::from_u64(st.steps.wrapping_add(1)) * self.dt;

@@ -28,6 +28,7 @@ use crate::error::Quantity;
 use crate::error::StepError;
 use crate::float::Float;
 use crate::forces::{finite_omega, u_at, ForceSink, Forces};
+use crate::length::Length;
 use crate::params::{Control, Params, Walls};
 use crate::state::Rotation;
 use crate::steppers::{trapezoid, StepContext, Stepper};
@@ -154,12 +155,18 @@ impl<F: Float, G: Law<F>> Regularized<F, G, Forward> {
 
     /// The explicit step's stability bound at the forces `x`:
     /// `eps / max_i (2 mu_l N_{i-1} + 2 mu_r N_i + mu' R_i)` (infinite when all are zero).
-    fn bound<W: Walls<F>, const L: usize>(&self, p: &Params<F, W>, x: &Forces<F, L>) -> F {
+    fn bound<W: Walls<F>, const L: usize>(
+        &self,
+        p: &Params<F, W>,
+        x: &Forces<F, L>,
+        n: usize,
+    ) -> F {
+        let n = n.min(L);
         let mut worst = F::ZERO;
         let mut nl = x.n_left;
-        for j in 0..L {
+        for j in 0..n {
             let mu_l = if j == 0 { p.mu_wall() } else { p.mu() };
-            let mu_r = if j == L - 1 { p.mu_wall() } else { p.mu() };
+            let mu_r = if j == n - 1 { p.mu_wall() } else { p.mu() };
             let k = F::TWO * mu_l * nl.abs()
                 + F::TWO * mu_r * x.normal[j].abs()
                 + p.mu_plane() * x.reaction[j].abs();
@@ -181,22 +188,23 @@ impl<F: Float, G: Law<F>> Regularized<F, G, Backward> {
     /// `g(w) = w - old - h a(w)` (normals recomputed at every iterate), the frozen-normal
     /// tridiagonal Jacobian (Thomas algorithm) and a backtracking line search on `|g|^2`.
     /// `Ok(None)` when it does not converge in `max_iterations`.
-    fn newton<W: Walls<F>, const L: usize>(
+    fn newton<W: Walls<F>, N: Length, const L: usize>(
         &self,
-        ctx: &StepContext<'_, F, W>,
+        ctx: &StepContext<'_, F, W, N>,
         (c, h): (F, F),
         old: &[F; L],
         x: &mut Forces<F, L>,
     ) -> Result<Option<[F; L]>, StepError> {
         let (p, control, t) = (ctx.params, ctx.control, ctx.time);
+        let n = ctx.n::<L>();
         let inv_eps = F::ONE / self.eps;
         let z = F::ZERO;
         let mup = p.mu_plane();
         let tol = ulps::<F>(NEWTON_ULPS);
         let residual = |w: &[F; L], x: &mut Forces<F, L>, g: &mut [F; L]| -> F {
-            reg_forces::<F, W, G, L>(p, control, c, inv_eps, w, x);
+            reg_forces::<F, W, G, L>(p, control, c, inv_eps, w, n, x);
             let mut norm = F::ZERO;
-            for j in 0..L {
+            for j in 0..n {
                 g[j] = w[j] - old[j] - h * x.accel[j];
                 norm += g[j] * g[j];
             }
@@ -210,21 +218,21 @@ impl<F: Float, G: Law<F>> Regularized<F, G, Backward> {
             let mut d = [z; L];
             let mut e = [z; L];
             let mut nl = x.n_left;
-            for j in 0..L {
+            for j in 0..n {
                 let mu_l = if j == 0 { p.mu_wall() } else { p.mu() };
-                let mu_r = if j == L - 1 { p.mu_wall() } else { p.mu() };
-                let kl = F::TWO * mu_l * nl * G::slope(u_at(&w, j) * inv_eps) * inv_eps;
+                let mu_r = if j == n - 1 { p.mu_wall() } else { p.mu() };
+                let kl = F::TWO * mu_l * nl * G::slope(u_at(&w, j, n) * inv_eps) * inv_eps;
                 let kr =
-                    F::TWO * mu_r * x.normal[j] * G::slope(u_at(&w, j + 1) * inv_eps) * inv_eps;
+                    F::TWO * mu_r * x.normal[j] * G::slope(u_at(&w, j + 1, n) * inv_eps) * inv_eps;
                 let kp =
                     F::TWO * mup * x.reaction[j] * G::slope((F::ONE - w[j]) * inv_eps) * inv_eps;
                 d[j] = F::ONE + h * (kl + kr + kp);
-                e[j] = if j + 1 < L { h * kr } else { z };
+                e[j] = if j + 1 < n { h * kr } else { z };
                 nl = x.normal[j];
             }
-            let delta = thomas(&d, &e, &g);
+            let delta = thomas(&d, &e, &g, n);
             let (mut big, mut scale) = (z, F::ONE);
-            for j in 0..L {
+            for j in 0..n {
                 if delta[j].abs() > big {
                     big = delta[j].abs();
                 }
@@ -244,7 +252,7 @@ impl<F: Float, G: Law<F>> Regularized<F, G, Backward> {
             let mut gt = [z; L];
             let mut accepted = false;
             for _ in 0..30 {
-                for j in 0..L {
+                for j in 0..n {
                     trial[j] = w[j] + alpha * delta[j];
                 }
                 let nt = residual(&trial, x, &mut gt);
@@ -272,11 +280,13 @@ fn reg_forces<F: Float, W: Walls<F>, G: Law<F>, const L: usize>(
     c: F,
     inv_eps: F,
     omega: &[F; L],
+    n: usize,
     x: &mut Forces<F, L>,
 ) {
+    let n = n.min(L);
     let mup = p.mu_plane();
     let mu_k = |k: usize| {
-        if k == 0 || k == L {
+        if k == 0 || k == n {
             p.mu_wall()
         } else {
             p.mu()
@@ -284,9 +294,9 @@ fn reg_forces<F: Float, W: Walls<F>, G: Law<F>, const L: usize>(
     };
     // N_i = A_i N_0 + B_i (stored in n, t temporarily).
     let (mut ca, mut cb) = (F::ONE, F::ZERO);
-    let mut ml = mu_k(0) * G::reg(u_at(omega, 0) * inv_eps);
-    for j in 0..L {
-        let mr = mu_k(j + 1) * G::reg(u_at(omega, j + 1) * inv_eps);
+    let mut ml = mu_k(0) * G::reg(u_at(omega, 0, n) * inv_eps);
+    for j in 0..n {
+        let mr = mu_k(j + 1) * G::reg(u_at(omega, j + 1, n) * inv_eps);
         let sp = mup * G::reg((F::ONE - omega[j]) * inv_eps);
         let den = F::ONE - sp * mr;
         let f = (F::ONE - sp * ml) / den;
@@ -303,14 +313,14 @@ fn reg_forces<F: Float, W: Walls<F>, G: Law<F>, const L: usize>(
     };
     x.compression = c;
     x.n_left = nu;
-    x.t_left = -mu_k(0) * G::reg(u_at(omega, 0) * inv_eps) * nu;
+    x.t_left = -mu_k(0) * G::reg(u_at(omega, 0, n) * inv_eps) * nu;
     let mut tl = x.t_left;
-    for j in 0..L {
-        let n = x.normal[j] * nu + x.tangential[j];
-        let t = -mu_k(j + 1) * G::reg(u_at(omega, j + 1) * inv_eps) * n;
+    for j in 0..n {
+        let nj = x.normal[j] * nu + x.tangential[j];
+        let t = -mu_k(j + 1) * G::reg(u_at(omega, j + 1, n) * inv_eps) * nj;
         let r = F::ONE - t + tl;
         let s = mup * G::reg((F::ONE - omega[j]) * inv_eps) * r;
-        x.normal[j] = n;
+        x.normal[j] = nj;
         x.tangential[j] = t;
         x.reaction[j] = r;
         x.plane[j] = s;
@@ -346,21 +356,22 @@ fn finite_compression<F: Float>(c: F, t: F) -> Result<F, StepError> {
 impl<F: Float, G: Law<F>, const L: usize> Stepper<F, L> for Regularized<F, G, Forward> {
     const NAME: &'static str = "regularized";
 
-    fn advance<S: Compression<F>, W: Walls<F>, A: Rotation<F, L>, K: ForceSink<F, L>>(
+    fn advance<S: Compression<F>, W: Walls<F>, N: Length, A: Rotation<F, L>, K: ForceSink<F, L>>(
         &mut self,
-        ctx: &StepContext<'_, F, W>,
+        ctx: &StepContext<'_, F, W, N>,
         schedule: &S,
         old: &[F; L],
         new: &mut [F; L],
         angles: &mut A,
         sink: &mut K,
     ) -> Result<(), StepError> {
-        let (dt, t) = (ctx.dt, ctx.time);
+        let (dt, t, n) = (ctx.dt, ctx.time, ctx.n::<L>());
         let c = finite_compression(schedule.at(t), t)?;
         let mut x = Forces::default();
-        reg_forces::<F, W, G, L>(ctx.params, ctx.control, c, F::ONE / self.eps, old, &mut x);
+        let inv_eps = F::ONE / self.eps;
+        reg_forces::<F, W, G, L>(ctx.params, ctx.control, c, inv_eps, old, n, &mut x);
         check(&x, old, t)?;
-        let limit = self.bound(ctx.params, &x);
+        let limit = self.bound(ctx.params, &x, n);
         if dt > limit {
             return Err(StepError::Unstable {
                 dt: dt.to_f64(),
@@ -369,13 +380,13 @@ impl<F: Float, G: Law<F>, const L: usize> Stepper<F, L> for Regularized<F, G, Fo
             });
         }
         let mut next = *old;
-        for j in 0..L {
+        for j in 0..n {
             next[j] = old[j] + dt * x.accel[j];
         }
         // the forces are those checked above; only the new velocities are new
         finite_omega(&next, t)?;
         trapezoid(angles, old, &next, dt, t)?;
-        x.report(sink);
+        x.report(sink, n);
         *new = next;
         Ok(())
     }
@@ -386,16 +397,16 @@ impl<F: Float, G: Law<F>, const L: usize> Stepper<F, L> for Regularized<F, G, Ba
 
     /// Backward Euler over the step; a step whose Newton iteration fails is retried as 2, 4,
     /// ... up to 64 backward-Euler sub-steps.
-    fn advance<S: Compression<F>, W: Walls<F>, A: Rotation<F, L>, K: ForceSink<F, L>>(
+    fn advance<S: Compression<F>, W: Walls<F>, N: Length, A: Rotation<F, L>, K: ForceSink<F, L>>(
         &mut self,
-        ctx: &StepContext<'_, F, W>,
+        ctx: &StepContext<'_, F, W, N>,
         schedule: &S,
         old: &[F; L],
         new: &mut [F; L],
         angles: &mut A,
         sink: &mut K,
     ) -> Result<(), StepError> {
-        let (dt, t) = (ctx.dt, ctx.time);
+        let (dt, t, n) = (ctx.dt, ctx.time, ctx.n::<L>());
         let c = finite_compression(schedule.mean_over(t, t + dt), t)?;
         let mut x = Forces::default();
         let mut pieces = 1u32;
@@ -409,13 +420,13 @@ impl<F: Float, G: Law<F>, const L: usize> Stepper<F, L> for Regularized<F, G, Ba
                 w = self.newton(ctx, (ck, h), &from, &mut x)?;
             }
             if let Some(w) = w {
-                for j in 0..L {
+                for j in 0..n {
                     x.accel[j] = (w[j] - old[j]) / dt;
                 }
                 // the record's compression is the step's mean
                 x.compression = c;
                 trapezoid(angles, old, &w, dt, t)?;
-                x.report(sink);
+                x.report(sink, n);
                 *new = w;
                 return Ok(());
             }
@@ -430,21 +441,22 @@ impl<F: Float, G: Law<F>, const L: usize> Stepper<F, L> for Regularized<F, G, Ba
 
 /// Solves the symmetric tridiagonal system `(d, e) delta = -g` (Thomas algorithm; the
 /// matrix `I - dt J` is diagonally dominant, so no pivoting is needed).
-fn thomas<F: Float, const L: usize>(d: &[F; L], e: &[F; L], g: &[F; L]) -> [F; L] {
+fn thomas<F: Float, const L: usize>(d: &[F; L], e: &[F; L], g: &[F; L], n: usize) -> [F; L] {
+    let n = n.min(L);
     let z = F::ZERO;
     let mut cp = [z; L];
     let mut dp = [z; L];
     let mut den = d[0];
     cp[0] = e[0] / den;
     dp[0] = -g[0] / den;
-    for j in 1..L {
+    for j in 1..n {
         den = d[j] - e[j - 1] * cp[j - 1];
         cp[j] = e[j] / den;
         dp[j] = (-g[j] - e[j - 1] * dp[j - 1]) / den;
     }
     let mut delta = [z; L];
-    delta[L - 1] = dp[L - 1];
-    for j in (0..L - 1).rev() {
+    delta[n - 1] = dp[n - 1];
+    for j in (0..n - 1).rev() {
         delta[j] = dp[j] - cp[j] * delta[j + 1];
     }
     delta

@@ -9,8 +9,9 @@
 //!
 //! Many states can be stepped over one model (an ensemble): [`crate::Model::step`].
 
-use crate::error::ParamError;
+use crate::error::{ParamError, ParamProblem};
 use crate::float::Float;
+use crate::length::{Fixed, Length, Runtime};
 use crate::params::finite;
 use crate::steppers::{Sign, Stepper};
 
@@ -134,13 +135,22 @@ impl<F: Float, const L: usize> Rotation<F, L> for Angles<F, L> {
 ///
 /// * `A`: angle keeping ([`NoAngles`] by default, or [`Angles`]);
 /// * `M`: stepper with its state ([`Sign`] by default, [`crate::Implicit`],
-///   [`crate::Regularized`]).
+///   [`crate::Regularized`]);
+/// * `N`: the number of cylinders, the capacity `L` ([`Fixed`], zero-sized, by default) or
+///   chosen at run time within it ([`Runtime`], see [`State::with_length`]).
 #[derive(Clone, Debug)]
-pub struct State<F: Float, const L: usize, A: Rotation<F, L> = NoAngles, M: Stepper<F, L> = Sign> {
+pub struct State<
+    F: Float,
+    const L: usize,
+    A: Rotation<F, L> = NoAngles,
+    M: Stepper<F, L> = Sign,
+    N: Length = Fixed,
+> {
     pub(crate) omega: [F; L],
     pub(crate) angles: A,
     pub(crate) steps: u64,
     pub(crate) stepper: M,
+    pub(crate) len: N,
 }
 
 impl<F: Float, const L: usize> State<F, L, NoAngles, Sign> {
@@ -155,7 +165,38 @@ impl<F: Float, const L: usize> State<F, L, NoAngles, Sign> {
             angles: NoAngles,
             steps: 0,
             stepper: Sign,
+            len: Fixed,
         }
+    }
+
+    /// The same state as a chain of `n` cylinders, `1 <= n <= L`, in the storage of `L`
+    /// (the slots past `n` are set to zero and stay zero). It steps bit for bit like a
+    /// `State<F, n>`, given the same stepper (for [`crate::Implicit`], the same iteration
+    /// budget: `Implicit::new(8 + 4 n)` is the default of length `n`). Call it before
+    /// [`State::with_angles`] and [`State::with_stepper`].
+    ///
+    /// ```
+    /// let s = rollchain::State::<f64, 256>::new().with_length(16)?;
+    /// assert_eq!(s.cylinders(), 16);
+    /// assert!(rollchain::State::<f64, 256>::new().with_length(257).is_err());
+    /// # Ok::<(), rollchain::ParamError>(())
+    /// ```
+    pub fn with_length(self, n: usize) -> Result<State<F, L, NoAngles, Sign, Runtime>, ParamError> {
+        if n == 0 || n > L {
+            let problem = ParamProblem::OutsideCapacity { capacity: L };
+            return Err(ParamError::new("cylinders", n as f64, problem));
+        }
+        let mut omega = self.omega;
+        for w in omega.iter_mut().skip(n) {
+            *w = F::ZERO;
+        }
+        Ok(State {
+            omega,
+            angles: NoAngles,
+            steps: self.steps,
+            stepper: Sign,
+            len: Runtime::new(n),
+        })
     }
 }
 
@@ -165,13 +206,14 @@ impl<F: Float, const L: usize> Default for State<F, L, NoAngles, Sign> {
     }
 }
 
-impl<F: Float, const L: usize, M: Stepper<F, L>> State<F, L, NoAngles, M> {
+impl<F: Float, const L: usize, M: Stepper<F, L>, N: Length> State<F, L, NoAngles, M, N> {
     /// Keep the rotation angles from now on (starting at zero).
-    pub fn with_angles(self) -> State<F, L, Angles<F, L>, M> {
+    pub fn with_angles(self) -> State<F, L, Angles<F, L>, M, N> {
         let State {
             omega,
             steps,
             stepper,
+            len,
             ..
         } = self;
         let angles = Angles::start();
@@ -180,17 +222,19 @@ impl<F: Float, const L: usize, M: Stepper<F, L>> State<F, L, NoAngles, M> {
             angles,
             steps,
             stepper,
+            len,
         }
     }
 }
 
-impl<F: Float, const L: usize, A: Rotation<F, L>> State<F, L, A, Sign> {
+impl<F: Float, const L: usize, A: Rotation<F, L>, N: Length> State<F, L, A, Sign, N> {
     /// Use another stepper from now on (e.g. [`crate::Implicit`]).
-    pub fn with_stepper<M: Stepper<F, L>>(self, stepper: M) -> State<F, L, A, M> {
+    pub fn with_stepper<M: Stepper<F, L>>(self, stepper: M) -> State<F, L, A, M, N> {
         let State {
             omega,
             angles,
             steps,
+            len,
             ..
         } = self;
         State {
@@ -198,23 +242,31 @@ impl<F: Float, const L: usize, A: Rotation<F, L>> State<F, L, A, Sign> {
             angles,
             steps,
             stepper,
+            len,
         }
     }
 }
 
-impl<F: Float, const L: usize, M: Stepper<F, L>> State<F, L, Angles<F, L>, M> {
+impl<F: Float, const L: usize, M: Stepper<F, L>, N: Length> State<F, L, Angles<F, L>, M, N> {
     /// Reduced rotation angles `theta'_i` (index `i - 1`), compensated sum.
     pub fn angles(&self) -> [F; L] {
         self.angles.values()
     }
 }
 
-impl<F: Float, const L: usize, A: Rotation<F, L>, M: Stepper<F, L>> State<F, L, A, M> {
-    /// Sets the reduced angular velocities (index `i - 1`); each must be finite. On error the
-    /// state is unchanged.
+impl<F: Float, const L: usize, A: Rotation<F, L>, M: Stepper<F, L>, N: Length>
+    State<F, L, A, M, N>
+{
+    /// Sets the reduced angular velocities (index `i - 1`); each must be finite, and zero past
+    /// the chain's length ([`State::cylinders`]). On error the state is unchanged.
     pub fn set_omega(&mut self, omega: [F; L]) -> Result<(), ParamError> {
+        let n = self.cylinders();
         for (j, &w) in omega.iter().enumerate() {
             finite("omega", w).map_err(|e| e.at(j + 1))?;
+            if j >= n && w != F::ZERO {
+                let problem = ParamProblem::PastLength { cylinders: n };
+                return Err(ParamError::new("omega", w.to_f64(), problem).at(j + 1));
+            }
         }
         self.omega = omega;
         Ok(())
@@ -226,9 +278,13 @@ impl<F: Float, const L: usize, A: Rotation<F, L>, M: Stepper<F, L>> State<F, L, 
         Ok(self)
     }
 
-    /// Reduced angular velocities `omega'_i` (index `i - 1`).
+    /// Reduced angular velocities `omega'_i` (index `i - 1`; zero past the chain's length).
     pub fn omega(&self) -> &[F; L] {
         &self.omega
+    }
+    /// The number of cylinders `n`, `1 <= n <= L` (`L` unless made by [`State::with_length`]).
+    pub fn cylinders(&self) -> usize {
+        self.len.get::<L>()
     }
     /// Steps taken.
     pub fn steps(&self) -> u64 {

@@ -12,12 +12,13 @@ use crate::drives::Compression;
 use crate::error::{Quantity, StepError};
 use crate::float::Float;
 use crate::forces::{solve, solve_checked, u_at, ForceSink, Forces, Update};
+use crate::length::{Fixed, Length};
 use crate::params::{Control, Params, Walls};
 use crate::state::{NoAngles, Rotation};
 
 /// What a stepper sees of the chain for one step.
 #[derive(Debug)]
-pub struct StepContext<'a, F: Float, W: Walls<F>> {
+pub struct StepContext<'a, F: Float, W: Walls<F>, N: Length = Fixed> {
     pub(crate) params: &'a Params<F, W>,
     pub(crate) control: Control,
     pub(crate) update: &'a Update<F>,
@@ -25,6 +26,16 @@ pub struct StepContext<'a, F: Float, W: Walls<F>> {
     pub(crate) time: F,
     /// Reduced time step `dt'`.
     pub(crate) dt: F,
+    /// The number of cylinders (the chain's length within its capacity).
+    pub(crate) len: N,
+}
+
+impl<F: Float, W: Walls<F>, N: Length> StepContext<'_, F, W, N> {
+    /// The number of cylinders `n` in `1..=L` (the constant `L` for [`Fixed`]).
+    #[inline(always)]
+    pub(crate) fn n<const L: usize>(&self) -> usize {
+        self.len.get::<L>()
+    }
 }
 
 /// A time-stepping scheme. Implemented by [`Sign`], [`crate::Implicit`] and
@@ -38,9 +49,9 @@ pub trait Stepper<F: Float, const L: usize>: Clone + core::fmt::Debug {
     /// [`trapezoid`] for a step with constant acceleration) and reports the step's forces to
     /// `sink`. On error the stepper's own state and `angles` are unchanged (the chain restores
     /// `new`).
-    fn advance<S: Compression<F>, W: Walls<F>, A: Rotation<F, L>, K: ForceSink<F, L>>(
+    fn advance<S: Compression<F>, W: Walls<F>, N: Length, A: Rotation<F, L>, K: ForceSink<F, L>>(
         &mut self,
-        ctx: &StepContext<'_, F, W>,
+        ctx: &StepContext<'_, F, W, N>,
         schedule: &S,
         old: &[F; L],
         new: &mut [F; L],
@@ -82,9 +93,9 @@ impl<F: Float, const L: usize> Stepper<F, L> for Sign {
     const NAME: &'static str = "sign";
 
     #[inline(always)]
-    fn advance<S: Compression<F>, W: Walls<F>, A: Rotation<F, L>, K: ForceSink<F, L>>(
+    fn advance<S: Compression<F>, W: Walls<F>, N: Length, A: Rotation<F, L>, K: ForceSink<F, L>>(
         &mut self,
-        ctx: &StepContext<'_, F, W>,
+        ctx: &StepContext<'_, F, W, N>,
         schedule: &S,
         old: &[F; L],
         new: &mut [F; L],
@@ -105,8 +116,8 @@ impl<F: Float, const L: usize> Stepper<F, L> for Sign {
 /// astray).
 #[cold]
 #[inline(never)]
-fn chatter<F: Float, W: Walls<F>, S: Compression<F>, const L: usize>(
-    ctx: &StepContext<'_, F, W>,
+fn chatter<F: Float, W: Walls<F>, N: Length, S: Compression<F>, const L: usize>(
+    ctx: &StepContext<'_, F, W, N>,
     schedule: &S,
     old: &[F; L],
     c: F,
@@ -123,15 +134,17 @@ fn chatter<F: Float, W: Walls<F>, S: Compression<F>, const L: usize>(
     let mut forces = Forces::<F, L>::default();
     let mut scratch = *old;
     let _ = solve(ctx, c, old, &mut forces, &mut scratch);
+    let n = ctx.n::<L>();
     let a_max = forces
         .accel
         .iter()
+        .take(n)
         .fold(F::ZERO, |m, a| if a.abs() > m { a.abs() } else { m });
     let band = F::TWO * ctx.dt * a_max;
-    // cylinder is in 1..=L; clamped so that the compiler drops the bounds checks below
-    let j = cylinder.saturating_sub(1).min(L - 1);
+    // cylinder is in 1..=n; clamped so that the compiler drops the bounds checks below
+    let j = cylinder.saturating_sub(1).min(n - 1);
     let near_rest = |u: F| u.abs() <= band;
-    let (left, right) = (u_at(old, j), u_at(old, j + 1));
+    let (left, right) = (u_at(old, j, n), u_at(old, j + 1, n));
     let chatter = near_rest(left) || near_rest(right) || near_rest(F::ONE - old[j]);
     let mut implicit = crate::Implicit::<L>::default();
     let mut new = *old;

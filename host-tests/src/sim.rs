@@ -3,7 +3,7 @@
 
 use rollchain::{
     Angles, Backward, Chain, Compression, Constant, Control, Fluctuating, ForceSink, Forces,
-    Forward, Implicit, Oscillating, Params, Ramp, Regularized, Rotation, Sign, StepContext,
+    Forward, Implicit, Length, Oscillating, Params, Ramp, Regularized, Rotation, Sign, StepContext,
     StepError, Stepper, Tanh, WallFriction, Walls,
 };
 
@@ -201,9 +201,15 @@ impl<const L: usize> AnyStepper<L> {
 impl<const L: usize> Stepper<f64, L> for AnyStepper<L> {
     const NAME: &'static str = "any";
 
-    fn advance<S: Compression<f64>, W: Walls<f64>, A: Rotation<f64, L>, K: ForceSink<f64, L>>(
+    fn advance<
+        S: Compression<f64>,
+        W: Walls<f64>,
+        N: Length,
+        A: Rotation<f64, L>,
+        K: ForceSink<f64, L>,
+    >(
         &mut self,
-        ctx: &StepContext<'_, f64, W>,
+        ctx: &StepContext<'_, f64, W, N>,
         schedule: &S,
         old: &[f64; L],
         new: &mut [f64; L],

@@ -31,20 +31,21 @@ impl<F: Float, const L: usize> Event<F, L> {
         before: &[F; L],
         ends: Option<&Ends<F, L>>,
         w: &mut [F; L],
+        n: usize,
     ) {
         match self {
             Event::Linear(theta, which, full) => {
-                which.snap(p, m, w);
-                for other in simultaneous(p, m, before, full, *theta) {
-                    other.snap(p, m, w);
+                which.snap(p, m, w, n);
+                for other in simultaneous(p, m, before, full, *theta, n) {
+                    other.snap(p, m, w, n);
                 }
             }
             Event::Ramp(s, hit) => {
                 if let Hit::Rest(which) = hit {
-                    which.snap(p, m, w);
+                    which.snap(p, m, w, n);
                 }
                 if let Some(ends) = ends {
-                    rests_at(p, m, before, ends, *s, |r| r.snap(p, m, w));
+                    rests_at(p, m, before, ends, *s, n, |r| r.snap(p, m, w, n));
                 }
             }
         }
@@ -69,22 +70,24 @@ impl Rest {
         p: &Params<F, W>,
         m: &Implicit<L>,
         w: &mut [F; L],
+        n: usize,
     ) {
+        let n = n.min(L);
         // Cluster [a, b] of cylinder j, and whether a stuck ground holds it.
         let span = |j: usize| {
-            let j = j.min(L - 1); // j < L already; the compiler can then drop the bounds checks
+            let j = j.min(n - 1); // j < n already; the compiler can then drop the bounds checks
             let stuck = |k: usize| p.mu() != F::ZERO && m.contact[k] == STUCK;
             let (mut a, mut b) = (j, j);
             while a > 0 && stuck(a) {
                 a -= 1;
             }
-            while b + 1 < L && stuck(b + 1) {
+            while b + 1 < n && stuck(b + 1) {
                 b += 1;
             }
-            let plane = m.plane.get(a..=b).unwrap_or(&[]); // a <= b < L: never empty
+            let plane = m.plane.get(a..=b).unwrap_or(&[]); // a <= b < n: never empty
             let mut held = p.mu_plane() != F::ZERO && plane.contains(&STUCK);
             held |= a == 0 && p.mu_wall() != F::ZERO && m.contact[0] == STUCK;
-            held |= b == L - 1 && p.mu_wall() != F::ZERO && m.right == STUCK;
+            held |= b == n - 1 && p.mu_wall() != F::ZERO && m.right == STUCK;
             (a, b, held)
         };
         // Sets cylinder j to v and its cluster alternately around it.
@@ -97,8 +100,8 @@ impl Rest {
         match self {
             Rest::Plane(j) => set(w, j, F::ONE),
             Rest::Contact(0) => set(w, 0, F::ZERO),
-            // k <= L; `>=` lets the compiler see that k - 1 and k index within w below
-            Rest::Contact(k) if k >= L => set(w, L - 1, F::ZERO),
+            // k <= n; `>=` lets the compiler see that k - 1 and k index within w below
+            Rest::Contact(k) if k >= n => set(w, n - 1, F::ZERO),
             Rest::Contact(k) => {
                 let (_, _, left_held) = span(k - 1);
                 let (_, _, right_held) = span(k);
@@ -109,7 +112,7 @@ impl Rest {
                     let v = -w[k];
                     set(w, k - 1, v);
                 } else {
-                    let d = F::HALF * u_at(w, k);
+                    let d = F::HALF * u_at(w, k, n);
                     let v = w[k - 1] - d;
                     set(w, k - 1, v);
                     set(w, k, -v);
@@ -128,7 +131,9 @@ fn simultaneous<F: Float, W: Walls<F>, const L: usize>(
     w0: &[F; L],
     w1: &[F; L],
     theta: F,
+    n: usize,
 ) -> impl Iterator<Item = Rest> {
+    let n = n.min(L);
     let eps = ulps::<F>(SWEEP_ULPS);
     let hit = |sigma: i8, u0: F, u1: F| {
         if sigma == STUCK {
@@ -142,22 +147,22 @@ fn simultaneous<F: Float, W: Walls<F>, const L: usize>(
     let mut planes = [false; L];
     let mut contacts = [false; L];
     let mut right = false;
-    for j in 0..L {
+    for j in 0..n {
         planes[j] = p.mu_plane() != F::ZERO && hit(m.plane[j], F::ONE - w0[j], F::ONE - w1[j]);
     }
-    for k in 0..L {
+    for k in 0..n {
         let mu = if k == 0 { p.mu_wall() } else { p.mu() };
-        let (u0, u1) = (u_at(w0, k), u_at(w1, k));
+        let (u0, u1) = (u_at(w0, k, n), u_at(w1, k, n));
         contacts[k] = mu != F::ZERO && hit(m.contact[k], u0, u1);
     }
     if p.mu_wall() != F::ZERO {
-        right = hit(m.right, w0[L - 1], w1[L - 1]);
+        right = hit(m.right, w0[n - 1], w1[n - 1]);
     }
-    (0..L)
+    (0..n)
         .filter(move |&j| planes[j])
         .map(Rest::Plane)
-        .chain((0..L).filter(move |&k| contacts[k]).map(Rest::Contact))
-        .chain(right.then_some(Rest::Contact(L)))
+        .chain((0..n).filter(move |&k| contacts[k]).map(Rest::Contact))
+        .chain(right.then_some(Rest::Contact(n)))
 }
 
 /// The earliest fraction `theta` in (0, 1) of the step at which a sliding contact's relative
@@ -167,7 +172,9 @@ pub(super) fn first_crossing<F: Float, W: Walls<F>, const L: usize>(
     m: &Implicit<L>,
     w0: &[F; L],
     w1: &[F; L],
+    n: usize,
 ) -> Option<(F, Rest)> {
+    let n = n.min(L);
     let eps = ulps::<F>(SWEEP_ULPS);
     let mut best: Option<(F, Rest)> = None;
     let mut consider = |which: Rest, sigma: i8, u0: F, u1: F, scale: F| {
@@ -185,7 +192,7 @@ pub(super) fn first_crossing<F: Float, W: Walls<F>, const L: usize>(
         }
     };
     if p.mu_plane() != F::ZERO {
-        for j in 0..L {
+        for j in 0..n {
             consider(
                 Rest::Plane(j),
                 m.plane[j],
@@ -197,22 +204,22 @@ pub(super) fn first_crossing<F: Float, W: Walls<F>, const L: usize>(
     }
     let scale = |k: usize| {
         let mut s = F::ONE;
-        for j in k.saturating_sub(1)..(k + 1).min(L) {
+        for j in k.saturating_sub(1)..(k + 1).min(n) {
             s += w0[j].abs() + w1[j].abs();
         }
         s
     };
     if p.mu_wall() != F::ZERO {
         consider(Rest::Contact(0), m.contact[0], w0[0], w1[0], scale(0));
-        consider(Rest::Contact(L), m.right, w0[L - 1], w1[L - 1], scale(L));
+        consider(Rest::Contact(n), m.right, w0[n - 1], w1[n - 1], scale(n));
     }
     if p.mu() != F::ZERO {
-        for k in 1..L {
+        for k in 1..n {
             consider(
                 Rest::Contact(k),
                 m.contact[k],
-                u_at(w0, k),
-                u_at(w1, k),
+                u_at(w0, k, n),
+                u_at(w1, k, n),
                 scale(k),
             );
         }

@@ -78,6 +78,7 @@ use crate::drives::Compression;
 use crate::error::{Quantity, StepError};
 use crate::float::Float;
 use crate::forces::{u_at, ForceSink, Forces};
+use crate::length::Length;
 use crate::params::{Control, Params, Walls};
 use crate::state::Rotation;
 use crate::steppers::{trapezoid, StepContext, Stepper};
@@ -85,18 +86,18 @@ use crate::tolerance::{ulps, PIVOT_ULPS, SWEEP_ULPS};
 
 /// One linear solve's model and interval: the step's context, the compression `c` over the
 /// (sub-)step and its length `h` (reduced time).
-pub(super) struct Interval<'a, F: Float, W: Walls<F>> {
-    pub(super) ctx: &'a StepContext<'a, F, W>,
+pub(super) struct Interval<'a, F: Float, W: Walls<F>, N: Length> {
+    pub(super) ctx: &'a StepContext<'a, F, W, N>,
     pub(super) c: F,
     pub(super) h: F,
 }
 
-impl<F: Float, W: Walls<F>> Clone for Interval<'_, F, W> {
+impl<F: Float, W: Walls<F>, N: Length> Clone for Interval<'_, F, W, N> {
     fn clone(&self) -> Self {
         *self
     }
 }
-impl<F: Float, W: Walls<F>> Copy for Interval<'_, F, W> {}
+impl<F: Float, W: Walls<F>, N: Length> Copy for Interval<'_, F, W, N> {}
 
 /// Contact state code: stuck (sliding contacts store the sign of their relative velocity).
 const STUCK: i8 = 0;
@@ -173,13 +174,14 @@ impl<const L: usize> Implicit<L> {
 
     /// Guesses the states from the velocities: sliding with the sign of the relative velocity,
     /// stuck where it is zero.
-    fn guess<F: Float>(&mut self, omega: &[F; L]) {
-        for j in 0..L {
+    fn guess<F: Float>(&mut self, omega: &[F; L], n: usize) {
+        let n = n.min(L);
+        for j in 0..n {
             self.plane[j] = (F::ONE - omega[j]).sgn();
             self.plane_q[j] = 1;
-            self.contact[j] = u_at(omega, j).sgn();
+            self.contact[j] = u_at(omega, j, n).sgn();
         }
-        self.right = omega[L - 1].sgn();
+        self.right = omega[n - 1].sgn();
         self.right_q = if self.right == 0 { 1 } else { self.right };
     }
 }
@@ -194,7 +196,8 @@ struct Frozen<const L: usize> {
 impl<const L: usize> Implicit<L> {
     /// Sets every contact that moves at `w` (beyond round-off) to slide with the sign of its
     /// velocity, and returns which ones these are.
-    fn freeze<F: Float>(&mut self, w: &[F; L]) -> Frozen<L> {
+    fn freeze<F: Float>(&mut self, w: &[F; L], n: usize) -> Frozen<L> {
+        let n = n.min(L);
         let eps = ulps::<F>(SWEEP_ULPS);
         let mut f = Frozen {
             plane: [false; L],
@@ -202,7 +205,7 @@ impl<const L: usize> Implicit<L> {
             right: false,
         };
         let moving = |u: F, scale: F| u.abs() > eps * scale;
-        for j in 0..L {
+        for j in 0..n {
             let u = F::ONE - w[j];
             if moving(u, F::ONE + w[j].abs()) {
                 if self.plane[j] == STUCK {
@@ -212,19 +215,19 @@ impl<const L: usize> Implicit<L> {
                 f.plane[j] = true;
             }
         }
-        for k in 0..L {
+        for k in 0..n {
             let scale = if k == 0 {
                 F::ONE + w[0].abs()
             } else {
                 F::ONE + w[k - 1].abs() + w[k].abs()
             };
-            let u = u_at(w, k);
+            let u = u_at(w, k, n);
             if moving(u, scale) {
                 self.contact[k] = u.sgn();
                 f.contact[k] = true;
             }
         }
-        let u = w[L - 1];
+        let u = w[n - 1];
         if moving(u, F::ONE + u.abs()) {
             if self.right == STUCK {
                 self.right_q = u.sgn();
@@ -258,19 +261,19 @@ fn piece<F: Float, S: Compression<F>>(schedule: &S, t: F, start: F, dt: F) -> (O
 impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
     const NAME: &'static str = "implicit";
 
-    fn advance<S: Compression<F>, W: Walls<F>, A: Rotation<F, L>, K: ForceSink<F, L>>(
+    fn advance<S: Compression<F>, W: Walls<F>, N: Length, A: Rotation<F, L>, K: ForceSink<F, L>>(
         &mut self,
-        ctx: &StepContext<'_, F, W>,
+        ctx: &StepContext<'_, F, W, N>,
         schedule: &S,
         old: &[F; L],
         new: &mut [F; L],
         angles: &mut A,
         sink: &mut K,
     ) -> Result<(), StepError> {
-        let p = ctx.params;
+        let (p, n) = (ctx.params, ctx.n::<L>());
         let mut m = *self;
         if !m.started {
-            m.guess(old);
+            m.guess(old, n);
             m.started = true;
         }
         let start = ctx.time;
@@ -283,9 +286,9 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
         // the step was one piece of constant acceleration (then the trapezoid, as ever).
         let mut inc = [F::ZERO; L];
         let mut whole = true;
-        // Each split consumes one change of contact state, so 2 L + 2 splits cover a step (or
+        // Each split consumes one change of contact state, so 2 n + 2 splits cover a step (or
         // a piece of the drive between knots) in which every contact changes once.
-        let max_split = 2 * L + 2;
+        let max_split = 2 * n + 2;
         let mut split = 0;
         loop {
             let (knot, stop, h) = piece(schedule, t, start, ctx.dt);
@@ -300,7 +303,7 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
             let last = split >= max_split;
             // Contacts that move at the start slide with the sign of their velocity; the
             // states of those at rest come from the iteration.
-            let frozen = m.freeze(&w);
+            let frozen = m.freeze(&w, n);
             let iv = Interval { ctx, c, h };
             solve_states(iv, &w, &m, &mut x).map_err(|d| d.at(t))?;
             let mut trial = m;
@@ -316,7 +319,7 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
                     found.map(|(s, hit)| Event::Ramp(s, hit))
                 }
                 _ if last => None,
-                _ => first_crossing(p, &trial, &w, &x.omega)
+                _ => first_crossing(p, &trial, &w, &x.omega, n)
                     .map(|(theta, which)| Event::Linear(theta, which, x.omega)),
             };
             whole &= event.is_none() && ends.is_none() && stop == end;
@@ -329,12 +332,12 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
                 let part = Interval { ctx, c: c1, h: h1 };
                 solve_states(part, &w, &trial, &mut x).map_err(|d| d.at(t))?;
                 if A::KEPT {
-                    pieces::integral(&mut inc, h, theta, &w, ends.as_ref(), &x.omega);
+                    pieces::integral(&mut inc, h, theta, &w, ends.as_ref(), &x.omega, n);
                 }
                 m = trial;
                 let before = w;
                 w = x.omega;
-                event.snap(p, &m, &before, ends.as_ref(), &mut w);
+                event.snap(p, &m, &before, ends.as_ref(), &mut w, n);
                 t += h1;
                 split += 1;
                 if end - t > F::ZERO {
@@ -344,7 +347,7 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
             }
             x.admissible(start)?;
             if A::KEPT {
-                pieces::integral(&mut inc, h, F::ONE, &w, ends.as_ref(), &x.omega);
+                pieces::integral(&mut inc, h, F::ONE, &w, ends.as_ref(), &x.omega, n);
             }
             m = trial;
             w = x.omega;
@@ -369,11 +372,11 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
         }
         // The record reports the step's mean acceleration and the last sub-step's compression.
         let inv_dt = F::ONE / ctx.dt;
-        for j in 0..L {
+        for j in 0..n {
             x.f.accel[j] = (w[j] - old[j]) * inv_dt;
         }
         x.f.compression = c;
-        x.f.report(sink);
+        x.f.report(sink, n);
         *new = w;
         *self = m;
         Ok(())

@@ -26,14 +26,14 @@ pub(super) struct Ends<F, const L: usize> {
 /// A piece of the step over which the drive is linear: the mean solve's interval (its `c` the
 /// mean, its `h` the piece's length), the drive at the two ends and the piece's start `t`.
 #[derive(Clone, Copy)]
-pub(super) struct Ramp<'a, F: Float, W: Walls<F>> {
-    pub(super) iv: Interval<'a, F, W>,
+pub(super) struct Ramp<'a, F: Float, W: Walls<F>, N: Length> {
+    pub(super) iv: Interval<'a, F, W, N>,
     pub(super) c0: F,
     pub(super) c1: F,
     pub(super) t: F,
 }
 
-impl<F: Float, W: Walls<F>> Ramp<'_, F, W> {
+impl<F: Float, W: Walls<F>, N: Length> Ramp<'_, F, W, N> {
     /// The solves of the states `m` at the two ends.
     fn ends<const L: usize>(&self, w: &[F; L], m: &Implicit<L>) -> Result<Ends<F, L>, StepError> {
         let t = self.iv.ctx.time;
@@ -59,21 +59,21 @@ impl<F: Float, W: Walls<F>> Ramp<'_, F, W> {
         x: &mut Solution<F, L>,
         frozen: Option<&Frozen<L>>,
     ) -> Result<(Ends<F, L>, Option<Found<F>>), StepError> {
-        let p = self.iv.ctx.params;
+        let (p, n) = (self.iv.ctx.params, self.iv.ctx.n::<L>());
         let mut ends = self.ends(w, trial)?;
-        if !hold_at_start(p, trial, w, &ends) {
+        if !hold_at_start(p, trial, w, &ends, n) {
             ends = self.iterate_at(F::ZERO, w, m, trial, x, frozen)?;
         }
-        let mut found = first_event(p, trial, w, &ends);
+        let mut found = first_event(p, trial, w, &ends, n);
         // The shortest fraction of the piece that moves the time `t` on (4 ulps of it).
         let res = F::from_f64(4.0) * F::EPSILON * (F::ONE + self.t.abs()) / self.iv.h;
-        if let Some(hair) = edge_release(p, trial, &ends, res) {
+        if let Some(hair) = edge_release(p, trial, &ends, res, n) {
             // A stuck force on the edge of its cone at the start, leaving it: the states just
             // after the start, from the drive a hair later (where its margin is `4 EDGE` round-offs
             // below zero; an event inside the hair would be taken at its end).
             let from = *trial;
             ends = self.iterate_at(hair, w, &from, trial, x, frozen)?;
-            found = first_event(p, trial, w, &ends).filter(|&(s, _)| s > hair);
+            found = first_event(p, trial, w, &ends, n).filter(|&(s, _)| s > hair);
         }
         let t = self.iv.ctx.time;
         if found.is_none() {
@@ -84,7 +84,7 @@ impl<F: Float, W: Walls<F>> Ramp<'_, F, W> {
     }
 }
 
-impl<F: Float, W: Walls<F>> Ramp<'_, F, W> {
+impl<F: Float, W: Walls<F>, N: Length> Ramp<'_, F, W, N> {
     /// Runs the iteration with the drive at the fraction `s` of the piece, from the states `m`
     /// (into `trial`), and solves the mean (`x`) and the ends for those states.
     fn iterate_at<const L: usize>(
@@ -122,10 +122,12 @@ pub(super) fn integral<F: Float, const L: usize>(
     w: &[F; L],
     ends: Option<&Ends<F, L>>,
     w1: &[F; L],
+    n: usize,
 ) {
+    let n = n.min(L);
     let third = F::ONE / F::from_f64(3.0);
     let sixth = F::HALF * third;
-    for j in 0..L {
+    for j in 0..n {
         inc[j] += match ends {
             Some(e) => {
                 let d0 = e.start.omega[j] - w[j];
@@ -162,29 +164,30 @@ struct Quadratic<F> {
 impl<F: Float> Quadratic<F> {
     /// Relative velocity of `which` (plane contact: `1 - omega'_j`; contact `k`: [`u_at`]) from
     /// the start velocities `w` and the ends' new velocities.
-    fn of<const L: usize>(which: Rest, w: &[F; L], ends: &Ends<F, L>) -> Self {
+    fn of<const L: usize>(which: Rest, w: &[F; L], ends: &Ends<F, L>, n: usize) -> Self {
+        let n = n.min(L);
         let eps = ulps::<F>(SWEEP_ULPS);
         let (w0, w1) = (&ends.start.omega, &ends.end.omega);
         let lin = |v: &[F; L], j: usize| match which {
             Rest::Plane(_) => -v[j],
-            Rest::Contact(k) => u_at(v, k),
+            Rest::Contact(k) => u_at(v, k, n),
         };
-        // within the array (j < L, k <= L), clamped so that the compiler sees it
+        // within the array (j < n, k <= n), clamped so that the compiler sees it
         let idx = match which {
-            Rest::Plane(j) => j.min(L - 1),
-            Rest::Contact(k) => k.min(L - 1),
+            Rest::Plane(j) => j.min(n - 1),
+            Rest::Contact(k) => k.min(n - 1),
         };
         let mut d0 = [F::ZERO; L];
         let mut d1 = [F::ZERO; L];
         let mut scale = F::ONE;
-        for j in idx.saturating_sub(1)..(idx + 1).min(L) {
+        for j in idx.saturating_sub(1)..(idx + 1).min(n) {
             d0[j] = w0[j] - w[j];
             d1[j] = w1[j] - w[j];
             scale += w[j].abs() + w0[j].abs() + w1[j].abs();
         }
         let u0 = match which {
             Rest::Plane(_) => F::ONE - w[idx],
-            Rest::Contact(k) => u_at(w, k),
+            Rest::Contact(k) => u_at(w, k, n),
         };
         let (b, b1) = (lin(&d0, idx), lin(&d1, idx));
         Quadratic {
@@ -264,20 +267,22 @@ impl<F: Float> MinF for F {
 
 /// The cone margins `mu N - T` and `mu N + T` of a stuck contact that is not a redundant
 /// ground (whose force sits on its cone by the selection rule): plane contact `j`, contact
-/// `k = 0..L-1` or the right wall `k = L`, in the solve `x`.
+/// `k = 0..n-1` or the right wall `k = n`, in the solve `x`.
 fn margins<F: Float, W: Walls<F>, const L: usize>(
     p: &Params<F, W>,
     which: Rest,
     x: &Solution<F, L>,
+    n: usize,
 ) -> (F, F, F) {
+    let n = n.min(L);
     let (mu, n, t) = match which {
-        // j < L and k <= L; clamped (`min`, `>=`) so that the compiler sees it
+        // j < n and k <= n; clamped (`min`, `>=`) so that the compiler sees it
         Rest::Plane(j) => {
-            let j = j.min(L - 1);
+            let j = j.min(n - 1);
             (p.mu_plane(), x.f.reaction[j], x.f.plane[j])
         }
         Rest::Contact(0) => (p.mu_wall(), x.f.n_left, x.f.t_left),
-        Rest::Contact(k) if k >= L => (p.mu_wall(), x.f.normal[L - 1], x.f.tangential[L - 1]),
+        Rest::Contact(k) if k >= n => (p.mu_wall(), x.f.normal[n - 1], x.f.tangential[n - 1]),
         Rest::Contact(k) => (p.mu(), x.f.normal[k - 1], x.f.tangential[k - 1]),
     };
     let tol = ulps::<F>(SWEEP_ULPS) * (F::ONE + n.abs() + t.abs() + x.f.compression.abs());
@@ -290,20 +295,22 @@ fn contacts<F: Float, W: Walls<F>, const L: usize>(
     p: &Params<F, W>,
     m: &Implicit<L>,
     x: &Solution<F, L>,
+    n: usize,
     mut f: impl FnMut(Rest, i8, bool),
 ) {
+    let n = n.min(L);
     let z = F::ZERO;
     if p.mu_plane() != z {
-        for j in 0..L {
+        for j in 0..n {
             f(Rest::Plane(j), m.plane[j], x.sat_plane[j]);
         }
     }
     if p.mu_wall() != z {
         f(Rest::Contact(0), m.contact[0], false);
-        f(Rest::Contact(L), m.right, x.sat_right);
+        f(Rest::Contact(n), m.right, x.sat_right);
     }
     if p.mu() != z {
-        for k in 1..L {
+        for k in 1..n {
             f(Rest::Contact(k), m.contact[k], false);
         }
     }
@@ -317,17 +324,18 @@ pub(super) fn hold_at_start<F: Float, W: Walls<F>, const L: usize>(
     m: &Implicit<L>,
     w: &[F; L],
     ends: &Ends<F, L>,
+    n: usize,
 ) -> bool {
     let mut ok = true;
-    contacts(p, m, &ends.start, |which, state, sat| {
+    contacts(p, m, &ends.start, n, |which, state, sat| {
         if state == STUCK {
-            let (lo, hi, tol) = margins(p, which, &ends.start);
+            let (lo, hi, tol) = margins(p, which, &ends.start, n);
             ok &= sat || (lo >= -tol && hi >= -tol);
         } else {
             // At rest and sliding: it must move the sliding way, by its first-order term, or
             // by its second where the first vanishes (a contact released at the start: its
             // relative acceleration starts from zero, to round-off of the piece's increments).
-            let q = Quadratic::of(which, w, ends);
+            let q = Quadratic::of(which, w, ends, n);
             let s = F::from_f64(state as f64);
             let flat = F::from_f64(64.0) * q.tol;
             ok &= q.u0.abs() > q.tol || s * q.b > flat || (q.b.abs() <= flat && s * q.c >= F::ZERO);
@@ -343,6 +351,7 @@ pub(super) fn first_event<F: Float, W: Walls<F>, const L: usize>(
     m: &Implicit<L>,
     w: &[F; L],
     ends: &Ends<F, L>,
+    n: usize,
 ) -> Option<Found<F>> {
     let mut best: Option<Found<F>> = None;
     let mut take = |s: F, what: Hit| {
@@ -350,14 +359,14 @@ pub(super) fn first_event<F: Float, W: Walls<F>, const L: usize>(
             best = Some((s, what));
         }
     };
-    contacts(p, m, &ends.start, |which, state, sat| {
+    contacts(p, m, &ends.start, n, |which, state, sat| {
         if state != STUCK {
-            if let Some(s) = Quadratic::of(which, w, ends).rest(state) {
+            if let Some(s) = Quadratic::of(which, w, ends, n).rest(state) {
                 take(s, Hit::Rest(which));
             }
         } else if !sat {
-            let (lo0, hi0, tol) = margins(p, which, &ends.start);
-            let (lo1, hi1, _) = margins(p, which, &ends.end);
+            let (lo0, hi0, tol) = margins(p, which, &ends.start, n);
+            let (lo1, hi1, _) = margins(p, which, &ends.end, n);
             for (g0, g1) in [(lo0, lo1), (hi0, hi1)] {
                 // On the edge at the start (within round-off, either side), and leaving it:
                 // released at once.
@@ -387,12 +396,13 @@ fn edge_release<F: Float, W: Walls<F>, const L: usize>(
     m: &Implicit<L>,
     ends: &Ends<F, L>,
     res: F,
+    n: usize,
 ) -> Option<F> {
     let mut hair: Option<F> = None;
-    contacts(p, m, &ends.start, |which, state, sat| {
+    contacts(p, m, &ends.start, n, |which, state, sat| {
         if state == STUCK && !sat {
-            let (lo0, hi0, tol) = margins(p, which, &ends.start);
-            let (lo1, hi1, _) = margins(p, which, &ends.end);
+            let (lo0, hi0, tol) = margins(p, which, &ends.start, n);
+            let (lo1, hi1, _) = margins(p, which, &ends.end, n);
             for (g0, g1) in [(lo0, lo1), (hi0, hi1)] {
                 let edge = F::from_f64(EDGE) * tol;
                 if g0 >= -edge && g1 < -tol && (g0 <= edge || g0 <= (g0 - g1) * res) {
@@ -416,11 +426,12 @@ pub(super) fn rests_at<F: Float, W: Walls<F>, const L: usize>(
     w: &[F; L],
     ends: &Ends<F, L>,
     s: F,
+    n: usize,
     mut f: impl FnMut(Rest),
 ) {
-    contacts(p, m, &ends.start, |which, state, _| {
+    contacts(p, m, &ends.start, n, |which, state, _| {
         if state != STUCK {
-            let q = Quadratic::of(which, w, ends);
+            let q = Quadratic::of(which, w, ends, n);
             let sg = F::from_f64(state as f64);
             if q.rest(state).is_some() && q.signed(sg, s).abs() <= q.tol {
                 f(which);

@@ -7,7 +7,7 @@ use super::*;
 
 /// What one solve says about each contact: the states for the next solve, and the stuck
 /// contacts whose force leaves its cone (`release`: plane `j`; `release_c`: contact
-/// `k = 0..L-1`; `release_r`: the right wall).
+/// `k = 0..n-1`; `release_r`: the right wall).
 struct Verdict<const L: usize> {
     next: Implicit<L>,
     changed: bool,
@@ -24,17 +24,20 @@ struct Flips<const L: usize> {
     flipped_right: bool,
     chosen: [bool; L],
     chosen_right: bool,
+    /// The number of cylinders, `1 <= n <= L`.
+    n: usize,
 }
 
 impl<const L: usize> Flips<L> {
     /// Chooses the redundant ground of `j`'s cluster nearest to `j` not yet flipped; `false`
     /// if there is none.
     fn try_flip<F: Float>(&mut self, j: usize, x: &Solution<F, L>) -> bool {
+        let n = self.n.min(L);
         let a0 = x.cluster[j];
         let mut best: Option<(usize, usize)> = None; // (distance, position)
-        for k in (a0..L).take_while(|&k| x.cluster[k] == a0) {
+        for k in (a0..n).take_while(|&k| x.cluster[k] == a0) {
             let plane = x.sat_plane[k] && !self.flipped[k];
-            let right = k == L - 1 && x.sat_right && !self.flipped_right;
+            let right = k == n - 1 && x.sat_right && !self.flipped_right;
             if plane || right {
                 let d = k.abs_diff(j);
                 if best.map_or(true, |(bd, _)| d < bd) {
@@ -57,8 +60,9 @@ impl<const L: usize> Flips<L> {
 
     /// Flips the chosen grounds' saturation signs in `next`; `true` if any.
     fn apply(&mut self, next: &mut Implicit<L>) -> bool {
+        let n = self.n.min(L);
         let mut changed = false;
-        for k in 0..L {
+        for k in 0..n {
             if self.chosen[k] {
                 self.flipped[k] = true;
                 next.plane_q[k] = -next.plane_q[k];
@@ -90,14 +94,14 @@ fn finite<F: Float, const L: usize>(x: &Solution<F, L>, t: F) -> Result<(), Step
 /// relative velocity has the wrong sign sticks (unless `frozen` by its motion at the start),
 /// a redundant ground that moves slides, and a stuck contact outside its cone is marked for
 /// release.
-fn classify<F: Float, W: Walls<F>, const L: usize>(
-    iv: Interval<'_, F, W>,
+fn classify<F: Float, W: Walls<F>, N: Length, const L: usize>(
+    iv: Interval<'_, F, W, N>,
     omega: &[F; L],
     m: &Implicit<L>,
     x: &Solution<F, L>,
     frozen: Option<&Frozen<L>>,
 ) -> Verdict<L> {
-    let (p, c, dt) = (iv.ctx.params, iv.c, iv.h);
+    let (p, c, dt, n) = (iv.ctx.params, iv.c, iv.h, iv.ctx.n::<L>());
     let (z, mu, mup, muw) = (F::ZERO, p.mu(), p.mu_plane(), p.mu_wall());
     let eps = ulps::<F>(SWEEP_ULPS);
     let mut v = Verdict {
@@ -111,7 +115,7 @@ fn classify<F: Float, W: Walls<F>, const L: usize>(
     // Velocity tolerance: round-off of omega + dt a.
     let tol_u = |k: usize| eps * (F::ONE + omega[k].abs() + (dt * x.f.accel[k]).abs());
     // Plane contacts.
-    for j in 0..L {
+    for j in 0..n {
         if mup == z {
             continue;
         }
@@ -137,30 +141,30 @@ fn classify<F: Float, W: Walls<F>, const L: usize>(
         }
     }
     // Contacts between cylinders and the walls.
-    for k in 0..=L {
+    for k in 0..=n {
         let (mode, muk, nk, tk) = if k == 0 {
             (m.contact[0], muw, x.f.n_left, x.f.t_left)
-        } else if k == L {
-            (m.right, muw, x.f.normal[L - 1], x.f.tangential[L - 1])
+        } else if k == n {
+            (m.right, muw, x.f.normal[n - 1], x.f.tangential[n - 1])
         } else {
             (m.contact[k], mu, x.f.normal[k - 1], x.f.tangential[k - 1])
         };
         if muk == z {
             continue;
         }
-        let u = u_at(&x.omega, k);
+        let u = u_at(&x.omega, k, n);
         let tu = if k == 0 {
             tol_u(0)
-        } else if k == L {
-            tol_u(L - 1)
+        } else if k == n {
+            tol_u(n - 1)
         } else {
             tol_u(k - 1) + tol_u(k)
         };
-        let is_frozen = frozen.is_some_and(|f| if k == L { f.right } else { f.contact[k] });
+        let is_frozen = frozen.is_some_and(|f| if k == n { f.right } else { f.contact[k] });
         if mode != STUCK {
             let sgn = F::from_f64(mode as f64);
             if sgn * u < -tu && !is_frozen {
-                if k == L {
+                if k == n {
                     v.next.right = STUCK;
                     v.next.right_q = mode;
                 } else {
@@ -169,13 +173,13 @@ fn classify<F: Float, W: Walls<F>, const L: usize>(
                 v.changed = true;
                 v.sticking = true;
             }
-        } else if k == L && x.sat_right {
+        } else if k == n && x.sat_right {
             if u.abs() > tu {
                 v.next.right = u.sgn();
                 v.changed = true;
             }
         } else if tk.abs() > muk * nk + force_tol(nk, tk, c) {
-            if k == L {
+            if k == n {
                 v.release_r = true;
             } else {
                 v.release_c[k] = true;
@@ -195,29 +199,30 @@ fn resolve<F: Float, const L: usize>(
     flips: &mut Flips<L>,
     c: F,
 ) -> bool {
+    let n = flips.n.min(L);
     flips.chosen = [false; L];
     flips.chosen_right = false;
-    for j in 0..L {
+    for j in 0..n {
         if x.f.reaction[j] < -force_tol(x.f.reaction[j], F::ZERO, c) {
             flips.try_flip(j, x);
         }
     }
     let mut changed = v.changed;
-    for j in 0..L {
+    for j in 0..n {
         if v.release[j] && !flips.try_flip(j, x) {
             v.next.plane[j] = x.f.plane[j].sgn();
             changed = true;
         }
     }
-    for k in 0..L {
+    for k in 0..n {
         let j = if k == 0 { 0 } else { k - 1 };
         if v.release_c[k] && !flips.try_flip(j, x) {
             v.next.contact[k] = -x.t_at(k).sgn();
             changed = true;
         }
     }
-    if v.release_r && !flips.try_flip(L - 1, x) {
-        v.next.right = -x.f.tangential[L - 1].sgn();
+    if v.release_r && !flips.try_flip(n - 1, x) {
+        v.next.right = -x.f.tangential[n - 1].sgn();
         changed = true;
     }
     flips.apply(&mut v.next) || changed
@@ -226,8 +231,8 @@ fn resolve<F: Float, const L: usize>(
 /// The active-set iteration (see the module docs), completed by [`search`] where it does not
 /// settle. On success `m` holds the consistent states.
 /// Errors are dated at the start of the whole step, `iv.ctx.time`.
-pub(super) fn implicit_solve<F: Float, W: Walls<F>, const L: usize>(
-    iv: Interval<'_, F, W>,
+pub(super) fn implicit_solve<F: Float, W: Walls<F>, N: Length, const L: usize>(
+    iv: Interval<'_, F, W, N>,
     omega: &[F; L],
     m: &mut Implicit<L>,
     first: Solution<F, L>,
@@ -261,14 +266,13 @@ const SEARCH_BUDGET: u32 = 19_683;
 /// admissible consistent states found are taken (`m` updated); if the only consistent states
 /// are inadmissible, the first one's error names the force that goes negative; if there are
 /// none, [`StepError::NoConvergence`]. Only reached where the iteration does not settle.
-fn search<F: Float, W: Walls<F>, const L: usize>(
-    iv: Interval<'_, F, W>,
+fn search<F: Float, W: Walls<F>, N: Length, const L: usize>(
+    iv: Interval<'_, F, W, N>,
     omega: &[F; L],
     m: &mut Implicit<L>,
     frozen: &Frozen<L>,
 ) -> Result<Solution<F, L>, StepError> {
-    let t = iv.ctx.time;
-    let p = iv.ctx.params;
+    let (t, p, n) = (iv.ctx.time, iv.ctx.params, iv.ctx.n::<L>());
     let origin = *m;
     let mut base = origin;
     base.max_iterations = SEARCH_ITERATIONS;
@@ -289,8 +293,8 @@ fn search<F: Float, W: Walls<F>, const L: usize>(
             }
         }
     };
-    let slots = 2 * L + 1;
-    let free = |i: usize| free_slot(p, frozen, i);
+    let slots = 2 * n + 1;
+    let free = |i: usize| free_slot(p, frozen, i, n);
     // One and two changes away from the iteration's states.
     'near: for a in (0..slots).filter(|&i| free(i)) {
         for b in (a..slots).filter(|&i| free(i)) {
@@ -301,8 +305,8 @@ fn search<F: Float, W: Walls<F>, const L: usize>(
                 } else {
                     (1 + (turns - 1) % 2, 1 + (turns - 1) / 2)
                 };
-                turn_slot(&mut cand, a, ta);
-                turn_slot(&mut cand, b, tb);
+                turn_slot(&mut cand, a, ta, n);
+                turn_slot(&mut cand, b, tb, n);
                 if tried >= SEARCH_BUDGET {
                     break 'near;
                 }
@@ -318,7 +322,7 @@ fn search<F: Float, W: Walls<F>, const L: usize>(
         if let Some((trial, x)) = attempt(&cand, &mut tried) {
             return Ok(found(m, trial, origin, x));
         }
-        if !next_candidate(p, &mut cand, &origin, frozen) {
+        if !next_candidate(p, &mut cand, &origin, frozen, n) {
             break;
         }
     }
@@ -340,18 +344,20 @@ fn found<F, const L: usize>(
     x
 }
 
-/// Whether slot `i` of the search (plane contacts `0..L`, contacts `L..2L`, the right wall
-/// `2L`) is a frictional contact at rest.
+/// Whether slot `i` of the search (plane contacts `0..n`, contacts `n..2n`, the right wall
+/// `2n`, for `n` cylinders) is a frictional contact at rest.
 fn free_slot<F: Float, W: Walls<F>, const L: usize>(
     p: &Params<F, W>,
     frozen: &Frozen<L>,
     i: usize,
+    n: usize,
 ) -> bool {
+    let n = n.min(L);
     let z = F::ZERO;
-    if i < L {
+    if i < n {
         p.mu_plane() != z && !frozen.plane[i]
-    } else if i < 2 * L {
-        let k = i - L;
+    } else if i < 2 * n {
+        let k = i - n;
         let mu = if k == 0 { p.mu_wall() } else { p.mu() };
         mu != z && !frozen.contact[k]
     } else {
@@ -359,16 +365,18 @@ fn free_slot<F: Float, W: Walls<F>, const L: usize>(
     }
 }
 
-/// Turns the state of slot `i` `n` times along stuck -> sliding + -> sliding - -> stuck.
-fn turn_slot<const L: usize>(m: &mut Implicit<L>, i: usize, n: u32) {
-    let v = if i < L {
+/// Turns the state of slot `i` (of [`free_slot`], `n` cylinders) `turns` times along
+/// stuck -> sliding + -> sliding - -> stuck.
+fn turn_slot<const L: usize>(m: &mut Implicit<L>, i: usize, turns: u32, n: usize) {
+    let n = n.min(L);
+    let v = if i < n {
         &mut m.plane[i]
-    } else if i < 2 * L {
-        &mut m.contact[i - L]
+    } else if i < 2 * n {
+        &mut m.contact[i - n]
     } else {
         &mut m.right
     };
-    for _ in 0..n {
+    for _ in 0..turns {
         *v = next_state(*v);
     }
 }
@@ -390,13 +398,15 @@ fn next_candidate<F: Float, W: Walls<F>, const L: usize>(
     cand: &mut Implicit<L>,
     origin: &Implicit<L>,
     frozen: &Frozen<L>,
+    n: usize,
 ) -> bool {
-    for i in (0..2 * L + 1).filter(|&i| free_slot(p, frozen, i)) {
-        turn_slot(cand, i, 1);
-        let (now, was) = if i < L {
+    let n = n.min(L);
+    for i in (0..2 * n + 1).filter(|&i| free_slot(p, frozen, i, n)) {
+        turn_slot(cand, i, 1, n);
+        let (now, was) = if i < n {
             (cand.plane[i], origin.plane[i])
-        } else if i < 2 * L {
-            (cand.contact[i - L], origin.contact[i - L])
+        } else if i < 2 * n {
+            (cand.contact[i - n], origin.contact[i - n])
         } else {
             (cand.right, origin.right)
         };
@@ -408,8 +418,8 @@ fn next_candidate<F: Float, W: Walls<F>, const L: usize>(
 }
 
 /// The active-set iteration proper: at most `m.max_iterations` solves.
-fn iterate<F: Float, W: Walls<F>, const L: usize>(
-    iv: Interval<'_, F, W>,
+fn iterate<F: Float, W: Walls<F>, N: Length, const L: usize>(
+    iv: Interval<'_, F, W, N>,
     omega: &[F; L],
     m: &mut Implicit<L>,
     first: Solution<F, L>,
@@ -424,6 +434,7 @@ fn iterate<F: Float, W: Walls<F>, const L: usize>(
         flipped_right: false,
         chosen: [false; L],
         chosen_right: false,
+        n: iv.ctx.n::<L>(),
     };
     for _ in 0..m.max_iterations {
         if !solved {

@@ -103,13 +103,16 @@ struct Sweep<F, const L: usize> {
     /// `N` and `T` of the contact left of the current cylinder.
     nl: Aff<F>,
     tl: Aff<F>,
+    /// The number of cylinders, `1 <= n <= L`.
+    n: usize,
 }
 
 impl<F: Float, const L: usize> Sweep<F, L> {
     /// At the left wall: `N_0 = nu`, `T_0` still to set.
-    fn new() -> Self {
+    fn new(n: usize) -> Self {
         let z = F::ZERO;
         Sweep {
+            n: n.min(L),
             ss: [[z; 3]; L],
             nn: [[z; 3]; L],
             tt: [[z; 3]; L],
@@ -161,7 +164,7 @@ impl<F: Float, const L: usize> Sweep<F, L> {
     ) -> Result<[Aff<F>; 4], Degenerate> {
         let z = F::ZERO;
         let tiny = ulps::<F>(PIVOT_ULPS);
-        let last = j == L - 1;
+        let last = j + 1 == self.n;
         let (nl, tl) = (self.nl, self.tl);
         let (s, n, t, a);
         match (a_known, pl, cl) {
@@ -281,19 +284,20 @@ impl<F: Float, const L: usize> Sweep<F, L> {
         x: &mut Solution<F, L>,
     ) -> Result<(), Degenerate> {
         // N_L = n0 + n1 nu.
-        let nlast = self.nn[L - 1];
+        let n = self.n.min(L);
+        let nlast = self.nn[n - 1];
         let nu = match control {
             Control::Total => {
                 let den = F::ONE + nlast[1];
                 if !(den.abs() > ulps::<F>(PIVOT_ULPS)) {
-                    return Err(Degenerate(L));
+                    return Err(Degenerate(n));
                 }
                 (c - nlast[0]) / den
             }
             Control::Left => c,
         };
         let mut lam_val = [F::ZERO; L];
-        for g in (0..L).rev() {
+        for g in (0..n).rev() {
             if self.used[g] {
                 let e = self.elim[g];
                 // the next generation's index (< L), or NONE, which `get` reads as none
@@ -314,7 +318,7 @@ impl<F: Float, const L: usize> Sweep<F, L> {
         x.f.n_left = nu;
         x.f.t_left = val(t0_form, 0);
         let mut t_prev = x.f.t_left;
-        for j in 0..L {
+        for j in 0..n {
             let g = self.gen[j];
             x.f.plane[j] = val(self.ss[j], g);
             x.f.normal[j] = val(self.nn[j], g);
@@ -329,8 +333,8 @@ impl<F: Float, const L: usize> Sweep<F, L> {
 }
 
 /// Solves the linear problem for the states in `m`.
-pub(super) fn solve_states<F: Float, W: Walls<F>, const L: usize>(
-    iv: Interval<'_, F, W>,
+pub(super) fn solve_states<F: Float, W: Walls<F>, N: Length, const L: usize>(
+    iv: Interval<'_, F, W, N>,
     omega: &[F; L],
     m: &Implicit<L>,
     x: &mut Solution<F, L>,
@@ -341,7 +345,8 @@ pub(super) fn solve_states<F: Float, W: Walls<F>, const L: usize>(
     let mup = p.mu_plane();
     let muw = p.mu_wall();
     let z = F::ZERO;
-    let mut sw = Sweep::<F, L>::new();
+    let n = iv.ctx.n::<L>();
+    let mut sw = Sweep::<F, L>::new(n);
 
     // Left wall: N_0 = nu; a stuck left wall opens the first generation.
     let mut pend: Option<Aff<F>> = None;
@@ -359,13 +364,13 @@ pub(super) fn solve_states<F: Float, W: Walls<F>, const L: usize>(
     let t0_form: Aff<F> = sw.tl;
 
     let mut start = 0usize;
-    for j in 0..L {
+    for j in 0..n {
         if pend.is_none() {
             start = j;
         }
         x.cluster[j] = start;
         x.sat_plane[j] = false;
-        let last = j == L - 1;
+        let last = j == n - 1;
         let mu_r = if last { muw } else { mu };
         let cmode = if last { m.right } else { m.contact[j + 1] };
 
@@ -404,16 +409,16 @@ pub(super) fn solve_states<F: Float, W: Walls<F>, const L: usize>(
             }
         }
 
-        let [s, n, t, a] = sw.cylinder(j, a_known, pl, cl)?;
+        let [s, nj, t, a] = sw.cylinder(j, a_known, pl, cl)?;
         sw.ss[j] = s;
-        sw.nn[j] = n;
+        sw.nn[j] = nj;
         sw.tt[j] = t;
         sw.aa[j] = a;
         sw.gen[j] = sw.lam.unwrap_or(NONE);
-        sw.nl = n;
+        sw.nl = nj;
         sw.tl = t;
         if cl.is_none() && !last {
-            let u = u_at(omega, j + 1);
+            let u = u_at(omega, j + 1, n);
             pend = Some(sub(cst(-u * inv_dt), a));
             grounded = grounded_now;
         } else {
@@ -425,7 +430,7 @@ pub(super) fn solve_states<F: Float, W: Walls<F>, const L: usize>(
         }
     }
     sw.evaluate(control, c, dt, t0_form, omega, x)?;
-    lock_clusters(p, m, x);
+    lock_clusters(p, m, x, n);
     Ok(())
 }
 
@@ -435,16 +440,18 @@ fn lock_clusters<F: Float, W: Walls<F>, const L: usize>(
     p: &Params<F, W>,
     m: &Implicit<L>,
     x: &mut Solution<F, L>,
+    n: usize,
 ) {
     let (mup, muw, z) = (p.mu_plane(), p.mu_wall(), F::ZERO);
+    let n = n.min(L);
     let mut j = 0;
-    while j < L {
+    while j < n {
         let a0 = j;
         let mut b = j;
-        while b + 1 < L && x.cluster[b + 1] == a0 {
+        while b + 1 < n && x.cluster[b + 1] == a0 {
             b += 1;
         }
-        let b = b.min(L - 1); // b < L already; the compiler then drops the bounds checks
+        let b = b.min(n - 1); // b < n already; the compiler then drops the bounds checks
         let mut v0: Option<F> = None;
         if a0 == 0 && muw != z && m.contact[0] == STUCK {
             v0 = Some(F::ZERO);
@@ -459,7 +466,7 @@ fn lock_clusters<F: Float, W: Walls<F>, const L: usize>(
                 }
             }
         }
-        if v0.is_none() && b == L - 1 && muw != z && m.right == STUCK && !x.sat_right {
+        if v0.is_none() && b == n - 1 && muw != z && m.right == STUCK && !x.sat_right {
             v0 = Some(F::ZERO);
         }
         let mut v = v0.unwrap_or(x.omega[a0]);
