@@ -21,7 +21,7 @@
 
 use crate::error::{Quantity, StepError};
 use crate::float::Float;
-use crate::length::Length;
+use crate::length::{within, Length};
 use crate::params::{sign_slot, Control, Params, Recurrence, Walls};
 use crate::steppers::StepContext;
 
@@ -88,7 +88,7 @@ impl<F: Float, const L: usize> Forces<F, L> {
     #[inline(always)]
     pub(crate) fn report<K: ForceSink<F, L>>(&self, sink: &mut K, n: usize) {
         sink.left_wall(self.n_left, self.t_left, self.compression);
-        for j in 0..n.min(L) {
+        for j in 0..within::<L>(n) {
             let (n, t, r) = (self.normal[j], self.tangential[j], self.reaction[j]);
             sink.cylinder(j, n, t, r, self.plane[j], self.accel[j]);
         }
@@ -98,11 +98,18 @@ impl<F: Float, const L: usize> Forces<F, L> {
     /// (`N_k`, then `T_k`); cylinders `i = 1..=L` (`R_i`, `S_i`, then the acceleration).
     #[inline]
     pub fn first_non_finite(&self) -> Option<(Quantity, usize)> {
+        self.first_non_finite_in(L)
+    }
+
+    /// [`Forces::first_non_finite`] over the first `n <= L` cylinders (a chain's length).
+    #[inline]
+    pub(crate) fn first_non_finite_in(&self, n: usize) -> Option<(Quantity, usize)> {
+        let n = within::<L>(n);
         // Fast path, one pass without branches (the ordered search runs only on failure):
         // `x * 0` is 0 for a finite `x` and NaN otherwise, and a sum of zeros is 0.
         let z = F::ZERO;
         let mut acc = (self.compression * z + self.n_left * z) + self.t_left * z;
-        for j in 0..L {
+        for j in 0..n {
             let contact = self.normal[j] * z + self.tangential[j] * z;
             let plane = (self.reaction[j] * z + self.plane[j] * z) + self.accel[j] * z;
             acc += contact + plane;
@@ -111,17 +118,17 @@ impl<F: Float, const L: usize> Forces<F, L> {
         if ok {
             None
         } else {
-            self.scan_non_finite()
+            self.scan_non_finite(n)
         }
     }
 
     /// [`Forces::first_non_finite`]'s ordered search.
     #[cold]
-    fn scan_non_finite(&self) -> Option<(Quantity, usize)> {
+    fn scan_non_finite(&self, n: usize) -> Option<(Quantity, usize)> {
         if !self.compression.is_finite() {
             return Some((Quantity::Compression, 0));
         }
-        for k in 0..=L {
+        for k in 0..=n {
             let (n, t) = (self.normal_at(k), self.tangential_at(k));
             if !n.unwrap_or(F::ZERO).is_finite() {
                 return Some((Quantity::Normal, k));
@@ -130,7 +137,7 @@ impl<F: Float, const L: usize> Forces<F, L> {
                 return Some((Quantity::Tangential, k));
             }
         }
-        for j in 0..L {
+        for j in 0..n {
             let cylinder = [
                 (Quantity::Reaction, self.reaction[j]),
                 (Quantity::Plane, self.plane[j]),
@@ -143,11 +150,12 @@ impl<F: Float, const L: usize> Forces<F, L> {
         None
     }
 
-    /// [`Forces::first_non_finite`] as the step error at `time`, then [`finite_omega`].
+    /// [`Forces::first_non_finite`] as the step error at `time`, then [`finite_omega`] (the
+    /// first `n` cylinders).
     #[inline]
-    pub(crate) fn finite(&self, omega: &[F; L], time: F) -> Result<(), StepError> {
-        match self.first_non_finite() {
-            None => finite_omega(omega, time),
+    pub(crate) fn finite(&self, omega: &[F; L], time: F, n: usize) -> Result<(), StepError> {
+        match self.first_non_finite_in(n) {
+            None => finite_omega(omega, time, n),
             Some((quantity, index)) => Err(StepError::NotFinite {
                 quantity,
                 index,
@@ -158,8 +166,8 @@ impl<F: Float, const L: usize> Forces<F, L> {
 
     /// Admissibility: the first `N_k < -slack (1 + |N_k| + |C|)` (the chain opens), else the
     /// first `R_i < -slack (1 + |R_i| + |C|)` (a cylinder lifts off). `slack` is the round-off
-    /// allowance relative to the forces (0 for a strict check).
-    pub(crate) fn admissible(&self, slack: F, time: F) -> Result<(), StepError> {
+    /// allowance relative to the forces (0 for a strict check). The first `n` cylinders.
+    pub(crate) fn admissible(&self, slack: F, time: F, n: usize) -> Result<(), StepError> {
         let tol = |v: F| slack * (F::ONE + v.abs() + self.compression.abs());
         let opens = |contact: usize, n: F| StepError::ChainOpens {
             contact,
@@ -169,12 +177,12 @@ impl<F: Float, const L: usize> Forces<F, L> {
         if self.n_left < -tol(self.n_left) {
             return Err(opens(0, self.n_left));
         }
-        for (j, &n) in self.normal.iter().enumerate() {
-            if n < -tol(n) {
-                return Err(opens(j + 1, n));
+        for (j, &nk) in self.normal.iter().take(n).enumerate() {
+            if nk < -tol(nk) {
+                return Err(opens(j + 1, nk));
             }
         }
-        for (j, &r) in self.reaction.iter().enumerate() {
+        for (j, &r) in self.reaction.iter().take(n).enumerate() {
             if r < -tol(r) {
                 return Err(StepError::LiftsOff {
                     cylinder: j + 1,
@@ -293,7 +301,7 @@ impl Carried {
     fn start<F: Float, const L: usize>(omega: &[F; L], n: usize) -> Self {
         Self {
             left: sign_slot(omega[0]),
-            right: sign_slot(omega[n.min(L) - 1]),
+            right: sign_slot(omega[within::<L>(n) - 1]),
         }
     }
 
@@ -304,25 +312,26 @@ impl Carried {
         &mut self,
         side: Side,
         omega: &[F; L],
-        n: usize,
         j: usize,
     ) -> (usize, usize, usize, usize) {
-        let w = omega[j];
+        // j < n <= L (`get`: a run-time length's j is not visibly in range; free for L fixed)
+        let w = omega.get(j).copied().unwrap_or(F::ZERO);
         let s = sign_slot(F::ONE - w);
         let (sl, sr) = match side {
             Side::Left => {
-                let next = if j + 1 < n.min(L) {
-                    omega[j + 1]
-                } else {
-                    F::ZERO
-                };
+                // a left-side cylinder is left of the middle, j + 1 <= n / 2 < n, so its right
+                // neighbour is a cylinder (`get`: no bounds check, and 0 past the array)
+                let next = omega.get(j + 1).copied().unwrap_or(F::ZERO);
                 let sr = sign_slot(w + next);
                 let sl = self.left;
                 self.left = sr;
                 (sl, sr)
             }
             Side::Right => {
-                let prev = if j > 0 { omega[j - 1] } else { F::ZERO };
+                let prev = match j.checked_sub(1) {
+                    Some(i) => omega.get(i).copied().unwrap_or(F::ZERO),
+                    None => F::ZERO,
+                };
                 let sl = sign_slot(prev + w);
                 let sr = self.right;
                 self.right = sl;
@@ -357,7 +366,7 @@ pub(crate) fn solve<F: Float, W: Walls<F>, N: Length, K: ForceSink<F, L>, const 
     let (mut a, mut b, mut cr, mut d) = (F::ONE, F::ZERO, F::ONE, F::ZERO);
     let mut carried = Carried::start(omega, n);
     two_ended(p, n, |side, j, table| {
-        let (k, s, sl, sr) = carried.next(side, omega, n, j);
+        let (k, s, sl, sr) = carried.next(side, omega, j);
         match side {
             Side::Left => {
                 a = a * table.f[k];
@@ -404,7 +413,7 @@ pub(crate) fn solve<F: Float, W: Walls<F>, N: Length, K: ForceSink<F, L>, const 
     let (mut n_right, mut t_right) = (n_last, t_last); // right chain: contact right of the next
     let mut carried = Carried::start(omega, n);
     two_ended(p, n, |side, j, table| {
-        let (k, s, sl, sr) = carried.next(side, omega, n, j);
+        let (k, s, sl, sr) = carried.next(side, omega, j);
         // (N, T) of the cylinder's left contact and of its right contact
         let ((n_lc, t_lc), (n_rc, t_rc)) = match side {
             Side::Left => {
@@ -440,7 +449,8 @@ pub(crate) fn solve<F: Float, W: Walls<F>, N: Length, K: ForceSink<F, L>, const 
         // d omega'/dt' = 2 (T_{i-1} + T_i + S_i) = c0 + c1 T_{i-1} + c2 T_i (only for the sink)
         let accel = p.accel[0][s & 3] + p.accel[1][s & 3] * t_lc + p.accel[2][s & 3] * t_rc;
         let u = &update.scaled;
-        let w = (omega[j] + u[0][s & 3]) + u[1][s & 3] * t_lc + u[2][s & 3] * t_rc;
+        let wj = omega.get(j).copied().unwrap_or(F::ZERO); // j < n <= L
+        let w = (wj + u[0][s & 3]) + u[1][s & 3] * t_lc + u[2][s & 3] * t_rc;
         // the contact force this side has just computed
         let n = match side {
             Side::Left => n_rc,
@@ -450,7 +460,9 @@ pub(crate) fn solve<F: Float, W: Walls<F>, N: Length, K: ForceSink<F, L>, const 
         min_r = if r < min_r { r } else { min_r };
         nan += w * F::ZERO;
         sink.cylinder(j, n_rc, t_rc, r, plane, accel);
-        out[j] = w;
+        if let Some(o) = out.get_mut(j) {
+            *o = w; // j < n <= L
+        }
     });
     // A NaN or infinite force reaches `w` through T (0 x NaN is NaN), so `nan == 0` catches it;
     // NaN compares false, so the minima alone would not.
@@ -496,8 +508,9 @@ pub(crate) fn diagnose<F: Float, W: Walls<F>, N: Length, const L: usize>(
     } else {
         f.compression = c;
     }
-    let checked = f.finite(&next, ctx.time);
-    match checked.and_then(|()| f.admissible(F::ZERO, ctx.time)) {
+    let n = ctx.n::<L>();
+    let checked = f.finite(&next, ctx.time, n);
+    match checked.and_then(|()| f.admissible(F::ZERO, ctx.time, n)) {
         Err(e) => e,
         // unreachable for a failed solve; named as the new velocities then
         Ok(()) => StepError::NotFinite {
@@ -508,16 +521,22 @@ pub(crate) fn diagnose<F: Float, W: Walls<F>, N: Length, const L: usize>(
     }
 }
 
-/// The first non-finite new angular velocity `omega'_i` as the step error at `time`.
+/// The first non-finite new angular velocity `omega'_i` (of the first `n`) as the step error at
+/// `time`.
 #[inline]
 pub(crate) fn finite_omega<F: Float, const L: usize>(
     omega: &[F; L],
     time: F,
+    n: usize,
 ) -> Result<(), StepError> {
-    if omega.iter().fold(true, |ok, w| ok & w.is_finite()) {
+    if omega.iter().take(n).fold(true, |ok, w| ok & w.is_finite()) {
         return Ok(());
     }
-    let j = omega.iter().position(|w| !w.is_finite()).unwrap_or(0);
+    let j = omega
+        .iter()
+        .take(n)
+        .position(|w| !w.is_finite())
+        .unwrap_or(0);
     Err(StepError::NotFinite {
         quantity: Quantity::Omega,
         index: j + 1,
@@ -530,7 +549,7 @@ pub(crate) fn finite_omega<F: Float, const L: usize>(
 /// (the right wall).
 #[inline(always)]
 pub(crate) fn u_at<F: Float, const L: usize>(omega: &[F; L], k: usize, n: usize) -> F {
-    let n = n.min(L);
+    let n = within::<L>(n);
     if k == 0 {
         omega[0]
     } else if k >= n {

@@ -47,6 +47,14 @@ impl Length for Runtime {
     fn get<const L: usize>(self) -> usize {
         // In 1..=L by construction; the clamp lets the compiler see it (no bounds checks on
         // indices below n) and keeps a misuse in range.
-        self.n.max(1).min(L)
+        within::<L>(self.n)
     }
+}
+
+/// `n` clamped to a chain length of capacity `L`, `1..=L`: the functions that take the length
+/// as an argument clamp it, so that the compiler sees `n - 1` and the indices below `n` in
+/// range (no bounds check, no panic path).
+#[inline(always)]
+pub(crate) fn within<const L: usize>(n: usize) -> usize {
+    n.max(1).min(L)
 }

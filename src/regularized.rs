@@ -28,7 +28,7 @@ use crate::error::Quantity;
 use crate::error::StepError;
 use crate::float::Float;
 use crate::forces::{finite_omega, u_at, ForceSink, Forces};
-use crate::length::Length;
+use crate::length::{within, Length};
 use crate::params::{Control, Params, Walls};
 use crate::state::Rotation;
 use crate::steppers::{trapezoid, StepContext, Stepper};
@@ -161,7 +161,7 @@ impl<F: Float, G: Law<F>> Regularized<F, G, Forward> {
         x: &Forces<F, L>,
         n: usize,
     ) -> F {
-        let n = n.min(L);
+        let n = within::<L>(n);
         let mut worst = F::ZERO;
         let mut nl = x.n_left;
         for j in 0..n {
@@ -201,7 +201,10 @@ impl<F: Float, G: Law<F>> Regularized<F, G, Backward> {
         let z = F::ZERO;
         let mup = p.mu_plane();
         let tol = ulps::<F>(NEWTON_ULPS);
-        let residual = |w: &[F; L], x: &mut Forces<F, L>, g: &mut [F; L]| -> F {
+        // `move`: a closure that borrowed `n` would keep the compiler from seeing it constant
+        // (or in range) in the loops below
+        let residual = move |w: &[F; L], x: &mut Forces<F, L>, g: &mut [F; L]| -> F {
+            let n = within::<L>(n);
             reg_forces::<F, W, G, L>(p, control, c, inv_eps, w, n, x);
             let mut norm = F::ZERO;
             for j in 0..n {
@@ -214,7 +217,7 @@ impl<F: Float, G: Law<F>> Regularized<F, G, Backward> {
         let mut g = [z; L];
         let mut norm = residual(&w, x, &mut g);
         for _ in 0..self.scheme.max_iterations {
-            check(x, &w, t)?;
+            check(x, &w, t, n)?;
             let mut d = [z; L];
             let mut e = [z; L];
             let mut nl = x.n_left;
@@ -283,7 +286,7 @@ fn reg_forces<F: Float, W: Walls<F>, G: Law<F>, const L: usize>(
     n: usize,
     x: &mut Forces<F, L>,
 ) {
-    let n = n.min(L);
+    let n = within::<L>(n);
     let mup = p.mu_plane();
     let mu_k = |k: usize| {
         if k == 0 || k == n {
@@ -335,9 +338,10 @@ fn check<F: Float, const L: usize>(
     x: &Forces<F, L>,
     omega: &[F; L],
     t: F,
+    n: usize,
 ) -> Result<(), StepError> {
-    x.finite(omega, t)?;
-    x.admissible(F::ZERO, t)
+    x.finite(omega, t, n)?;
+    x.admissible(F::ZERO, t, n)
 }
 
 /// The compression the step uses, `c` unless it is not finite.
@@ -370,7 +374,7 @@ impl<F: Float, G: Law<F>, const L: usize> Stepper<F, L> for Regularized<F, G, Fo
         let mut x = Forces::default();
         let inv_eps = F::ONE / self.eps;
         reg_forces::<F, W, G, L>(ctx.params, ctx.control, c, inv_eps, old, n, &mut x);
-        check(&x, old, t)?;
+        check(&x, old, t, n)?;
         let limit = self.bound(ctx.params, &x, n);
         if dt > limit {
             return Err(StepError::Unstable {
@@ -384,8 +388,8 @@ impl<F: Float, G: Law<F>, const L: usize> Stepper<F, L> for Regularized<F, G, Fo
             next[j] = old[j] + dt * x.accel[j];
         }
         // the forces are those checked above; only the new velocities are new
-        finite_omega(&next, t)?;
-        trapezoid(angles, old, &next, dt, t)?;
+        finite_omega(&next, t, n)?;
+        trapezoid(angles, old, &next, dt, t, n)?;
         x.report(sink, n);
         *new = next;
         Ok(())
@@ -425,7 +429,7 @@ impl<F: Float, G: Law<F>, const L: usize> Stepper<F, L> for Regularized<F, G, Ba
                 }
                 // the record's compression is the step's mean
                 x.compression = c;
-                trapezoid(angles, old, &w, dt, t)?;
+                trapezoid(angles, old, &w, dt, t, n)?;
                 x.report(sink, n);
                 *new = w;
                 return Ok(());
@@ -442,7 +446,7 @@ impl<F: Float, G: Law<F>, const L: usize> Stepper<F, L> for Regularized<F, G, Ba
 /// Solves the symmetric tridiagonal system `(d, e) delta = -g` (Thomas algorithm; the
 /// matrix `I - dt J` is diagonally dominant, so no pivoting is needed).
 fn thomas<F: Float, const L: usize>(d: &[F; L], e: &[F; L], g: &[F; L], n: usize) -> [F; L] {
-    let n = n.min(L);
+    let n = within::<L>(n);
     let z = F::ZERO;
     let mut cp = [z; L];
     let mut dp = [z; L];

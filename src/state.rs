@@ -11,7 +11,7 @@
 
 use crate::error::{ParamError, ParamProblem};
 use crate::float::Float;
-use crate::length::{Fixed, Length, Runtime};
+use crate::length::{within, Fixed, Length, Runtime};
 use crate::params::finite;
 use crate::steppers::{Sign, Stepper};
 
@@ -19,11 +19,12 @@ use crate::steppers::{Sign, Stepper};
 pub trait Rotation<F: Float, const L: usize>: Clone + core::fmt::Debug {
     /// Starting value (all angles zero).
     fn start() -> Self;
-    /// Advances over one step from `old` to `new` angular velocities.
-    fn advance(&mut self, old: &[F; L], new: &[F; L], half_dt: F);
+    /// Advances the first `n` angles (`n <= L`, the chain's length) over one step from `old`
+    /// to `new` angular velocities.
+    fn advance(&mut self, old: &[F; L], new: &[F; L], half_dt: F, n: usize);
     /// The first cylinder (1-based) whose angle [`Rotation::advance`] would make NaN or
     /// infinite, if any; the step is refused then and nothing changes.
-    fn first_non_finite(&self, old: &[F; L], new: &[F; L], half_dt: F) -> Option<usize>;
+    fn first_non_finite(&self, old: &[F; L], new: &[F; L], half_dt: F, n: usize) -> Option<usize>;
 
     /// Whether angles are kept at all (`false` for [`NoAngles`]: a stepper then need not
     /// compute the increments of [`Rotation::advance_by`]).
@@ -32,14 +33,14 @@ pub trait Rotation<F: Float, const L: usize>: Clone + core::fmt::Debug {
     /// Advances by the increments `inc` (`inc[j]` the integral of `omega'_{j+1}` over the
     /// step; a stepper that splits its step sums its pieces). Default: [`Rotation::advance`]
     /// from zero to `inc` with `half_dt = 1`, which adds `inc` exactly.
-    fn advance_by(&mut self, inc: &[F; L]) {
-        self.advance(&[F::ZERO; L], inc, F::ONE);
+    fn advance_by(&mut self, inc: &[F; L], n: usize) {
+        self.advance(&[F::ZERO; L], inc, F::ONE, n);
     }
 
     /// The first cylinder (1-based) whose angle [`Rotation::advance_by`] would make NaN or
     /// infinite, if any.
-    fn first_non_finite_by(&self, inc: &[F; L]) -> Option<usize> {
-        self.first_non_finite(&[F::ZERO; L], inc, F::ONE)
+    fn first_non_finite_by(&self, inc: &[F; L], n: usize) -> Option<usize> {
+        self.first_non_finite(&[F::ZERO; L], inc, F::ONE, n)
     }
 }
 
@@ -54,9 +55,9 @@ impl<F: Float, const L: usize> Rotation<F, L> for NoAngles {
         NoAngles
     }
     #[inline(always)]
-    fn advance(&mut self, _: &[F; L], _: &[F; L], _: F) {}
+    fn advance(&mut self, _: &[F; L], _: &[F; L], _: F, _: usize) {}
     #[inline(always)]
-    fn first_non_finite(&self, _: &[F; L], _: &[F; L], _: F) -> Option<usize> {
+    fn first_non_finite(&self, _: &[F; L], _: &[F; L], _: F, _: usize) -> Option<usize> {
         None
     }
 }
@@ -96,8 +97,8 @@ impl<F: Float, const L: usize> Rotation<F, L> for Angles<F, L> {
         }
     }
     #[inline(always)]
-    fn advance(&mut self, old: &[F; L], new: &[F; L], half_dt: F) {
-        for j in 0..L {
+    fn advance(&mut self, old: &[F; L], new: &[F; L], half_dt: F, n: usize) {
+        for j in 0..within::<L>(n) {
             let inc = half_dt * (old[j] + new[j]);
             let s = self.theta[j] + inc;
             // Neumaier: the exact rounding error of s = theta + inc.
@@ -111,16 +112,17 @@ impl<F: Float, const L: usize> Rotation<F, L> for Angles<F, L> {
         }
     }
     #[inline(always)]
-    fn first_non_finite(&self, old: &[F; L], new: &[F; L], half_dt: F) -> Option<usize> {
+    fn first_non_finite(&self, old: &[F; L], new: &[F; L], half_dt: F, n: usize) -> Option<usize> {
         // `advance` is finite iff every `theta + inc` is (the compensation is a difference of
         // finite numbers of that size).
-        let ok = (0..L).fold(true, |ok, j| {
+        let n = within::<L>(n);
+        let ok = (0..n).fold(true, |ok, j| {
             ok & (self.theta[j] + half_dt * (old[j] + new[j])).is_finite()
         });
         if ok {
             None
         } else {
-            (0..L)
+            (0..n)
                 .position(|j| !(self.theta[j] + half_dt * (old[j] + new[j])).is_finite())
                 .map(|j| j + 1)
         }

@@ -63,7 +63,7 @@ pub trait Stepper<F: Float, const L: usize>: Clone + core::fmt::Debug {
 /// Advances `angles` over a step of length `dt` with constant acceleration from `old` to `new`
 /// by the trapezoid `theta' += dt (old + new) / 2` (its exact integral), or refuses the step
 /// ([`StepError::NotFinite`] of [`Quantity::Theta`], dated `time`) if an angle would become
-/// NaN or infinite; `angles` are unchanged then.
+/// NaN or infinite; `angles` are unchanged then. `n <= L`: the chain's length (`StepContext`).
 #[inline(always)]
 pub fn trapezoid<F: Float, A: Rotation<F, L>, const L: usize>(
     angles: &mut A,
@@ -71,16 +71,17 @@ pub fn trapezoid<F: Float, A: Rotation<F, L>, const L: usize>(
     new: &[F; L],
     dt: F,
     time: F,
+    n: usize,
 ) -> Result<(), StepError> {
     let half_dt = dt * F::HALF;
-    if let Some(cylinder) = angles.first_non_finite(old, new, half_dt) {
+    if let Some(cylinder) = angles.first_non_finite(old, new, half_dt, n) {
         return Err(StepError::NotFinite {
             quantity: Quantity::Theta,
             index: cylinder,
             time: time.to_f64(),
         });
     }
-    angles.advance(old, new, half_dt);
+    angles.advance(old, new, half_dt, n);
     Ok(())
 }
 
@@ -104,7 +105,7 @@ impl<F: Float, const L: usize> Stepper<F, L> for Sign {
     ) -> Result<(), StepError> {
         let c = schedule.at(ctx.time);
         solve_checked(ctx, c, old, sink, new).map_err(|e| chatter(ctx, schedule, old, c, e))?;
-        trapezoid(angles, old, new, ctx.dt, ctx.time)
+        trapezoid(angles, old, new, ctx.dt, ctx.time, ctx.n::<L>())
     }
 }
 

@@ -1,15 +1,15 @@
 #!/usr/bin/env python3
 """Checks the hand-written include/rollchain.h against the code: every #define against the
-constants of src/codes.rs and src/lib.rs, every prototype against the `extern "C"` function of
-src/lib.rs (name, return type, parameter types and names). Exits 1 on any difference."""
+constants of api/src/codes.rs and api/src/lib.rs, every prototype against the `extern "C"` function of
+api/src/lib.rs (name, return type, parameter types and names). Exits 1 on any difference."""
 import re
 import sys
 from pathlib import Path
 
 here = Path(__file__).resolve().parent
 header = (here / "include/rollchain.h").read_text()
-codes = (here / "src/codes.rs").read_text()
-lib = (here / "src/lib.rs").read_text()
+codes = (here / "api/src/codes.rs").read_text()
+lib = (here / "api/src/lib.rs").read_text()
 
 RUST_TO_C = {
     "*mut RollchainChain": "rollchain_chain *",

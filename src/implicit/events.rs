@@ -72,11 +72,13 @@ impl Rest {
         w: &mut [F; L],
         n: usize,
     ) {
-        let n = n.min(L);
+        let n = within::<L>(n);
         // Cluster [a, b] of cylinder j, and whether a stuck ground holds it.
-        let span = |j: usize| {
+        // `move` (and `get`): the closures see `n` and the indices in range, with no bounds check
+        let span = move |j: usize| {
+            let n = within::<L>(n);
             let j = j.min(n - 1); // j < n already; the compiler can then drop the bounds checks
-            let stuck = |k: usize| p.mu() != F::ZERO && m.contact[k] == STUCK;
+            let stuck = |k: usize| p.mu() != F::ZERO && m.contact.get(k) == Some(&STUCK);
             let (mut a, mut b) = (j, j);
             while a > 0 && stuck(a) {
                 a -= 1;
@@ -93,8 +95,8 @@ impl Rest {
         // Sets cylinder j to v and its cluster alternately around it.
         let set = |w: &mut [F; L], j: usize, v: F| {
             let (a, b, _) = span(j);
-            for k in a..=b {
-                w[k] = if (k + j) % 2 == 0 { v } else { -v };
+            for (k, x) in w.iter_mut().enumerate().take(b + 1).skip(a) {
+                *x = if (k + j) % 2 == 0 { v } else { -v };
             }
         };
         match self {
@@ -133,7 +135,7 @@ fn simultaneous<F: Float, W: Walls<F>, const L: usize>(
     theta: F,
     n: usize,
 ) -> impl Iterator<Item = Rest> {
-    let n = n.min(L);
+    let n = within::<L>(n);
     let eps = ulps::<F>(SWEEP_ULPS);
     let hit = |sigma: i8, u0: F, u1: F| {
         if sigma == STUCK {
@@ -158,10 +160,15 @@ fn simultaneous<F: Float, W: Walls<F>, const L: usize>(
     if p.mu_wall() != F::ZERO {
         right = hit(m.right, w0[n - 1], w1[n - 1]);
     }
+    // `get`: the iterator does not see n <= L
     (0..n)
-        .filter(move |&j| planes[j])
+        .filter(move |&j| planes.get(j) == Some(&true))
         .map(Rest::Plane)
-        .chain((0..n).filter(move |&k| contacts[k]).map(Rest::Contact))
+        .chain(
+            (0..n)
+                .filter(move |&k| contacts.get(k) == Some(&true))
+                .map(Rest::Contact),
+        )
         .chain(right.then_some(Rest::Contact(n)))
 }
 
@@ -174,7 +181,7 @@ pub(super) fn first_crossing<F: Float, W: Walls<F>, const L: usize>(
     w1: &[F; L],
     n: usize,
 ) -> Option<(F, Rest)> {
-    let n = n.min(L);
+    let n = within::<L>(n);
     let eps = ulps::<F>(SWEEP_ULPS);
     let mut best: Option<(F, Rest)> = None;
     let mut consider = |which: Rest, sigma: i8, u0: F, u1: F, scale: F| {

@@ -78,7 +78,7 @@ use crate::drives::Compression;
 use crate::error::{Quantity, StepError};
 use crate::float::Float;
 use crate::forces::{u_at, ForceSink, Forces};
-use crate::length::Length;
+use crate::length::{within, Length};
 use crate::params::{Control, Params, Walls};
 use crate::state::Rotation;
 use crate::steppers::{trapezoid, StepContext, Stepper};
@@ -175,7 +175,7 @@ impl<const L: usize> Implicit<L> {
     /// Guesses the states from the velocities: sliding with the sign of the relative velocity,
     /// stuck where it is zero.
     fn guess<F: Float>(&mut self, omega: &[F; L], n: usize) {
-        let n = n.min(L);
+        let n = within::<L>(n);
         for j in 0..n {
             self.plane[j] = (F::ONE - omega[j]).sgn();
             self.plane_q[j] = 1;
@@ -197,7 +197,7 @@ impl<const L: usize> Implicit<L> {
     /// Sets every contact that moves at `w` (beyond round-off) to slide with the sign of its
     /// velocity, and returns which ones these are.
     fn freeze<F: Float>(&mut self, w: &[F; L], n: usize) -> Frozen<L> {
-        let n = n.min(L);
+        let n = within::<L>(n);
         let eps = ulps::<F>(SWEEP_ULPS);
         let mut f = Frozen {
             plane: [false; L],
@@ -345,7 +345,7 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
                 }
                 break;
             }
-            x.admissible(start)?;
+            x.admissible(start, n)?;
             if A::KEPT {
                 pieces::integral(&mut inc, h, F::ONE, &w, ends.as_ref(), &x.omega, n);
             }
@@ -360,15 +360,15 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
             break;
         }
         if whole {
-            trapezoid(angles, old, &w, ctx.dt, start)?;
-        } else if let Some(cylinder) = angles.first_non_finite_by(&inc) {
+            trapezoid(angles, old, &w, ctx.dt, start, n)?;
+        } else if let Some(cylinder) = angles.first_non_finite_by(&inc, n) {
             return Err(StepError::NotFinite {
                 quantity: Quantity::Theta,
                 index: cylinder,
                 time: start.to_f64(),
             });
         } else {
-            angles.advance_by(&inc);
+            angles.advance_by(&inc, n);
         }
         // The record reports the step's mean acceleration and the last sub-step's compression.
         let inv_dt = F::ONE / ctx.dt;

@@ -77,8 +77,8 @@ impl<F: Float, W: Walls<F>, N: Length> Ramp<'_, F, W, N> {
         }
         let t = self.iv.ctx.time;
         if found.is_none() {
-            ends.start.admissible(t)?;
-            ends.end.admissible(t)?;
+            ends.start.admissible(t, n)?;
+            ends.end.admissible(t, n)?;
         }
         Ok((ends, found))
     }
@@ -124,7 +124,7 @@ pub(super) fn integral<F: Float, const L: usize>(
     w1: &[F; L],
     n: usize,
 ) {
-    let n = n.min(L);
+    let n = within::<L>(n);
     let third = F::ONE / F::from_f64(3.0);
     let sixth = F::HALF * third;
     for j in 0..n {
@@ -165,7 +165,7 @@ impl<F: Float> Quadratic<F> {
     /// Relative velocity of `which` (plane contact: `1 - omega'_j`; contact `k`: [`u_at`]) from
     /// the start velocities `w` and the ends' new velocities.
     fn of<const L: usize>(which: Rest, w: &[F; L], ends: &Ends<F, L>, n: usize) -> Self {
-        let n = n.min(L);
+        let n = within::<L>(n);
         let eps = ulps::<F>(SWEEP_ULPS);
         let (w0, w1) = (&ends.start.omega, &ends.end.omega);
         let lin = |v: &[F; L], j: usize| match which {
@@ -274,7 +274,7 @@ fn margins<F: Float, W: Walls<F>, const L: usize>(
     x: &Solution<F, L>,
     n: usize,
 ) -> (F, F, F) {
-    let n = n.min(L);
+    let n = within::<L>(n);
     let (mu, n, t) = match which {
         // j < n and k <= n; clamped (`min`, `>=`) so that the compiler sees it
         Rest::Plane(j) => {
@@ -298,7 +298,7 @@ fn contacts<F: Float, W: Walls<F>, const L: usize>(
     n: usize,
     mut f: impl FnMut(Rest, i8, bool),
 ) {
-    let n = n.min(L);
+    let n = within::<L>(n);
     let z = F::ZERO;
     if p.mu_plane() != z {
         for j in 0..n {

@@ -32,8 +32,10 @@ impl<const L: usize> Flips<L> {
     /// Chooses the redundant ground of `j`'s cluster nearest to `j` not yet flipped; `false`
     /// if there is none.
     fn try_flip<F: Float>(&mut self, j: usize, x: &Solution<F, L>) -> bool {
-        let n = self.n.min(L);
-        let a0 = x.cluster[j];
+        let n = within::<L>(self.n);
+        let Some(&a0) = x.cluster.get(j) else {
+            return false; // j < n by every caller
+        };
         let mut best: Option<(usize, usize)> = None; // (distance, position)
         for k in (a0..n).take_while(|&k| x.cluster[k] == a0) {
             let plane = x.sat_plane[k] && !self.flipped[k];
@@ -60,7 +62,7 @@ impl<const L: usize> Flips<L> {
 
     /// Flips the chosen grounds' saturation signs in `next`; `true` if any.
     fn apply(&mut self, next: &mut Implicit<L>) -> bool {
-        let n = self.n.min(L);
+        let n = within::<L>(self.n);
         let mut changed = false;
         for k in 0..n {
             if self.chosen[k] {
@@ -86,8 +88,8 @@ fn force_tol<F: Float>(nk: F, tk: F, c: F) -> F {
 
 /// Every force, acceleration and new `omega'` of a solve finite, or the first that is not
 /// ([`Forces::finite`]).
-fn finite<F: Float, const L: usize>(x: &Solution<F, L>, t: F) -> Result<(), StepError> {
-    x.f.finite(&x.omega, t)
+fn finite<F: Float, const L: usize>(x: &Solution<F, L>, t: F, n: usize) -> Result<(), StepError> {
+    x.f.finite(&x.omega, t, n)
 }
 
 /// Classifies every contact of the solve `x` of the states `m`: a sliding contact whose new
@@ -113,7 +115,11 @@ fn classify<F: Float, W: Walls<F>, N: Length, const L: usize>(
         release_r: false,
     };
     // Velocity tolerance: round-off of omega + dt a.
-    let tol_u = |k: usize| eps * (F::ONE + omega[k].abs() + (dt * x.f.accel[k]).abs());
+    // (`get`: k < n <= L, which the closure does not see)
+    let tol_u = |k: usize| {
+        let (w, a) = (omega.get(k).copied(), x.f.accel.get(k).copied());
+        eps * (F::ONE + w.unwrap_or(F::ZERO).abs() + (dt * a.unwrap_or(F::ZERO)).abs())
+    };
     // Plane contacts.
     for j in 0..n {
         if mup == z {
@@ -147,7 +153,9 @@ fn classify<F: Float, W: Walls<F>, N: Length, const L: usize>(
         } else if k == n {
             (m.right, muw, x.f.normal[n - 1], x.f.tangential[n - 1])
         } else {
-            (m.contact[k], mu, x.f.normal[k - 1], x.f.tangential[k - 1])
+            // 0 < k < n (`get`: the compiler does not see k < L)
+            let mode = m.contact.get(k).copied().unwrap_or(STUCK);
+            (mode, mu, x.f.normal[k - 1], x.f.tangential[k - 1])
         };
         if muk == z {
             continue;
@@ -160,15 +168,21 @@ fn classify<F: Float, W: Walls<F>, N: Length, const L: usize>(
         } else {
             tol_u(k - 1) + tol_u(k)
         };
-        let is_frozen = frozen.is_some_and(|f| if k == n { f.right } else { f.contact[k] });
+        let is_frozen = frozen.is_some_and(|f| {
+            if k == n {
+                f.right
+            } else {
+                f.contact.get(k) == Some(&true)
+            }
+        });
         if mode != STUCK {
             let sgn = F::from_f64(mode as f64);
             if sgn * u < -tu && !is_frozen {
                 if k == n {
                     v.next.right = STUCK;
                     v.next.right_q = mode;
-                } else {
-                    v.next.contact[k] = STUCK;
+                } else if let Some(state) = v.next.contact.get_mut(k) {
+                    *state = STUCK; // k < n <= L
                 }
                 v.changed = true;
                 v.sticking = true;
@@ -181,8 +195,8 @@ fn classify<F: Float, W: Walls<F>, N: Length, const L: usize>(
         } else if tk.abs() > muk * nk + force_tol(nk, tk, c) {
             if k == n {
                 v.release_r = true;
-            } else {
-                v.release_c[k] = true;
+            } else if let Some(release) = v.release_c.get_mut(k) {
+                *release = true; // k < n <= L
             }
         }
     }
@@ -199,7 +213,7 @@ fn resolve<F: Float, const L: usize>(
     flips: &mut Flips<L>,
     c: F,
 ) -> bool {
-    let n = flips.n.min(L);
+    let n = within::<L>(flips.n);
     flips.chosen = [false; L];
     flips.chosen_right = false;
     for j in 0..n {
@@ -285,7 +299,7 @@ fn search<F: Float, W: Walls<F>, N: Length, const L: usize>(
         let mut trial = *cand;
         solve_states(iv, omega, cand, &mut x).ok()?;
         let x = iterate(iv, omega, &mut trial, x, Some(frozen)).ok()?;
-        match x.admissible(t) {
+        match x.admissible(t, n) {
             Ok(()) => Some((trial, x)),
             Err(e) => {
                 inadmissible.get_or_insert(e);
@@ -352,32 +366,65 @@ fn free_slot<F: Float, W: Walls<F>, const L: usize>(
     i: usize,
     n: usize,
 ) -> bool {
-    let n = n.min(L);
     let z = F::ZERO;
-    if i < n {
-        p.mu_plane() != z && !frozen.plane[i]
-    } else if i < 2 * n {
-        let k = i - n;
-        let mu = if k == 0 { p.mu_wall() } else { p.mu() };
-        mu != z && !frozen.contact[k]
-    } else {
-        p.mu_wall() != z && !frozen.right
+    // `get`: the slot's index is below n <= L, which the compiler cannot see from `i < 2 n`
+    match Slot::of(i, n) {
+        Slot::Plane(j) => p.mu_plane() != z && frozen.plane.get(j) == Some(&false),
+        Slot::Contact(k) => {
+            let mu = if k == 0 { p.mu_wall() } else { p.mu() };
+            mu != z && frozen.contact.get(k) == Some(&false)
+        }
+        Slot::Right => p.mu_wall() != z && !frozen.right,
+    }
+}
+
+/// A slot of the search: plane contact `j`, contact `k`, or the right wall.
+#[derive(Clone, Copy)]
+enum Slot {
+    Plane(usize),
+    Contact(usize),
+    Right,
+}
+
+impl Slot {
+    /// Slot `i` of a chain of `n` cylinders (plane contacts `0..n`, contacts `n..2n`, the right
+    /// wall `2n`).
+    fn of(i: usize, n: usize) -> Slot {
+        if i < n {
+            Slot::Plane(i)
+        } else if i < 2 * n {
+            Slot::Contact(i - n)
+        } else {
+            Slot::Right
+        }
+    }
+
+    /// The slot's state in `m` (`None` past the arrays, which no slot of a chain reaches).
+    fn value<const L: usize>(self, m: &Implicit<L>) -> Option<i8> {
+        match self {
+            Slot::Plane(j) => m.plane.get(j).copied(),
+            Slot::Contact(k) => m.contact.get(k).copied(),
+            Slot::Right => Some(m.right),
+        }
+    }
+
+    /// [`Slot::value`], to change.
+    fn state<const L: usize>(self, m: &mut Implicit<L>) -> Option<&mut i8> {
+        match self {
+            Slot::Plane(j) => m.plane.get_mut(j),
+            Slot::Contact(k) => m.contact.get_mut(k),
+            Slot::Right => Some(&mut m.right),
+        }
     }
 }
 
 /// Turns the state of slot `i` (of [`free_slot`], `n` cylinders) `turns` times along
 /// stuck -> sliding + -> sliding - -> stuck.
 fn turn_slot<const L: usize>(m: &mut Implicit<L>, i: usize, turns: u32, n: usize) {
-    let n = n.min(L);
-    let v = if i < n {
-        &mut m.plane[i]
-    } else if i < 2 * n {
-        &mut m.contact[i - n]
-    } else {
-        &mut m.right
-    };
-    for _ in 0..turns {
-        *v = next_state(*v);
+    if let Some(v) = Slot::of(i, n).state(m) {
+        for _ in 0..turns {
+            *v = next_state(*v);
+        }
     }
 }
 
@@ -400,17 +447,11 @@ fn next_candidate<F: Float, W: Walls<F>, const L: usize>(
     frozen: &Frozen<L>,
     n: usize,
 ) -> bool {
-    let n = n.min(L);
+    let n = within::<L>(n);
     for i in (0..2 * n + 1).filter(|&i| free_slot(p, frozen, i, n)) {
         turn_slot(cand, i, 1, n);
-        let (now, was) = if i < n {
-            (cand.plane[i], origin.plane[i])
-        } else if i < 2 * n {
-            (cand.contact[i - n], origin.contact[i - n])
-        } else {
-            (cand.right, origin.right)
-        };
-        if now != was {
+        let slot = Slot::of(i, n);
+        if slot.value(cand) != slot.value(origin) {
             return true;
         }
     }
@@ -441,7 +482,7 @@ fn iterate<F: Float, W: Walls<F>, N: Length, const L: usize>(
             solve_states(iv, omega, m, &mut x).map_err(|d| d.at(t))?;
         }
         solved = false;
-        finite(&x, t)?;
+        finite(&x, t, iv.ctx.n::<L>())?;
         let mut v = classify(iv, omega, m, &x, frozen);
         // Contacts that stick are settled before any contact is released: a release decided on
         // forces computed with a contact still sliding past rest would be spurious.

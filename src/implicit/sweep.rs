@@ -112,7 +112,7 @@ impl<F: Float, const L: usize> Sweep<F, L> {
     fn new(n: usize) -> Self {
         let z = F::ZERO;
         Sweep {
-            n: n.min(L),
+            n: within::<L>(n),
             ss: [[z; 3]; L],
             nn: [[z; 3]; L],
             tt: [[z; 3]; L],
@@ -284,7 +284,7 @@ impl<F: Float, const L: usize> Sweep<F, L> {
         x: &mut Solution<F, L>,
     ) -> Result<(), Degenerate> {
         // N_L = n0 + n1 nu.
-        let n = self.n.min(L);
+        let n = within::<L>(self.n);
         let nlast = self.nn[n - 1];
         let nu = match control {
             Control::Total => {
@@ -372,7 +372,12 @@ pub(super) fn solve_states<F: Float, W: Walls<F>, N: Length, const L: usize>(
         x.sat_plane[j] = false;
         let last = j == n - 1;
         let mu_r = if last { muw } else { mu };
-        let cmode = if last { m.right } else { m.contact[j + 1] };
+        // j + 1 < n when not the last (`get`: the compiler does not see it)
+        let cmode = if last {
+            m.right
+        } else {
+            m.contact.get(j + 1).copied().unwrap_or(STUCK)
+        };
 
         let mut a_known = pend;
         let mut grounded_now = grounded && pend.is_some();
@@ -443,7 +448,7 @@ fn lock_clusters<F: Float, W: Walls<F>, const L: usize>(
     n: usize,
 ) {
     let (mup, muw, z) = (p.mu_plane(), p.mu_wall(), F::ZERO);
-    let n = n.min(L);
+    let n = within::<L>(n);
     let mut j = 0;
     while j < n {
         let a0 = j;
@@ -481,8 +486,8 @@ fn lock_clusters<F: Float, W: Walls<F>, const L: usize>(
 impl<F: Float, const L: usize> Solution<F, L> {
     /// Admissibility of an accepted solve: every normal force and plane reaction `>= 0` (to
     /// round-off).
-    pub(super) fn admissible(&self, t: F) -> Result<(), StepError> {
-        self.f.admissible(ulps::<F>(SWEEP_ULPS), t)
+    pub(super) fn admissible(&self, t: F, n: usize) -> Result<(), StepError> {
+        self.f.admissible(ulps::<F>(SWEEP_ULPS), t, n)
     }
 
     pub(super) fn zero() -> Self {

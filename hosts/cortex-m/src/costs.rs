@@ -79,6 +79,44 @@ fn size<F: Float, const L: usize>(clock: &Clock, ty: &str) -> bool {
         & row::<F, L, _>(clock, ty, ri)
 }
 
+/// Steady instructions per step and peak stack of the benches' scene for a fixed-length f64
+/// chain that keeps its angles, as the C interface's chains do: the reference of the
+/// `ffi cost` lines of the `fp_ffi` image (the same scene in the storage of 64).
+#[inline(never)]
+fn with_angles<const L: usize, M: Stepper<f64, L>>(clock: &Clock, m: M) -> bool {
+    let (stack, r) = stack::peak(|| {
+        let mut chain = bench_chain::<f64, L>()?.with_stepper(m).with_angles();
+        chain.run(START).ok()?;
+        let (steady, ok) = clock.instructions(|| chain.run(STEADY));
+        ok.ok().map(|()| steady / STEADY)
+    });
+    match r {
+        Some(steady) => {
+            let per = steady / L as u64;
+            hprintln!(
+                "cost f64+angles {} {} steady {} per_cylinder {} stack {}",
+                M::NAME,
+                L,
+                steady,
+                per,
+                stack
+            );
+            true
+        }
+        None => false,
+    }
+}
+
+/// The `with_angles` lines for the sign and implicit steppers at L = 4, 16, 64.
+pub fn angles(clock: &Clock) -> bool {
+    with_angles::<4, _>(clock, Sign)
+        & with_angles::<16, _>(clock, Sign)
+        & with_angles::<64, _>(clock, Sign)
+        & with_angles::<4, _>(clock, Implicit::<4>::default())
+        & with_angles::<16, _>(clock, Implicit::<16>::default())
+        & with_angles::<64, _>(clock, Implicit::<64>::default())
+}
+
 /// Print one `cost` line per float type, stepper and L; false if any run failed.
 pub fn all(clock: &Clock) -> bool {
     size::<f32, 4>(clock, "f32")

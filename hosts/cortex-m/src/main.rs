@@ -8,7 +8,8 @@
 //!   scene (`rollchain-digest`, compared by `.ci/run` with the native and wasm32 ones), the
 //!   mean instructions per step, and the peak stack of the run in bytes;
 //! * `cost ...`: instructions per step and stack per stepper, float type and L
-//!   ([`costs`]);
+//!   ([`costs`]); `cost f64+angles ...`: the same with the angles kept, for sign and implicit
+//!   (the reference of the `fp_ffi` image's `ffi cost` lines);
 //! * `micromath ...`: the f32 cosine drive with `micromath` against `libm` ([`micro`]);
 //! * `live ...`: the live-input run fed from an interrupt through a `heapless` queue
 //!   ([`live`]).
@@ -130,6 +131,7 @@ fn main() -> ! {
     let mut ok = (ratio - 1.0).abs() < 4e-5;
     ok &= scenes(&clock);
     ok &= costs::all(&clock);
+    ok &= costs::angles(&clock);
     ok &= micromath(&clock);
     ok &= live_input(clock.free());
     exit(ok)

@@ -15,7 +15,7 @@
  * function panics or unwinds, whatever its arguments: NULL, a misaligned pointer, an output
  * buffer too short, a chain never initialised give a code wherever they can be detected.
  *
- * Hand-written; hosts/ffi/check_header.py checks it against src/ (run by .ci/run). */
+ * Hand-written; hosts/ffi/check_header.py checks it against api/src/ (run by .ci/run). */
 #ifndef ROLLCHAIN_H
 #define ROLLCHAIN_H
 
@@ -26,15 +26,19 @@
 extern "C" {
 #endif
 
-/* The largest chain. */
+/* The largest chain: 256, or 64 for a library built with the cargo feature capacity-64 (for
+ * firmware with little RAM; define ROLLCHAIN_CAPACITY 64 before including this header then).
+ * rollchain_capacity() gives the library's own. */
+#ifndef ROLLCHAIN_CAPACITY
 #define ROLLCHAIN_CAPACITY 256
+#endif
 
 #define ROLLCHAIN_OK 0 /* Success. */
 #define ROLLCHAIN_ERR_NULL (-1) /* A NULL pointer. */
 #define ROLLCHAIN_ERR_ALIGN (-2) /* Storage not aligned to `rollchain_chain_align()`. */
 #define ROLLCHAIN_ERR_UNINITIALISED (-3) /* A chain never initialised (or whose `init` failed). */
 #define ROLLCHAIN_ERR_LENGTH (-4) /* An output buffer shorter than the number of cylinders. */
-#define ROLLCHAIN_ERR_CYLINDERS (-5) /* `cylinders` outside `1..=256`. */
+#define ROLLCHAIN_ERR_CYLINDERS (-5) /* `cylinders` outside `1..=rollchain_capacity()`. */
 #define ROLLCHAIN_ERR_MU (-6) /* `mu` refused (negative or not finite). */
 #define ROLLCHAIN_ERR_MU_PLANE (-7) /* `mu_plane` refused (negative, not finite, or `mu mu_plane >= 1`). */
 #define ROLLCHAIN_ERR_MU_WALL (-8) /* `mu_wall` refused (negative, not finite, or `mu_wall mu_plane >= 1`). */
@@ -59,7 +63,10 @@ typedef struct rollchain_chain rollchain_chain; /* opaque */
 size_t rollchain_chain_size(void);
 size_t rollchain_chain_align(void);
 
-/* A chain of `cylinders` (1..=256) at rest at t' = 0: friction coefficients mu (between
+/* The largest number of cylinders of a chain (ROLLCHAIN_CAPACITY). */
+uint32_t rollchain_capacity(void);
+
+/* A chain of `cylinders` (1..=rollchain_capacity()) at rest at t' = 0: friction coefficients mu (between
  * cylinders), mu_plane (on the plane), mu_wall (at the two walls); control ROLLCHAIN_TOTAL
  * (N_0 + N_L = C) or ROLLCHAIN_LEFT (N_0 = C); constant compression C (m g); reduced time step
  * dt > 0; stepper ROLLCHAIN_SIGN or ROLLCHAIN_IMPLICIT. On error the storage holds no chain

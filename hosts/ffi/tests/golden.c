@@ -91,8 +91,8 @@ static void refused(int code, double value, const char *what, uint32_t n, double
 
 static void arguments(void) {
     double out[ROLLCHAIN_CAPACITY];
-    check(rollchain_chain_size() <= sizeof storage && rollchain_chain_align() <= 64,
-          "storage fits the static buffer");
+    check(rollchain_chain_size() <= sizeof storage && rollchain_chain_align() <= 64 &&
+          rollchain_capacity() == ROLLCHAIN_CAPACITY, "storage fits the static buffer");
     memset(storage, 0, sizeof storage);
     check(rollchain_chain_step(chain, 1) == ROLLCHAIN_ERR_UNINITIALISED,
           "step on storage never initialised");
@@ -108,7 +108,9 @@ static void arguments(void) {
     check(rollchain_chain_init(odd, 4, 0.4, 0.3, 0, 0, 1.4, 0.01, 0) == ROLLCHAIN_ERR_ALIGN,
           "init on misaligned storage");
     refused(ROLLCHAIN_ERR_CYLINDERS, 0, "cylinders = 0", 0, 0.4, 0, 0, 1.4, 0.01, 0);
-    refused(ROLLCHAIN_ERR_CYLINDERS, 257, "cylinders = 257", 257, 0.4, 0, 0, 1.4, 0.01, 0);
+    uint32_t over = rollchain_capacity() + 1;
+    refused(ROLLCHAIN_ERR_CYLINDERS, over, "cylinders = capacity + 1", over, 0.4, 0, 0, 1.4, 0.01,
+            0);
     refused(ROLLCHAIN_ERR_MU, -1, "mu = -1", 4, -1, 0, 0, 1.4, 0.01, 0);
     refused(ROLLCHAIN_ERR_MU_WALL, NAN, "mu_wall = NaN", 4, 0.4, NAN, 0, 1.4, 0.01, 0);
     refused(ROLLCHAIN_ERR_CONTROL, 7, "control = 7", 4, 0.4, 0, 7, 1.4, 0.01, 0);

@@ -12,7 +12,7 @@ pub const ROLLCHAIN_ERR_ALIGN: i32 = -2;
 pub const ROLLCHAIN_ERR_UNINITIALISED: i32 = -3;
 /// An output buffer shorter than the number of cylinders.
 pub const ROLLCHAIN_ERR_LENGTH: i32 = -4;
-/// `cylinders` outside `1..=256`.
+/// `cylinders` outside `1..=rollchain_capacity()`.
 pub const ROLLCHAIN_ERR_CYLINDERS: i32 = -5;
 /// `mu` refused (negative or not finite).
 pub const ROLLCHAIN_ERR_MU: i32 = -6;
@@ -68,7 +68,7 @@ pub const MESSAGES: [(i32, &core::ffi::CStr); 19] = [
     ),
     (
         ROLLCHAIN_ERR_CYLINDERS,
-        c"cylinders must be between 1 and 256",
+        c"cylinders must be between 1 and rollchain_capacity()",
     ),
     (ROLLCHAIN_ERR_MU, c"mu must be finite and non-negative"),
     (
