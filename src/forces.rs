@@ -314,8 +314,8 @@ impl Carried {
         omega: &[F; L],
         j: usize,
     ) -> (usize, usize, usize, usize) {
-        // j < n <= L (`get`: a run-time length's j is not visibly in range; free for L fixed)
-        let w = omega.get(j).copied().unwrap_or(F::ZERO);
+        // j < n <= L (clamped: a run-time length's j is not visibly in range; free for L fixed)
+        let w = omega[j.min(L - 1)];
         let s = sign_slot(F::ONE - w);
         let (sl, sr) = match side {
             Side::Left => {
@@ -328,9 +328,10 @@ impl Carried {
                 (sl, sr)
             }
             Side::Right => {
-                let prev = match j.checked_sub(1) {
-                    Some(i) => omega.get(i).copied().unwrap_or(F::ZERO),
-                    None => F::ZERO,
+                let prev = if j > 0 {
+                    omega[(j - 1).min(L - 1)]
+                } else {
+                    F::ZERO
                 };
                 let sl = sign_slot(prev + w);
                 let sr = self.right;
@@ -449,7 +450,7 @@ pub(crate) fn solve<F: Float, W: Walls<F>, N: Length, K: ForceSink<F, L>, const 
         // d omega'/dt' = 2 (T_{i-1} + T_i + S_i) = c0 + c1 T_{i-1} + c2 T_i (only for the sink)
         let accel = p.accel[0][s & 3] + p.accel[1][s & 3] * t_lc + p.accel[2][s & 3] * t_rc;
         let u = &update.scaled;
-        let wj = omega.get(j).copied().unwrap_or(F::ZERO); // j < n <= L
+        let wj = omega[j.min(L - 1)]; // j < n <= L (clamped, as in `Carried::next`)
         let w = (wj + u[0][s & 3]) + u[1][s & 3] * t_lc + u[2][s & 3] * t_rc;
         // the contact force this side has just computed
         let n = match side {
@@ -460,9 +461,7 @@ pub(crate) fn solve<F: Float, W: Walls<F>, N: Length, K: ForceSink<F, L>, const 
         min_r = if r < min_r { r } else { min_r };
         nan += w * F::ZERO;
         sink.cylinder(j, n_rc, t_rc, r, plane, accel);
-        if let Some(o) = out.get_mut(j) {
-            *o = w; // j < n <= L
-        }
+        out[j.min(L - 1)] = w;
     });
     // A NaN or infinite force reaches `w` through T (0 x NaN is NaN), so `nan == 0` catches it;
     // NaN compares false, so the minima alone would not.
