@@ -202,29 +202,34 @@ fn scene<F: Float>(
     } else {
         (Control::Total, n as f64 * mu_plane + extra)
     };
-    let steps = (20.0 / dt) as u64;
+    let at = (n, which, drive);
     if mu_wall == 0.0 {
         let params = Params::new(f(mu), f(mu_plane)).expect("valid");
-        let s = Setup {
-            params,
-            control,
-            dt: f(dt),
-            omega0,
-            steps,
-        };
-        with_drive(n, which, &s, drive, c)
+        with_walls(params, (control, c), dt, omega0, at)
     } else {
         let walls = WallFriction::new(f(mu_wall)).expect("valid");
         let params = Params::with_walls(f(mu), f(mu_plane), walls).expect("valid");
-        let s = Setup {
-            params,
-            control,
-            dt: f(dt),
-            omega0,
-            steps,
-        };
-        with_drive(n, which, &s, drive, c)
+        with_walls(params, (control, c), dt, omega0, at)
     }
+}
+
+/// [`with_drive`] for 20 time units of the scene with the walls `W`.
+fn with_walls<F: Float, W: Walls<F>>(
+    params: Params<F, W>,
+    (control, c): (Control, f64),
+    dt: f64,
+    omega0: [F; CAP],
+    (n, which, drive): (usize, Which, u8),
+) -> Result<(), TestCaseError> {
+    let steps = (20.0 / dt) as u64;
+    let s = Setup {
+        params,
+        control,
+        dt: F::from_f64(dt),
+        omega0,
+        steps,
+    };
+    with_drive(n, which, &s, drive, c)
 }
 
 proptest! {
