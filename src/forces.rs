@@ -44,7 +44,8 @@ impl<F: Float, const L: usize> ForceSink<F, L> for () {
 }
 
 /// All forces of one solve (units of m g) and the accelerations (units of `g / R`, i.e.
-/// `d omega' / d t'`).
+/// `d omega' / d t'`). A chain of `n < L` cylinders ([`crate::Chain::with_length`]) writes the
+/// first `n` entries of each array (its right wall is `normal[n - 1]`) and leaves the others.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Forces<F, const L: usize> {
     /// Compression `C(t')` the solve used.
