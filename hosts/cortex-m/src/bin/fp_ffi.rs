@@ -169,7 +169,7 @@ fn cost(clock: &Clock, stepper: i32, n: u32) -> bool {
     print(" steady ");
     print_u64(steady);
     print(" per_cylinder ");
-    print_u64(steady / n as u64);
+    print_u64(steady / u64::from(n.max(1))); // n is 4, 16 or 64
     print(" stack ");
     print_u64(stack as u64);
     print(" init_stack ");
