@@ -1,4 +1,5 @@
-//! ns per step of the sign-ansatz kernel, beside the latency floor of a serial recurrence.
+//! ns per step of the sign-ansatz kernel, beside the latency floor of a serial recurrence; the
+//! steppers; a run-time chain length against the fixed one (`length/...`).
 //!
 //! Run: `cargo bench -p rollchain --bench step` (criterion; medians are the middle of the
 //! printed `time: [low median high]`).
@@ -223,7 +224,57 @@ fn bench_steppers(cr: &mut Criterion) {
     g.finish();
 }
 
+/// A chain of `N` cylinders in the storage of 256 (a run-time length: what the C interface and
+/// the browser step) against `Chain<f64, N>`, sign and implicit, on the scene above, steady,
+/// angles kept as the C interface keeps them. Ids `fixed` and `runtime256` in one group per
+/// stepper and `N`.
+fn bench_length_pair<const N: usize>(cr: &mut Criterion) {
+    let p = Params::new(0.05, 0.02).unwrap();
+    let c = Constant::new(compression::<f64>(N)).unwrap();
+    let dt = 0.01;
+    let mut g = cr.benchmark_group(format!("length/sign/{N}"));
+    let mut fixed = Chain::<f64, N>::new(p, Control::Total, c, dt)
+        .unwrap()
+        .with_angles();
+    let mut held = Chain::<f64, 256>::new(p, Control::Total, c, dt)
+        .and_then(|ch| ch.with_length(N))
+        .unwrap()
+        .with_angles();
+    fixed.run(2000).unwrap();
+    held.run(2000).unwrap();
+    g.bench_function("fixed", |bn| {
+        bn.iter(|| black_box(&mut fixed).step().unwrap())
+    });
+    g.bench_function("runtime256", |bn| {
+        bn.iter(|| black_box(&mut held).step().unwrap())
+    });
+    g.finish();
+    let mut g = cr.benchmark_group(format!("length/implicit/{N}"));
+    let mut fixed = Chain::<f64, N>::new(p, Control::Total, c, dt)
+        .unwrap()
+        .with_stepper(Implicit::<N>::default())
+        .with_angles();
+    let mut held = Chain::<f64, 256>::new(p, Control::Total, c, dt)
+        .and_then(|ch| ch.with_length(N))
+        .unwrap()
+        .with_stepper(Implicit::<256>::new(8 + 4 * N as u16))
+        .with_angles();
+    fixed.run(2000).unwrap();
+    held.run(2000).unwrap();
+    g.bench_function("fixed", |bn| {
+        bn.iter(|| black_box(&mut fixed).step().unwrap())
+    });
+    g.bench_function("runtime256", |bn| {
+        bn.iter(|| black_box(&mut held).step().unwrap())
+    });
+    g.finish();
+}
+
 fn benches(c: &mut Criterion) {
+    bench_length_pair::<4>(c);
+    bench_length_pair::<16>(c);
+    bench_length_pair::<64>(c);
+    bench_length_pair::<256>(c);
     bench_steppers(c);
     bench_size::<f64, 1>(c, "f64");
     bench_size::<f64, 4>(c, "f64");
