@@ -113,6 +113,10 @@ static void arguments(void) {
             0);
     refused(ROLLCHAIN_ERR_MU, -1, "mu = -1", 4, -1, 0, 0, 1.4, 0.01, 0);
     refused(ROLLCHAIN_ERR_MU_WALL, NAN, "mu_wall = NaN", 4, 0.4, NAN, 0, 1.4, 0.01, 0);
+    /* mu mu' = 2 x 0.3 = 0.6 is fine; mu_wall mu' = 4 x 0.3 = 1.2 makes the solve singular */
+    refused(ROLLCHAIN_ERR_MU_WALL, 4.0 * 0.3, "mu_wall * mu_plane >= 1", 4, 2.0, 4.0, 0, 1.4, 0.01,
+            0);
+    refused(ROLLCHAIN_ERR_MU_PLANE, 4.0 * 0.3, "mu * mu_plane >= 1", 4, 4.0, 0, 0, 1.4, 0.01, 0);
     refused(ROLLCHAIN_ERR_CONTROL, 7, "control = 7", 4, 0.4, 0, 7, 1.4, 0.01, 0);
     refused(ROLLCHAIN_ERR_COMPRESSION, INFINITY, "compression = inf", 4, 0.4, 0, 0, INFINITY,
             0.01, 0);

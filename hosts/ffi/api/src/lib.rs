@@ -88,14 +88,14 @@ pub extern "C" fn rollchain_chain_align() -> usize {
 fn param_code(e: &ParamError) -> i32 {
     match e.name {
         "mu" => ROLLCHAIN_ERR_MU,
-        "mu_plane" => ROLLCHAIN_ERR_MU_PLANE,
+        "mu_plane" | "mu * mu_plane" => ROLLCHAIN_ERR_MU_PLANE,
         "dt" => ROLLCHAIN_ERR_DT,
         "cylinders" => ROLLCHAIN_ERR_CYLINDERS,
         "amplitude" => ROLLCHAIN_ERR_AMPLITUDE,
         "angular_frequency" => ROLLCHAIN_ERR_FREQUENCY,
-        "compression" | "mean" | "value" => ROLLCHAIN_ERR_COMPRESSION,
-        // "mu_wall", "mu_wall * mu_plane"
-        _ => ROLLCHAIN_ERR_MU_WALL,
+        "mu_wall" | "mu_wall * mu_plane" => ROLLCHAIN_ERR_MU_WALL,
+        // "compression": the only other parameter of `init` and `drive`
+        _ => ROLLCHAIN_ERR_COMPRESSION,
     }
 }
 
