@@ -229,38 +229,35 @@ fn bench_steppers(cr: &mut Criterion) {
 /// angles kept as the C interface keeps them. Ids `fixed` and `runtime256` in one group per
 /// stepper and `N`.
 fn bench_length_pair<const N: usize>(cr: &mut Criterion) {
+    length_group::<N, _, _>(cr, "sign", rollchain::Sign, rollchain::Sign);
+    // the default budget of length N, 8 + 4 N, for both
+    let budget = Implicit::<256>::new(8 + 4 * N as u16);
+    length_group::<N, _, _>(cr, "implicit", Implicit::<N>::default(), budget);
+}
+
+/// One `length/{name}/{N}` group: `fixed` steps `Chain<f64, N>` with `m`, `runtime256` a chain
+/// of N in the storage of 256 with `held_m`.
+fn length_group<const N: usize, M: Stepper<f64, N>, H: Stepper<f64, 256>>(
+    cr: &mut Criterion,
+    name: &str,
+    m: M,
+    held_m: H,
+) {
     let p = Params::new(0.05, 0.02).unwrap();
     let c = Constant::new(compression::<f64>(N)).unwrap();
     let dt = 0.01;
-    let mut g = cr.benchmark_group(format!("length/sign/{N}"));
     let mut fixed = Chain::<f64, N>::new(p, Control::Total, c, dt)
         .unwrap()
+        .with_stepper(m)
         .with_angles();
     let mut held = Chain::<f64, 256>::new(p, Control::Total, c, dt)
         .and_then(|ch| ch.with_length(N))
         .unwrap()
+        .with_stepper(held_m)
         .with_angles();
     fixed.run(2000).unwrap();
     held.run(2000).unwrap();
-    g.bench_function("fixed", |bn| {
-        bn.iter(|| black_box(&mut fixed).step().unwrap())
-    });
-    g.bench_function("runtime256", |bn| {
-        bn.iter(|| black_box(&mut held).step().unwrap())
-    });
-    g.finish();
-    let mut g = cr.benchmark_group(format!("length/implicit/{N}"));
-    let mut fixed = Chain::<f64, N>::new(p, Control::Total, c, dt)
-        .unwrap()
-        .with_stepper(Implicit::<N>::default())
-        .with_angles();
-    let mut held = Chain::<f64, 256>::new(p, Control::Total, c, dt)
-        .and_then(|ch| ch.with_length(N))
-        .unwrap()
-        .with_stepper(Implicit::<256>::new(8 + 4 * N as u16))
-        .with_angles();
-    fixed.run(2000).unwrap();
-    held.run(2000).unwrap();
+    let mut g = cr.benchmark_group(format!("length/{name}/{N}"));
     g.bench_function("fixed", |bn| {
         bn.iter(|| black_box(&mut fixed).step().unwrap())
     });
