@@ -1,4 +1,5 @@
-//! ns per step of the sign-ansatz kernel, beside the latency floor of a serial recurrence; the
+//! ns per step of the sign-ansatz kernel, beside the latency floors of a serial recurrence
+//! (`floor/...`, one chain over L) and of the two-ended solve (`floor_critical/...`); the
 //! steppers; a run-time chain length against the fixed one (`length/...`).
 //!
 //! Run: `cargo bench -p rollchain --bench step` (criterion; medians are the middle of the
@@ -29,6 +30,24 @@ fn floor<F: Float, const L: usize>(x0: F, a: &[F; L], b: &[F; L], c: &[F; L], d:
         x = x * c[i] + d[i];
     }
     x
+}
+
+/// The critical-path floor of the two-ended solve: two independent chains of one multiply and
+/// one add over `L / 2` cylinders each (`x = x a_i + b_i` from the left, `y = y c_i + d_i`
+/// from the right), the latency that no order of the step's independent work can go below.
+fn floor_critical<F: Float, const L: usize>(
+    x0: F,
+    a: &[F; L],
+    b: &[F; L],
+    c: &[F; L],
+    d: &[F; L],
+) -> F {
+    let (mut x, mut y) = (x0, x0);
+    for i in 0..L / 2 {
+        x = x * a[i] + b[i];
+        y = y * c[L - 1 - i] + d[L - 1 - i];
+    }
+    x + y
 }
 
 fn bench_size<F: Float, const L: usize>(cr: &mut Criterion, ty: &str) {
@@ -70,6 +89,20 @@ fn bench_size<F: Float, const L: usize>(cr: &mut Criterion, ty: &str) {
         g.bench_function(BenchmarkId::from_parameter(L), |bn| {
             bn.iter(|| {
                 floor(
+                    black_box(F::ONE),
+                    black_box(&a),
+                    black_box(&b),
+                    black_box(&cc),
+                    black_box(&d),
+                )
+            })
+        });
+        g.finish();
+        let mut g = cr.benchmark_group(format!("floor_critical/{ty}"));
+        g.throughput(Throughput::Elements(L as u64));
+        g.bench_function(BenchmarkId::from_parameter(L), |bn| {
+            bn.iter(|| {
+                floor_critical(
                     black_box(F::ONE),
                     black_box(&a),
                     black_box(&b),
