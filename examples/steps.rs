@@ -1,32 +1,44 @@
 //! Runs a fixed number of sign-ansatz steps, for instruction counts:
-//! `valgrind --tool=callgrind target/release/examples/steps 4 100000` (instructions per step =
-//! total / steps, minus the start-up measured with 0 steps).
-use rollchain::{Chain, Constant, Control, Params};
+//! `valgrind --tool=callgrind target/release/examples/steps 256 5000 [f32]` (instructions per
+//! step = (total - total at 0 steps) / steps; per cylinder: divide by L). The bench scene:
+//! `mu = 0.05`, `mu' = 0.02`, total `0.02 L + 0.5`, `dt' = 0.01`, from rest.
+use rollchain::{Chain, Constant, Control, Float, Params};
 
-fn run<const L: usize>(steps: u64) -> f64 {
-    let p = Params::new(0.05, 0.02).unwrap();
-    let c = Constant::new(L as f64 * 0.02 + 0.5).unwrap();
-    let mut chain = Chain::<f64, L>::new(p, Control::Total, c, 0.01).unwrap();
+fn run<F: Float, const L: usize>(steps: u64) -> f64 {
+    let f = F::from_f64;
+    let p = Params::new(f(0.05), f(0.02)).unwrap();
+    let c = Constant::new(f(L as f64 * 0.02 + 0.5)).unwrap();
+    let mut chain = Chain::<F, L>::new(p, Control::Total, c, f(0.01)).unwrap();
     for _ in 0..steps {
         chain.step().unwrap();
     }
-    chain.omega().iter().sum()
+    chain.omega().iter().map(|w| w.to_f64()).sum()
+}
+
+fn sized<F: Float>(l: usize, steps: u64) -> Option<f64> {
+    Some(match l {
+        1 => run::<F, 1>(steps),
+        4 => run::<F, 4>(steps),
+        16 => run::<F, 16>(steps),
+        64 => run::<F, 64>(steps),
+        256 => run::<F, 256>(steps),
+        _ => return None,
+    })
 }
 
 fn main() {
     let mut args = std::env::args().skip(1);
     let l: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(4);
     let steps: u64 = args.next().and_then(|a| a.parse().ok()).unwrap_or(100_000);
-    let s = match l {
-        1 => run::<1>(steps),
-        4 => run::<4>(steps),
-        16 => run::<16>(steps),
-        64 => run::<64>(steps),
-        256 => run::<256>(steps),
-        _ => {
+    let s = match args.next().as_deref() {
+        Some("f32") => sized::<f32>(l, steps),
+        _ => sized::<f64>(l, steps),
+    };
+    match s {
+        Some(s) => println!("{s}"),
+        None => {
             eprintln!("L must be one of 1, 4, 16, 64, 256");
             std::process::exit(2);
         }
-    };
-    println!("{s}");
+    }
 }

@@ -49,6 +49,17 @@ pub trait Float:
     fn to_f64(self) -> f64;
     /// Conversion of a step count (exact below 2^24 for f32, 2^53 for f64).
     fn from_u64(n: u64) -> Self;
+    /// The low bits of the representation (`to_bits`, at most the pointer's width): for
+    /// `KEY_BASE + k` with a small integer `k >= 0`, `k` and the base's last bit.
+    fn low_bits(self) -> usize;
+    /// `2^52` (f64) or `2^23` (f32): the float whose mantissa's last bit weighs 1, so that
+    /// `KEY_BASE + k` holds the integer `k` in its low bits.
+    const KEY_BASE: Self;
+    /// 16, the weight of one key step in `KEY_BASE + 16 k`.
+    const KEY_STEP: Self;
+    /// `2^600` (f64) or `2^80` (f32): its square times the least subnormal exceeds 1, so that
+    /// `x SIGN_SCALE SIGN_SCALE` clamped to `[-1, 1]` is the sign of `x`.
+    const SIGN_SCALE: Self;
     /// Cosine, through `libm`.
     fn cos(self) -> Self;
     /// Sine, through `libm`.
@@ -79,7 +90,7 @@ pub trait Float:
 }
 
 macro_rules! impl_float {
-    ($t:ty, $cos:path, $sin:path, $tanh:path, $ln:path, $ln1p:path, $expm1:path, $exp:path, $abs:path, $sqrt:path) => {
+    ($t:ty, $scale:expr, $cos:path, $sin:path, $tanh:path, $ln:path, $ln1p:path, $expm1:path, $exp:path, $abs:path, $sqrt:path) => {
         impl Float for $t {
             const ZERO: Self = 0.0;
             const ONE: Self = 1.0;
@@ -87,6 +98,9 @@ macro_rules! impl_float {
             const HALF: Self = 0.5;
             const MAX: Self = <$t>::MAX;
             const EPSILON: Self = <$t>::EPSILON;
+            const KEY_BASE: Self = 1.0 / <$t>::EPSILON;
+            const KEY_STEP: Self = 16.0;
+            const SIGN_SCALE: Self = $scale;
 
             #[inline(always)]
             fn from_f64(x: f64) -> Self {
@@ -99,6 +113,10 @@ macro_rules! impl_float {
             #[inline(always)]
             fn from_u64(n: u64) -> Self {
                 n as $t
+            }
+            #[inline(always)]
+            fn low_bits(self) -> usize {
+                self.to_bits() as usize
             }
             #[inline]
             fn cos(self) -> Self {
@@ -146,6 +164,7 @@ macro_rules! impl_float {
 
 impl_float!(
     f64,
+    4.149515568880993e180, // 2^600
     libm::cos,
     libm::sin,
     libm::tanh,
@@ -158,6 +177,7 @@ impl_float!(
 );
 impl_float!(
     f32,
+    1.2089258e24, // 2^80
     libm::cosf,
     libm::sinf,
     libm::tanhf,

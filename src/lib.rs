@@ -13,6 +13,7 @@ mod implicit;
 mod length;
 mod model;
 mod params;
+mod recurrence;
 mod regularized;
 mod state;
 mod steppers;

@@ -109,21 +109,18 @@ pub(crate) fn sign_slot<F: Float>(x: F) -> usize {
 /// per-cylinder loop does one table lookup and no division.
 ///
 /// For cylinder `i` with plane sign `s = sgn(1 - omega'_i)` and contact signs `sigma_l`
-/// (contact `i - 1`) and `sigma_r` (contact `i`), index `9 (s+1) + 3 (sigma_l+1) + (sigma_r+1)`:
+/// (contact `i - 1`) and `sigma_r` (contact `i`), key `9 (s+1) + 3 (sigma_l+1) + (sigma_r+1)`:
 /// `f = (1 - mu' mu_l s sigma_l) / (1 - mu' mu_r s sigma_r)` and
 /// `g = mu' s / (1 - mu' mu_r s sigma_r)`, so that `N_i = f N_{i-1} + g`, and backwards
 /// `N_{i-1} = N_i / f - g / f`. Both denominators stay positive (`mu_k mu' < 1`, checked in
-/// [`Params::with_walls`]). Tables are padded to a power of two so that masked indexing needs
-/// no bounds check.
+/// [`Params::with_walls`]). One key reads both factors of a direction (they sit side by side);
+/// the tables are padded to a power of two so that masked indexing needs no bounds check.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Recurrence<F> {
-    pub f: [F; 32],
-    /// `g` by `3 (s+1) + (sigma_r+1)` (it does not depend on `sigma_l`).
-    pub g: [F; 16],
-    /// `1 / f`, indexed like `f`.
-    pub f_back: [F; 32],
-    /// `-g / f = -mu' s / (1 - mu' mu_l s sigma_l)` by `3 (s+1) + (sigma_l+1)`.
-    pub g_back: [F; 16],
+    /// `[f, g]` by key.
+    pub forward: [[F; 2]; 32],
+    /// `[1 / f, -g / f]` by key: `1 / f = den / num`, `-g / f = -mu' s / num`.
+    pub backward: [[F; 2]; 32],
     /// `-mu_l sigma_l`: `T_{i-1} = tan_left N_{i-1}`, index `sigma_l + 1`.
     pub tan_left: [F; 4],
     /// `-mu_r sigma_r`: `T_i = tan N_i`, index `sigma_r + 1`.
@@ -132,8 +129,8 @@ pub(crate) struct Recurrence<F> {
 
 impl<F: Float> Recurrence<F> {
     fn new(mu_left: F, mu_right: F, mu_plane: F) -> Self {
-        let (mut f, mut f_back) = ([F::ZERO; 32], [F::ZERO; 32]);
-        let (mut g, mut g_back) = ([F::ZERO; 16], [F::ZERO; 16]);
+        let mut forward = [[F::ZERO; 2]; 32];
+        let mut backward = [[F::ZERO; 2]; 32];
         let sign = [-F::ONE, F::ZERO, F::ONE];
         for (si, &s) in sign.iter().enumerate() {
             for (ri, &sr) in sign.iter().enumerate() {
@@ -141,18 +138,14 @@ impl<F: Float> Recurrence<F> {
                 for (li, &sl) in sign.iter().enumerate() {
                     let num = F::ONE - mu_plane * mu_left * s * sl;
                     let k = 9 * si + 3 * li + ri;
-                    f[k] = num / den;
-                    f_back[k] = den / num;
-                    g[3 * si + ri] = mu_plane * s / den;
-                    g_back[3 * si + li] = -(mu_plane * s) / num;
+                    forward[k] = [num / den, mu_plane * s / den];
+                    backward[k] = [den / num, -(mu_plane * s) / num];
                 }
             }
         }
         Self {
-            f,
-            g,
-            f_back,
-            g_back,
+            forward,
+            backward,
             tan_left: [mu_left, F::ZERO, -mu_left, F::ZERO],
             tan: [mu_right, F::ZERO, -mu_right, F::ZERO],
         }
@@ -177,11 +170,8 @@ pub struct Params<F: Float, W: Walls<F> = Frictionless> {
     pub(crate) last: Recurrence<F>,
     /// The single cylinder of `L = 1`.
     pub(crate) single: Recurrence<F>,
-    /// `mu' s` indexed by `s + 1`.
+    /// `mu' s` indexed by `s + 1`: `S_i = mu' s_i R_i`.
     pub(crate) plane: [F; 4],
-    /// Acceleration `2 (T_{i-1} + T_i + mu' s R_i) = c0 + c1 T_{i-1} + c2 T_i` with
-    /// `R_i = 1 - T_i + T_{i-1}`: `[c0, c1, c2] = 2 [mu' s, 1 + mu' s, 1 - mu' s]`, by `s + 1`.
-    pub(crate) accel: [[F; 4]; 3],
 }
 
 impl<F: Float> Params<F, Frictionless> {
@@ -227,21 +217,6 @@ impl<F: Float, W: Walls<F>> Params<F, W> {
             last: Recurrence::new(mu, mu_wall, mu_plane),
             single: Recurrence::new(mu_wall, mu_wall, mu_plane),
             plane: [-mu_plane, F::ZERO, mu_plane, F::ZERO],
-            accel: [
-                [-F::TWO * mu_plane, F::ZERO, F::TWO * mu_plane, F::ZERO],
-                [
-                    F::TWO * (F::ONE - mu_plane),
-                    F::TWO,
-                    F::TWO * (F::ONE + mu_plane),
-                    F::ZERO,
-                ],
-                [
-                    F::TWO * (F::ONE + mu_plane),
-                    F::TWO,
-                    F::TWO * (F::ONE - mu_plane),
-                    F::ZERO,
-                ],
-            ],
         })
     }
 

@@ -11,7 +11,8 @@
 use crate::drives::Compression;
 use crate::error::{Quantity, StepError};
 use crate::float::Float;
-use crate::forces::{solve, solve_checked, u_at, ForceSink, Forces, Update};
+use crate::forces::{u_at, ForceSink, Forces};
+use crate::recurrence::{solve, solve_checked, Update};
 use crate::length::{Fixed, Length};
 use crate::params::{Control, Params, Walls};
 use crate::state::{NoAngles, Rotation};

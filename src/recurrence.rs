@@ -1,0 +1,352 @@
+//! The O(L) force solve for fixed contact signs (sign ansatz `T = -mu sgn(v_rel) N`) and the
+//! explicit step built on it.
+//!
+//! Notation of the paper (Sec. III B), forces in units of m g, cylinders `i = 1..=L`,
+//! contact `k = 0..=L` between particle `k` and `k + 1` (0 and L+1 are the walls):
+//!
+//! * (8) horizontal balance `S_i = N_i - N_{i-1}` (holds to round-off; `S_i` is evaluated
+//!   from the plane law),
+//! * (9) vertical balance `R_i = 1 - T_i + T_{i-1}`,
+//! * (10) rotation `d omega'_i / d t' = 2 (T_{i-1} + T_i + S_i)`,
+//! * contacts `T_k = -mu_k sigma_k N_k`, `sigma_k = sgn(omega'_k + omega'_{k+1})` (walls do not
+//!   rotate, `omega'_0 = omega'_{L+1} = 0`), plane `S_i = mu' s_i R_i`, `s_i = sgn(1 - omega'_i)`.
+//!
+//! Eliminating `S_i` and `R_i` gives the first-order recurrence
+//! `N_i (1 - mu' s_i m_i) = N_{i-1} (1 - mu' s_i m_{i-1}) + mu' s_i` with `m_k = mu_k sigma_k`,
+//! i.e. `N_i = f_i N_{i-1} + g_i`. Its running products from the left give
+//! `N_k = a_k N_0 + b_k` up to the middle contact `m = L / 2`, run backwards from the right
+//! `N_k = c_k N_L + d_k`; at `k = m` the two meet, and with the control (`N_0 + N_L = C` for
+//! [`Control::Total`], `N_0 = C` for [`Control::Left`]) they close the chain with one division
+//! (two side by side for the total). The factors take only 27 values per cylinder type,
+//! tabulated in [`crate::Params`] and looked up by the three signs, so the per-cylinder loops
+//! have no division.
+//!
+//! The explicit step (time in units of `v_p / g`):
+//! `omega'_{n+1} = omega'_n + dt (2 (T_{i-1} + T_i) + 2 mu' s_i R_i)`.
+
+use crate::error::{Quantity, StepError};
+use crate::float::Float;
+use crate::forces::{ForceSink, Forces};
+use crate::length::{within, Length};
+use crate::params::{sign_slot, Control, Params, Walls};
+use crate::steppers::StepContext;
+
+/// The explicit update's coefficients, pre-multiplied by `dt`:
+/// `omega'_{n+1} = omega'_n + (2 dt (T_{i-1} + T_i) + 2 dt mu' s_i R_i)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Update<F> {
+    /// `2 dt`.
+    contacts: F,
+    /// `2 dt mu'`.
+    plane: F,
+}
+
+impl<F: Float> Update<F> {
+    pub(crate) fn new<W: Walls<F>>(p: &Params<F, W>, dt: F) -> Self {
+        let two_dt = F::TWO * dt;
+        Self {
+            contacts: two_dt,
+            plane: two_dt * p.mu_plane(),
+        }
+    }
+}
+
+/// The sign of a finite `x` (`-1`, `0`, `1`; `+-0` gives `+0`) in floating point, without a
+/// comparison that needs a select: `clamp(x 2^e 2^e, -1, 1)` ([`Float::SIGN_SCALE`] `= 2^e`
+/// lifts the least subnormal above 1), two multiplies, a min and a max, which vectorise in the
+/// lanes of `F`. An infinite `x` gives its sign; NaN (which a state never holds) would give 1,
+/// where [`sign_slot`] gives -1.
+#[inline(always)]
+fn sign<F: Float>(x: F) -> F {
+    let big = (x * F::SIGN_SCALE) * F::SIGN_SCALE;
+    let below = if big < F::ONE { big } else { F::ONE };
+    let sgn = if below > -F::ONE { below } else { -F::ONE };
+    // `+ 0` turns `-0` into `+0`, so that a zero sign gives the tables' `+0` products
+    sgn + F::ZERO
+}
+
+/// Pass 1's results, by cylinder `j < n`: the table key `9 (s+1) + 3 (sigma_l+1) +
+/// (sigma_r+1)` of its plane sign `s = sgn(1 - omega'_j)` and its contacts' signs
+/// `sigma = sgn(u)` (the walls do not rotate), and the signs `s` and `sigma_r` alone. All are
+/// small integers held in floats (exact), so that the pass vectorises in the lanes of `F`; the
+/// key sits in the low bits of `KEY_BASE + 16 key` (a power of two whose last mantissa bit
+/// weighs 1), which the sweep reads as bits.
+struct Signs<F, const L: usize> {
+    key: [F; L],
+    plane: [F; L],
+    right: [F; L],
+}
+
+impl<F: Float, const L: usize> Signs<F, L> {
+    /// Pass 1 (independent across cylinders), into `out` (in place: a returned value of this
+    /// size is copied).
+    #[inline(always)]
+    fn fill(out: &mut Self, omega: &[F; L], n: usize) {
+        let n = within::<L>(n);
+        // 16 (9 (s+1) + 3 (sigma_l+1) + (sigma_r+1)) = 208 + 144 s + 48 sigma_l + 16 sigma_r
+        let base = F::KEY_BASE + F::from_u64(208);
+        let (w48, w144) = (F::from_u64(48), F::from_u64(144));
+        // cylinder j with its left contact's sign, given its right contact's velocity
+        let mut cylinder = |j: usize, w: F, sl: F, ur: F| {
+            let j = j.min(L - 1);
+            let (s, sr) = (sign(F::ONE - w), sign(ur));
+            out.key[j] = ((base + w144 * s) + w48 * sl) + F::KEY_STEP * sr;
+            out.plane[j] = s;
+            out.right[j] = sr;
+            sr
+        };
+        // the left contact's sign is the right one's of the cylinder before
+        let mut sl = sign(omega[0]);
+        for j in 0..n - 1 {
+            let w = omega[j];
+            sl = cylinder(j, w, sl, w + omega[(j + 1).min(L - 1)]);
+        }
+        let w = omega[n - 1];
+        cylinder(n - 1, w, sl, w);
+    }
+}
+
+/// The running products of both recurrences, by contact: `N_k = coef N_0 + offs` for
+/// `k = 1..=m` and `N_k = coef N_L + offs` for `k = m+1..n-1`, at index `k - 1`.
+struct Products<F, const L: usize> {
+    coef: [F; L],
+    offs: [F; L],
+}
+
+impl<F: Float, const L: usize> Products<F, L> {
+    /// Pass 2, the serial part: both recurrences from their ends to the middle contact
+    /// `m = n / 2`, interleaved so that the two dependency chains overlap. Returns the
+    /// products and `(a, b, c, d)` with `N_m = a N_0 + b = c N_L + d`.
+    #[inline(always)]
+    fn sweep<W: Walls<F>>(pr: &mut Self, p: &Params<F, W>, keys: &[F; L], n: usize) -> [F; 4] {
+        let n = within::<L>(n);
+        let m = n / 2;
+        let (mut left, mut right) = ((F::ONE, F::ZERO), (F::ONE, F::ZERO));
+        // the key times 16, read from the float's bits
+        let key = |j: usize| (keys[j.min(L - 1)].low_bits() & 0x1f0) >> 4;
+        // one link `(a, b) -> (a f, b f + g)`, stored at index `at`
+        let mut link = |(a, b): (F, F), [f, g]: [F; 2], at: Option<usize>| {
+            let next = (a * f, b * f + g);
+            if let Some(i) = at {
+                (pr.coef[i.min(L - 1)], pr.offs[i.min(L - 1)]) = next;
+            }
+            next
+        };
+        // left cylinder j gives contact j + 1 (index j); right cylinder j gives contact j
+        // (index j - 1), except at the middle, whose contact m is the left's
+        let at_right = |j: usize| if j > m { Some(j - 1) } else { None };
+        if n == 1 {
+            right = link(right, p.single.backward[key(0)], None);
+        } else {
+            left = link(left, p.first.forward[key(0)], Some(0));
+            right = link(right, p.last.backward[key(n - 1)], at_right(n - 1));
+        }
+        for i in 1..m {
+            left = link(left, p.inner.forward[key(i)], Some(i));
+            let j = n - 1 - i;
+            right = link(right, p.inner.backward[key(j)], at_right(j));
+        }
+        if n >= 2 && n - m > m {
+            right = link(right, p.inner.backward[key(m)], None);
+        }
+        [left.0, left.1, right.0, right.1]
+    }
+}
+
+/// The closure: `a N_0 + b = c N_L + d` with `N_0 + N_L = C` (total) or `N_0 = C` (left).
+/// Two divisions side by side rather than `N_L = C - N_0`, so that neither end waits.
+#[inline(always)]
+fn close<F: Float>(control: Control, c: F, [a, b, cr, d]: [F; 4]) -> (F, F) {
+    match control {
+        Control::Total => {
+            let den = a + cr;
+            ((cr * c + (d - b)) / den, (a * c + (b - d)) / den)
+        }
+        Control::Left => (c, (a * c + (b - d)) / cr),
+    }
+}
+
+/// The wall forces `T_0 = -mu'' sigma_0 N_0`, `T_L = -mu'' sigma_L N_L` (0 for frictionless
+/// walls, at compile time).
+#[inline(always)]
+fn wall_tangentials<F: Float, W: Walls<F>, const L: usize>(
+    p: &Params<F, W>,
+    omega: &[F; L],
+    (n0, n_last): (F, F),
+    n: usize,
+) -> (F, F) {
+    if W::FRICTIONLESS {
+        return (F::ZERO, F::ZERO);
+    }
+    let n = within::<L>(n);
+    let (first, last) = if n == 1 {
+        (&p.single, &p.single)
+    } else {
+        (&p.first, &p.last)
+    };
+    (
+        first.tan_left[sign_slot(omega[0]) & 3] * n0,
+        last.tan[sign_slot(omega[n - 1]) & 3] * n_last,
+    )
+}
+
+/// Pass 3 (independent across the chain once `N_0` and `N_L` are known): each cylinder's right
+/// contact `N = coef E + offs` (`E` is `N_0` left of the middle, `N_L` right of it),
+/// `T = -mu sigma N`, then `R_i = 1 - T_i + T_{i-1}`, `S_i = mu' s_i R_i`, the acceleration and
+/// the new `omega'_i`. The left contact's `T` is carried from the cylinder before. Signs enter
+/// as `-1`, `+0` or `1`, so that `+-mu`, `+-2 dt mu'` and their zeros are the tables' products.
+struct Pass3<'a, F: Float, K, const L: usize> {
+    omega: &'a [F; L],
+    signs: &'a Signs<F, L>,
+    out: &'a mut [F; L],
+    sink: &'a mut K,
+    update: Update<F>,
+    /// `mu` (interior contacts) and `mu'`.
+    mu: F,
+    mu_plane: F,
+    /// Every `N_k >= 0`, `R_i >= 0` and new `omega'_i` finite so far (NaN fails).
+    ok: bool,
+}
+
+impl<F: Float, K: ForceSink<F, L>, const L: usize> Pass3<'_, F, K, L> {
+    /// Cylinder `j` between contacts with tangential forces `t_l` and `(n_r, t_r)`.
+    #[inline(always)]
+    fn cylinder(&mut self, j: usize, t_l: F, (n_r, t_r): (F, F)) {
+        let j = j.min(L - 1);
+        let (w, s) = (self.omega[j], self.signs.plane[j]);
+        let r = F::ONE - t_r + t_l;
+        let u = &self.update;
+        let next = w + (u.contacts * (t_l + t_r) + (u.plane * s) * r);
+        // min(N, R, 0 x next) >= 0: `x < y` selects as the processor's min does, and a NaN
+        // `0 x next` (next infinite or NaN) is kept, since the second operand wins a NaN
+        // comparison; a NaN force makes `next` NaN through `T`
+        let low = if n_r < r { n_r } else { r };
+        let z = next * F::ZERO;
+        self.ok &= (if low < z { low } else { z }) >= F::ZERO;
+        // only for the sink (dropped by the compiler for `()`)
+        let plane = (self.mu_plane * s) * r;
+        let accel = F::TWO * ((t_l + t_r) + plane);
+        self.sink.cylinder(j, n_r, t_r, r, plane, accel);
+        self.out[j] = next;
+    }
+
+    /// Cylinders `from..to`, whose right contacts are interior, with `N = coef e + offs`;
+    /// `t_l` is the first one's left contact. Returns the last one's right `T`.
+    #[inline(always)]
+    fn span(&mut self, pr: &Products<F, L>, e: F, (from, to): (usize, usize), t_l: F) -> F {
+        let mut t_l = t_l;
+        for j in from..to.min(L) {
+            let nk = pr.coef[j] * e + pr.offs[j];
+            let t = (self.mu * (F::ZERO - self.signs.right[j])) * nk;
+            self.cylinder(j, t_l, (nk, t));
+            t_l = t;
+        }
+        t_l
+    }
+}
+
+/// One force solve at angular velocities `omega` and compression `c`, writing the explicit
+/// update into `out` and the forces to `sink`. Returns `true` when every `N_k >= 0`, every
+/// `R_i >= 0` and every new angular velocity is finite.
+///
+/// Three passes over the chain: the table keys ([`keys`], independent across cylinders); the
+/// two recurrences' running products from both ends to the middle contact, the only serial
+/// pass (two chains of `n / 2` dependent multiply-adds), closed by the control (the step's
+/// only divisions); then every force and new `omega'` (`Pass3`, independent again). Work arrays
+/// on the stack: the keys (`L` bytes) and the products (`2 L` floats).
+#[inline(always)]
+pub(crate) fn solve<F: Float, W: Walls<F>, N: Length, K: ForceSink<F, L>, const L: usize>(
+    ctx: &StepContext<'_, F, W, N>,
+    c: F,
+    omega: &[F; L],
+    sink: &mut K,
+    out: &mut [F; L],
+) -> bool {
+    let p = ctx.params;
+    let n = ctx.n::<L>();
+    // each array zeroed on its own (one large memset would be `rep stosb`, which callgrind
+    // counts byte by byte)
+    let mut signs = Signs {
+        key: [F::ZERO; L],
+        plane: [F::ZERO; L],
+        right: [F::ZERO; L],
+    };
+    Signs::fill(&mut signs, omega, n);
+    let mut pr = Products {
+        coef: [F::ZERO; L],
+        offs: [F::ZERO; L],
+    };
+    let ends = Products::sweep(&mut pr, p, &signs.key, n);
+    let (n0, n_last) = close(ctx.control, c, ends);
+    let (t0, t_last) = wall_tangentials(p, omega, (n0, n_last), n);
+    sink.left_wall(n0, t0, c);
+    let mut pass = Pass3 {
+        omega,
+        signs: &signs,
+        out,
+        sink,
+        // by value: loads through `ctx` may alias `out` for all the compiler knows, and would
+        // stay in the loops
+        update: *ctx.update,
+        mu: p.mu(),
+        mu_plane: p.mu_plane(),
+        ok: n0 >= F::ZERO,
+    };
+    let m = n / 2;
+    let t_l = pass.span(&pr, n0, (0, m), t0);
+    let t_l = pass.span(&pr, n_last, (m, n - 1), t_l);
+    pass.cylinder(n - 1, t_l, (n_last, t_last));
+    pass.ok
+}
+
+/// [`solve`], with the failure named by [`diagnose`]: the sign ansatz's forces at `omega`.
+#[inline(always)]
+pub(crate) fn solve_checked<
+    F: Float,
+    W: Walls<F>,
+    N: Length,
+    K: ForceSink<F, L>,
+    const L: usize,
+>(
+    ctx: &StepContext<'_, F, W, N>,
+    c: F,
+    omega: &[F; L],
+    sink: &mut K,
+    out: &mut [F; L],
+) -> Result<(), StepError> {
+    if solve(ctx, c, omega, sink, out) {
+        Ok(())
+    } else {
+        Err(diagnose(ctx, c, omega))
+    }
+}
+
+/// Names the first violation of a solve that failed (cold path: recomputes with a
+/// [`Forces`]): a non-finite compression, force or new `omega'`, else the first negative
+/// `N_k` or `R_i` ([`Forces::admissible`], strict).
+#[cold]
+#[inline(never)]
+pub(crate) fn diagnose<F: Float, W: Walls<F>, N: Length, const L: usize>(
+    ctx: &StepContext<'_, F, W, N>,
+    c: F,
+    omega: &[F; L],
+) -> StepError {
+    let mut f = Forces::default();
+    let mut next = *omega;
+    if c.is_finite() {
+        solve(ctx, c, omega, &mut f, &mut next);
+    } else {
+        f.compression = c;
+    }
+    let n = ctx.n::<L>();
+    let checked = f.finite(&next, ctx.time, n);
+    match checked.and_then(|()| f.admissible(F::ZERO, ctx.time, n)) {
+        Err(e) => e,
+        // unreachable for a failed solve; named as the new velocities then
+        Ok(()) => StepError::NotFinite {
+            quantity: Quantity::Omega,
+            index: 1,
+            time: ctx.time.to_f64(),
+        },
+    }
+}
