@@ -57,9 +57,6 @@ pub trait Float:
     const KEY_BASE: Self;
     /// 16, the weight of one key step in `KEY_BASE + 16 k`.
     const KEY_STEP: Self;
-    /// `2^600` (f64) or `2^80` (f32): its square times the least subnormal exceeds 1, so that
-    /// `x SIGN_SCALE SIGN_SCALE` clamped to `[-1, 1]` is the sign of `x`.
-    const SIGN_SCALE: Self;
     /// Cosine, through `libm`.
     fn cos(self) -> Self;
     /// Sine, through `libm`.
@@ -90,7 +87,7 @@ pub trait Float:
 }
 
 macro_rules! impl_float {
-    ($t:ty, $scale:expr, $cos:path, $sin:path, $tanh:path, $ln:path, $ln1p:path, $expm1:path, $exp:path, $abs:path, $sqrt:path) => {
+    ($t:ty, $cos:path, $sin:path, $tanh:path, $ln:path, $ln1p:path, $expm1:path, $exp:path, $abs:path, $sqrt:path) => {
         impl Float for $t {
             const ZERO: Self = 0.0;
             const ONE: Self = 1.0;
@@ -100,7 +97,6 @@ macro_rules! impl_float {
             const EPSILON: Self = <$t>::EPSILON;
             const KEY_BASE: Self = 1.0 / <$t>::EPSILON;
             const KEY_STEP: Self = 16.0;
-            const SIGN_SCALE: Self = $scale;
 
             #[inline(always)]
             fn from_f64(x: f64) -> Self {
@@ -164,7 +160,6 @@ macro_rules! impl_float {
 
 impl_float!(
     f64,
-    4.149515568880993e180, // 2^600
     libm::cos,
     libm::sin,
     libm::tanh,
@@ -177,7 +172,6 @@ impl_float!(
 );
 impl_float!(
     f32,
-    1.2089258e24, // 2^80
     libm::cosf,
     libm::sinf,
     libm::tanhf,

@@ -15,9 +15,9 @@ use crate::drives::{Compression, Constant};
 use crate::error::{ParamError, Quantity, StepError};
 use crate::float::Float;
 use crate::forces::{ForceSink, Forces};
-use crate::recurrence::{solve_checked, Update};
 use crate::length::Length;
 use crate::params::{positive, Control, Frictionless, Params, Walls};
+use crate::recurrence::{solve_checked, Update};
 use crate::state::{Rotation, State};
 use crate::steppers::{StepContext, Stepper};
 

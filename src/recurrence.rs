@@ -51,18 +51,16 @@ impl<F: Float> Update<F> {
     }
 }
 
-/// The sign of a finite `x` (`-1`, `0`, `1`; `+-0` gives `+0`) in floating point, without a
-/// comparison that needs a select: `clamp(x 2^e 2^e, -1, 1)` ([`Float::SIGN_SCALE`] `= 2^e`
-/// lifts the least subnormal above 1), two multiplies, a min and a max, which vectorise in the
-/// lanes of `F`. An infinite `x` gives its sign; NaN (which a state never holds) would give 1,
-/// where [`sign_slot`] gives -1.
+/// The sign of `x` (`-1`, `0`, `1`; `+-0` gives `+0`, NaN gives `0`) in floating point:
+/// `(x > 0) - (x < 0)`, two compares and two selects, which vectorise in the lanes of `F`.
+/// (A clamp `clamp(x 2^600 2^600, -1, 1)` takes one instruction less per lane, but the
+/// compiler turns its selects into branches in the unvectorised loops of short chains, and
+/// their mispredictions cost more than the whole pass.)
 #[inline(always)]
 fn sign<F: Float>(x: F) -> F {
-    let big = (x * F::SIGN_SCALE) * F::SIGN_SCALE;
-    let below = if big < F::ONE { big } else { F::ONE };
-    let sgn = if below > -F::ONE { below } else { -F::ONE };
-    // `+ 0` turns `-0` into `+0`, so that a zero sign gives the tables' `+0` products
-    sgn + F::ZERO
+    let pos = if x > F::ZERO { F::ONE } else { F::ZERO };
+    let neg = if x < F::ZERO { F::ONE } else { F::ZERO };
+    pos - neg
 }
 
 /// Pass 1's results, by cylinder `j < n`: the table key `9 (s+1) + 3 (sigma_l+1) +

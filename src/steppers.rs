@@ -12,9 +12,9 @@ use crate::drives::Compression;
 use crate::error::{Quantity, StepError};
 use crate::float::Float;
 use crate::forces::{u_at, ForceSink, Forces};
-use crate::recurrence::{solve, solve_checked, Update};
 use crate::length::{Fixed, Length};
 use crate::params::{Control, Params, Walls};
+use crate::recurrence::{solve, solve_checked, Update};
 use crate::state::{NoAngles, Rotation};
 
 /// What a stepper sees of the chain for one step.
