@@ -21,35 +21,6 @@ fn compression<F: Float>(l: usize) -> F {
     F::from_f64(l as f64 * 0.02 + 0.5)
 }
 
-/// The floor: a dependent chain of two multiply-adds per cylinder (`x = x a_i + b_i;
-/// x = x c_i + d_i`), written like the kernel (no fused multiply-add).
-fn floor<F: Float, const L: usize>(x0: F, a: &[F; L], b: &[F; L], c: &[F; L], d: &[F; L]) -> F {
-    let mut x = x0;
-    for i in 0..L {
-        x = x * a[i] + b[i];
-        x = x * c[i] + d[i];
-    }
-    x
-}
-
-/// The critical-path floor of the two-ended solve: two independent chains of one multiply and
-/// one add over `L / 2` cylinders each (`x = x a_i + b_i` from the left, `y = y c_i + d_i`
-/// from the right), the latency that no order of the step's independent work can go below.
-fn floor_critical<F: Float, const L: usize>(
-    x0: F,
-    a: &[F; L],
-    b: &[F; L],
-    c: &[F; L],
-    d: &[F; L],
-) -> F {
-    let (mut x, mut y) = (x0, x0);
-    for i in 0..L / 2 {
-        x = x * a[i] + b[i];
-        y = y * c[L - 1 - i] + d[L - 1 - i];
-    }
-    x + y
-}
-
 fn bench_size<F: Float, const L: usize>(cr: &mut Criterion, ty: &str) {
     let p = Params::<F>::new(F::from_f64(0.05), F::from_f64(0.02)).unwrap();
     let dt = F::from_f64(0.01);
@@ -81,38 +52,41 @@ fn bench_size<F: Float, const L: usize>(cr: &mut Criterion, ty: &str) {
         g.finish();
     }
     {
-        let mut g = cr.benchmark_group(format!("floor/{ty}"));
-        g.throughput(Throughput::Elements(L as u64));
-        let v =
-            |k: f64| core::array::from_fn::<F, L, _>(|i| F::from_f64(k + 1e-3 * (i % 7) as f64));
-        let (a, b, cc, d) = (v(0.5), v(0.25), v(0.75), v(0.125));
-        g.bench_function(BenchmarkId::from_parameter(L), |bn| {
-            bn.iter(|| {
-                floor(
-                    black_box(F::ONE),
-                    black_box(&a),
-                    black_box(&b),
-                    black_box(&cc),
-                    black_box(&d),
-                )
-            })
-        });
-        g.finish();
-        let mut g = cr.benchmark_group(format!("floor_critical/{ty}"));
-        g.throughput(Throughput::Elements(L as u64));
-        g.bench_function(BenchmarkId::from_parameter(L), |bn| {
-            bn.iter(|| {
-                floor_critical(
-                    black_box(F::ONE),
-                    black_box(&a),
-                    black_box(&b),
-                    black_box(&cc),
-                    black_box(&d),
-                )
-            })
-        });
-        g.finish();
+        let inputs = rollchain::floors::inputs::<F, L>();
+        bench_floor(cr, "floor", ty, &inputs, rollchain::floors::serial::<F, L>);
+        bench_floor(
+            cr,
+            "floor_critical",
+            ty,
+            &inputs,
+            rollchain::floors::critical::<F, L>,
+        );
     }
+}
+
+/// One `{name}/{ty}/L` group timing a floor of `rollchain::floors` (inlined: `floor` is a
+/// function item, not a pointer).
+fn bench_floor<F: Float, const L: usize>(
+    cr: &mut Criterion,
+    name: &str,
+    ty: &str,
+    [a, b, c, d]: &[[F; L]; 4],
+    floor: impl Fn(F, &[F; L], &[F; L], &[F; L], &[F; L]) -> F,
+) {
+    let mut g = cr.benchmark_group(format!("{name}/{ty}"));
+    g.throughput(Throughput::Elements(L as u64));
+    g.bench_function(BenchmarkId::from_parameter(L), |bn| {
+        bn.iter(|| {
+            floor(
+                black_box(F::ONE),
+                black_box(a),
+                black_box(b),
+                black_box(c),
+                black_box(d),
+            )
+        })
+    });
+    g.finish();
 }
 
 /// What the optional parts cost at L = 64: angles kept, forces observed, wall friction by

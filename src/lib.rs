@@ -7,6 +7,7 @@ mod chain;
 mod drives;
 mod error;
 mod float;
+pub mod floors;
 mod fluctuating;
 mod forces;
 mod implicit;

@@ -14,6 +14,7 @@ pub mod precision;
 pub mod run;
 pub mod scenes;
 pub mod sim;
+pub mod speed;
 
 use oracle::Coefficients;
 use rollchain::Control;

@@ -157,6 +157,32 @@ enum Command {
     /// and 12-17, and table.md (the paper's features beside the simulation's).
     #[command(after_help = EXIT_CODES)]
     Experiment(ExperimentArgs),
+    /// Time the sign and stick-capturing steps at L = 4, 16, 64, 256 beside the solve's latency
+    /// floors, in one process (medians of repeated batches): ns per step and the ratios.
+    #[command(after_help = EXIT_CODES)]
+    Bench(BenchArgs),
+}
+
+#[derive(Args, Debug)]
+struct BenchArgs {
+    /// Print one JSON object (each figure keyed by L) instead of the table.
+    #[arg(long)]
+    json: bool,
+    /// Timed batches per figure (about 2 ms each); the median is reported.
+    #[arg(long, default_value_t = 15, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    repeats: u32,
+}
+
+fn bench(a: BenchArgs) -> Result<(), Failure> {
+    use rollchain_host::speed;
+    let repeats = a.repeats as usize;
+    let rows = speed::run(repeats);
+    if a.json {
+        println!("{}", speed::json(&rows, repeats));
+    } else {
+        print!("{}", speed::table(&rows));
+    }
+    Ok(())
 }
 
 #[derive(Args, Debug)]
@@ -670,6 +696,7 @@ fn main() -> ExitCode {
         Command::Precision(a) => precision(a),
         Command::Analyze(a) => analyze(a),
         Command::Experiment(a) => experiment(a),
+        Command::Bench(a) => bench(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

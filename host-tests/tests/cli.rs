@@ -1065,3 +1065,42 @@ fn experiment_writes_angles_figures_and_table() {
         "{printed:?} not in\n{table}"
     );
 }
+
+/// `rollchain bench --json`: one object with every figure keyed by each L of the report, each
+/// a positive finite time, and the ratios that follow from them (to round-off); no timing is
+/// asserted (speed is measured, not tested). `--repeats 0` is refused by name.
+#[test]
+fn bench_json_has_every_figure_by_length() {
+    let out = rollchain(&["bench", "--json", "--repeats", "1"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v = json_of(&out);
+    let keys = [
+        "sign_ns",
+        "implicit_ns",
+        "floor_serial_ns",
+        "floor_critical_ns",
+    ];
+    for l in ["4", "16", "64", "256"] {
+        let at = |k: &str| v[k][l].as_f64().unwrap_or(f64::NAN);
+        for k in keys {
+            assert!(at(k).is_finite() && at(k) > 0.0, "{k}[{l}] = {}", at(k));
+        }
+        let ratio = at("sign_ns") / at("floor_critical_ns");
+        assert!(
+            (at("sign_over_critical") - ratio).abs() <= 1e-12 * ratio,
+            "L = {l}"
+        );
+        let ratio = at("implicit_ns") / at("sign_ns");
+        assert!(
+            (at("implicit_over_sign") - ratio).abs() <= 1e-12 * ratio,
+            "L = {l}"
+        );
+    }
+    let refused = rollchain(&["bench", "--repeats", "0"]);
+    assert_eq!(refused.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("--repeats"));
+}

@@ -1,0 +1,170 @@
+//! `rollchain bench`: the step's cost on this machine, in one process, beside the latency
+//! floors of the solve measured in the same run (`rollchain::floors`), so that the ratios can
+//! be compared between machines.
+//!
+//! Scene (the kernel's `benches/step.rs`): f64, `mu = 0.05`, `mu' = 0.02`, frictionless walls,
+//! total compression `0.02 L + 0.5` (m g), `dt' = 0.01`, steady (2000 steps from rest first),
+//! angles not kept. Each figure is the median over `repeats` timed batches of about
+//! [`BATCH_NS`] of ns per step (per call for the floors).
+
+use rollchain::{floors, Chain, Constant, Control, Implicit, Params, Sign, Stepper};
+use std::hint::black_box;
+use std::time::Instant;
+
+/// The chain lengths of the report.
+pub const LENGTHS: [usize; 4] = [4, 16, 64, 256];
+
+/// Target duration of one timed batch (ns).
+pub const BATCH_NS: f64 = 2e6;
+
+/// One chain length's figures: medians, ns per step or per floor call.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Row {
+    pub cylinders: usize,
+    pub sign_ns: f64,
+    pub implicit_ns: f64,
+    pub floor_serial_ns: f64,
+    pub floor_critical_ns: f64,
+}
+
+impl Row {
+    /// The sign step over the critical-path floor (target: 3 at L >= 64).
+    pub fn sign_over_critical(&self) -> f64 {
+        self.sign_ns / self.floor_critical_ns
+    }
+    /// The stick-capturing step over the sign step (target: 3).
+    pub fn implicit_over_sign(&self) -> f64 {
+        self.implicit_ns / self.sign_ns
+    }
+}
+
+/// The median of `repeats` batches of `f` (ns per call), each batch sized from a first
+/// calibration run to last about [`BATCH_NS`].
+pub fn median_ns(repeats: usize, mut f: impl FnMut()) -> f64 {
+    let mut calls = 1u64;
+    loop {
+        let t = Instant::now();
+        for _ in 0..calls {
+            f();
+        }
+        let ns = t.elapsed().as_nanos() as f64;
+        if ns >= BATCH_NS / 4.0 || calls >= 1 << 30 {
+            calls = ((calls as f64) * BATCH_NS / ns.max(1.0)).ceil().max(1.0) as u64;
+            break;
+        }
+        calls *= 4;
+    }
+    let mut per_call: Vec<f64> = (0..repeats.max(1))
+        .map(|_| {
+            let t = Instant::now();
+            for _ in 0..calls {
+                f();
+            }
+            t.elapsed().as_nanos() as f64 / calls as f64
+        })
+        .collect();
+    per_call.sort_by(f64::total_cmp);
+    per_call[per_call.len() / 2]
+}
+
+/// ns per step of stepper `m` on the bench scene of `L` cylinders.
+fn step_ns<M: Stepper<f64, L>, const L: usize>(m: M, repeats: usize) -> f64 {
+    let p = Params::new(0.05, 0.02).expect("fixed coefficients");
+    let c = Constant::new(0.02 * L as f64 + 0.5).expect("fixed compression");
+    let mut chain = Chain::<f64, L>::new(p, Control::Total, c, 0.01)
+        .expect("fixed scene")
+        .with_stepper(m);
+    chain.run(2000).expect("the bench scene is admissible");
+    median_ns(repeats, || {
+        // admissible at every step (the scene is steady); an error would show as a fast step
+        let _ = black_box(&mut chain).step();
+    })
+}
+
+/// Both floors for `L` (ns per call).
+fn floors_ns<const L: usize>(repeats: usize) -> (f64, f64) {
+    let [a, b, c, d] = floors::inputs::<f64, L>();
+    let serial = median_ns(repeats, || {
+        black_box(floors::serial(
+            black_box(1.0),
+            black_box(&a),
+            black_box(&b),
+            black_box(&c),
+            black_box(&d),
+        ));
+    });
+    let critical = median_ns(repeats, || {
+        black_box(floors::critical(
+            black_box(1.0),
+            black_box(&a),
+            black_box(&b),
+            black_box(&c),
+            black_box(&d),
+        ));
+    });
+    (serial, critical)
+}
+
+fn row<const L: usize>(repeats: usize) -> Row {
+    let (floor_serial_ns, floor_critical_ns) = floors_ns::<L>(repeats);
+    Row {
+        cylinders: L,
+        sign_ns: step_ns::<_, L>(Sign, repeats),
+        implicit_ns: step_ns::<_, L>(Implicit::<L>::default(), repeats),
+        floor_serial_ns,
+        floor_critical_ns,
+    }
+}
+
+/// The whole report, one row per length of [`LENGTHS`], `repeats` batches per figure.
+pub fn run(repeats: usize) -> Vec<Row> {
+    vec![
+        row::<4>(repeats),
+        row::<16>(repeats),
+        row::<64>(repeats),
+        row::<256>(repeats),
+    ]
+}
+
+/// The report as one JSON object: each figure keyed by L (`{"sign_ns": {"4": ...}, ...}`), and
+/// the ratios.
+pub fn json(rows: &[Row], repeats: usize) -> serde_json::Value {
+    let by_l = |f: &dyn Fn(&Row) -> f64| {
+        serde_json::Value::Object(
+            rows.iter()
+                .map(|r| (r.cylinders.to_string(), f(r).into()))
+                .collect(),
+        )
+    };
+    serde_json::json!({
+        "scene": "f64, mu = 0.05, mu' = 0.02, total 0.02 L + 0.5, dt' = 0.01, steady",
+        "repeats": repeats,
+        "sign_ns": by_l(&|r| r.sign_ns),
+        "implicit_ns": by_l(&|r| r.implicit_ns),
+        "floor_serial_ns": by_l(&|r| r.floor_serial_ns),
+        "floor_critical_ns": by_l(&|r| r.floor_critical_ns),
+        "sign_over_critical": by_l(&|r| r.sign_over_critical()),
+        "implicit_over_sign": by_l(&|r| r.implicit_over_sign()),
+    })
+}
+
+/// The report as a markdown table.
+pub fn table(rows: &[Row]) -> String {
+    let mut s = String::from(
+        "| L | sign (ns) | implicit (ns) | floor serial (ns) | floor critical (ns) | sign / critical | implicit / sign |\n\
+         |---:|---:|---:|---:|---:|---:|---:|\n",
+    );
+    for r in rows {
+        s += &format!(
+            "| {} | {:.1} | {:.1} | {:.1} | {:.1} | {:.2} | {:.2} |\n",
+            r.cylinders,
+            r.sign_ns,
+            r.implicit_ns,
+            r.floor_serial_ns,
+            r.floor_critical_ns,
+            r.sign_over_critical(),
+            r.implicit_over_sign()
+        );
+    }
+    s
+}
