@@ -12,8 +12,8 @@
 use core::hint::black_box;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use rollchain::{
-    Chain, Compression, Constant, Control, Float, Fluctuating, Forces, Implicit, Oscillating,
-    Params, Ramp, Regularized, Stepper, WallFriction,
+    Chain, Compression, Constant, Control, Ensemble, Float, Fluctuating, Forces, Implicit,
+    Oscillating, Params, Ramp, Regularized, Stepper, WallFriction,
 };
 use std::time::Duration;
 
@@ -274,7 +274,40 @@ fn length_group<const N: usize, M: Stepper<f64, N>, H: Stepper<f64, 256>>(
     g.finish();
 }
 
+/// `K = 8` chains of `L` cylinders: an [`Ensemble`] (lanes side by side) against eight
+/// [`Chain`]s stepped one after another, on the bench scene with lane `k`'s compression raised
+/// by `0.01 k`; throughput in cylinder-steps (`8 L` per iteration).
+fn bench_ensemble<const L: usize>(cr: &mut Criterion) {
+    const K: usize = 8;
+    let p = [Params::<f64>::new(0.05, 0.02).unwrap(); K];
+    let c: [Constant<f64>; K] =
+        core::array::from_fn(|k| Constant::new(compression::<f64>(L) + 0.01 * k as f64).unwrap());
+    let mut ensemble = Ensemble::<f64, L, K>::new(p, Control::Total, c, 0.01).unwrap();
+    ensemble.run(2000).unwrap();
+    let mut chains: Vec<Chain<f64, L>> = (0..K)
+        .map(|k| Chain::new(p[k], Control::Total, c[k], 0.01).unwrap())
+        .collect();
+    for chain in &mut chains {
+        chain.run(2000).unwrap();
+    }
+    let mut g = cr.benchmark_group(format!("ensemble/sign/{L}"));
+    g.throughput(Throughput::Elements((K * L) as u64));
+    g.bench_function("ensemble8", |bn| {
+        bn.iter(|| black_box(&mut ensemble).step().unwrap())
+    });
+    g.bench_function("chains8", |bn| {
+        bn.iter(|| {
+            for chain in black_box(&mut chains).iter_mut() {
+                chain.step().unwrap();
+            }
+        })
+    });
+    g.finish();
+}
+
 fn benches(c: &mut Criterion) {
+    bench_ensemble::<16>(c);
+    bench_ensemble::<64>(c);
     bench_length_pair::<4>(c);
     bench_length_pair::<16>(c);
     bench_length_pair::<64>(c);

@@ -1,5 +1,6 @@
 //! Runs a fixed number of sign-ansatz steps, for instruction counts:
-//! `valgrind --tool=callgrind target/release/examples/steps 256 5000 [f32]` (instructions per
+//! `valgrind --tool=callgrind target/release/examples/steps 256 5000 [f32 | ensemble8]`
+//! (`ensemble8`: eight lanes in an `Ensemble`, L = 16 or 64; instructions per
 //! step = (total - total at 0 steps) / steps; per cylinder: divide by L). The bench scene:
 //! `mu = 0.05`, `mu' = 0.02`, total `0.02 L + 0.5`, `dt' = 0.01`, from rest.
 use rollchain::{Chain, Constant, Control, Float, Params};
@@ -13,6 +14,16 @@ fn run<F: Float, const L: usize>(steps: u64) -> f64 {
         chain.step().unwrap();
     }
     chain.omega().iter().map(|w| w.to_f64()).sum()
+}
+
+/// Eight lanes of the scene in an `Ensemble` (lane k's compression raised by 0.01 k).
+fn ensemble<const L: usize>(steps: u64) -> f64 {
+    let p = [Params::new(0.05, 0.02).unwrap(); 8];
+    let c: [Constant<f64>; 8] =
+        core::array::from_fn(|k| Constant::new(L as f64 * 0.02 + 0.5 + 0.01 * k as f64).unwrap());
+    let mut e = rollchain::Ensemble::<f64, L, 8>::new(p, Control::Total, c, 0.01).unwrap();
+    e.run(steps).unwrap();
+    e.lane(7).iter().sum()
 }
 
 fn sized<F: Float>(l: usize, steps: u64) -> Option<f64> {
@@ -32,6 +43,11 @@ fn main() {
     let steps: u64 = args.next().and_then(|a| a.parse().ok()).unwrap_or(100_000);
     let s = match args.next().as_deref() {
         Some("f32") => sized::<f32>(l, steps),
+        Some("ensemble8") => match l {
+            16 => Some(ensemble::<16>(steps)),
+            64 => Some(ensemble::<64>(steps)),
+            _ => None,
+        },
         _ => sized::<f64>(l, steps),
     };
     match s {

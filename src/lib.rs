@@ -5,6 +5,7 @@
 
 mod chain;
 mod drives;
+mod ensemble;
 mod error;
 mod float;
 pub mod floors;
@@ -25,6 +26,7 @@ pub use chain::Chain;
 #[cfg(feature = "micromath")]
 pub use drives::Micromath;
 pub use drives::{Compression, Constant, Libm, Oscillating, PiecewiseLinear, Trig};
+pub use ensemble::{Ensemble, LaneError};
 pub use error::{ParamError, ParamProblem, Quantity, StepError};
 pub use float::Float;
 pub use fluctuating::Fluctuating;

@@ -28,7 +28,7 @@ use crate::error::{Quantity, StepError};
 use crate::float::Float;
 use crate::forces::{ForceSink, Forces};
 use crate::length::{within, Length};
-use crate::params::{sign_slot, Control, Params, Walls};
+use crate::params::{sign_slot, Control, Params, Recurrence, Walls};
 use crate::steppers::StepContext;
 
 /// The explicit update's coefficients, pre-multiplied by `dt`:
@@ -57,7 +57,7 @@ impl<F: Float> Update<F> {
 /// compiler turns its selects into branches in the unvectorised loops of short chains, and
 /// their mispredictions cost more than the whole pass.)
 #[inline(always)]
-fn sign<F: Float>(x: F) -> F {
+pub(crate) fn sign<F: Float>(x: F) -> F {
     let pos = if x > F::ZERO { F::ONE } else { F::ZERO };
     let neg = if x < F::ZERO { F::ONE } else { F::ZERO };
     pos - neg
@@ -81,16 +81,10 @@ impl<F: Float, const L: usize> Signs<F, L> {
     #[inline(always)]
     fn fill(out: &mut Self, omega: &[F; L], n: usize) {
         let n = within::<L>(n);
-        // 16 (9 (s+1) + 3 (sigma_l+1) + (sigma_r+1)) = 208 + 144 s + 48 sigma_l + 16 sigma_r
-        let base = F::KEY_BASE + F::from_u64(208);
-        let (w48, w144) = (F::from_u64(48), F::from_u64(144));
-        // cylinder j with its left contact's sign, given its right contact's velocity
         let mut cylinder = |j: usize, w: F, sl: F, ur: F| {
             let j = j.min(L - 1);
-            let (s, sr) = (sign(F::ONE - w), sign(ur));
-            out.key[j] = ((base + w144 * s) + w48 * sl) + F::KEY_STEP * sr;
-            out.plane[j] = s;
-            out.right[j] = sr;
+            let (key, s, sr) = cylinder_signs(w, sl, ur);
+            (out.key[j], out.plane[j], out.right[j]) = (key, s, sr);
             sr
         };
         // the left contact's sign is the right one's of the cylinder before
@@ -104,6 +98,114 @@ impl<F: Float, const L: usize> Signs<F, L> {
     }
 }
 
+/// Pass 1's element: the key `KEY_BASE + 16 (9 (s+1) + 3 (sigma_l+1) + (sigma_r+1))`, `s` and
+/// `sigma_r` of a cylinder with velocity `w`, left contact sign `sl` and right contact
+/// velocity `ur`. `16 (..) = 208 + 144 s + 48 sigma_l + 16 sigma_r`.
+#[inline(always)]
+pub(crate) fn cylinder_signs<F: Float>(w: F, sl: F, ur: F) -> (F, F, F) {
+    let (s, sr) = (sign(F::ONE - w), sign(ur));
+    let base = F::KEY_BASE + F::from_u64(208);
+    let key = ((base + F::from_u64(144) * s) + F::from_u64(48) * sl) + F::KEY_STEP * sr;
+    (key, s, sr)
+}
+
+/// The table index in a key of [`cylinder_signs`] (its low bits: 16 times the index).
+#[inline(always)]
+pub(crate) fn table_key<F: Float>(key: F) -> usize {
+    (key.low_bits() & 0x1f0) >> 4
+}
+
+/// Pass 2's element, one link of a recurrence: `(a, b) -> (a f, b f + g)`.
+#[inline(always)]
+pub(crate) fn link<F: Float>((a, b): (F, F), [f, g]: [F; 2]) -> (F, F) {
+    (a * f, b * f + g)
+}
+
+/// Which of a chain's four recurrence tables a cylinder uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Table {
+    /// The one cylinder of `n = 1`.
+    Single,
+    /// Cylinder 1 (the left wall beside it).
+    First,
+    /// Cylinder `n` (the right wall beside it).
+    Last,
+    /// Both neighbours cylinders.
+    Inner,
+}
+
+impl Table {
+    #[inline(always)]
+    pub(crate) fn of<F: Float, W: Walls<F>>(self, p: &Params<F, W>) -> &Recurrence<F> {
+        match self {
+            Table::Single => &p.single,
+            Table::First => &p.first,
+            Table::Last => &p.last,
+            Table::Inner => &p.inner,
+        }
+    }
+}
+
+/// What pass 2 does with each link ([`links`]): a trait rather than a closure, so that its
+/// body is always inlined (an ensemble's is a loop over the lanes).
+pub(crate) trait Links {
+    /// Cylinder `j`'s link of the left recurrence (`forward`) or the right one, with `table`,
+    /// its product kept at index `at`.
+    fn visit(&mut self, forward: bool, j: usize, table: Table, at: Option<usize>);
+}
+
+/// Pass 2's links in their order: both recurrences from their ends to the middle contact
+/// `m = n / 2`, interleaved so that the two dependency chains overlap; `forward` for the left
+/// one (cylinder `j` gives contact `j + 1`), else the right one (cylinder `j` gives contact
+/// `j`). `at` is where the product of contact `k` is kept (index `k - 1`), `None` for the
+/// right one's middle contact (the left's) and for `n = 1`.
+#[inline(always)]
+pub(crate) fn links(n: usize, visit: &mut impl Links) {
+    let m = n / 2;
+    let at_right = |j: usize| if j > m { Some(j - 1) } else { None };
+    if n <= 1 {
+        visit.visit(false, 0, Table::Single, None);
+        return;
+    }
+    visit.visit(true, 0, Table::First, Some(0));
+    visit.visit(false, n - 1, Table::Last, at_right(n - 1));
+    for i in 1..m {
+        visit.visit(true, i, Table::Inner, Some(i));
+        let j = n - 1 - i;
+        visit.visit(false, j, Table::Inner, at_right(j));
+    }
+    if n - m > m {
+        visit.visit(false, m, Table::Inner, None);
+    }
+}
+
+/// Pass 3's contact element: `N = a e + b` and `T = -mu sigma_r N` (`mu (0 - sigma_r)`: `+0`
+/// for a zero sign, as the tables).
+#[inline(always)]
+pub(crate) fn contact<F: Float>(mu: F, (a, b): (F, F), e: F, sr: F) -> (F, F) {
+    let nk = a * e + b;
+    (nk, (mu * (F::ZERO - sr)) * nk)
+}
+
+/// Pass 3's cylinder element: `R = 1 - T_r + T_l` and the new
+/// `omega' = w + (2 dt (T_l + T_r) + 2 dt mu' s R)`, and whether `min(N_r, R, 0 x omega') >= 0`
+/// (`x < y` selects as the processor's min does; a NaN `0 x omega'`, from an infinite or NaN
+/// `omega'`, is kept since the second operand wins a NaN comparison; a NaN force makes
+/// `omega'` NaN through `T`). Returns `(omega', R, ok)`.
+#[inline(always)]
+pub(crate) fn advance_cylinder<F: Float>(
+    u: &Update<F>,
+    (w, s): (F, F),
+    t_l: F,
+    (n_r, t_r): (F, F),
+) -> (F, F, bool) {
+    let r = F::ONE - t_r + t_l;
+    let next = w + (u.contacts * (t_l + t_r) + (u.plane * s) * r);
+    let low = if n_r < r { n_r } else { r };
+    let z = next * F::ZERO;
+    (next, r, (if low < z { low } else { z }) >= F::ZERO)
+}
+
 /// The running products of both recurrences, by contact: `N_k = coef N_0 + offs` for
 /// `k = 1..=m` and `N_k = coef N_L + offs` for `k = m+1..n-1`, at index `k - 1`.
 struct Products<F, const L: usize> {
@@ -112,49 +214,55 @@ struct Products<F, const L: usize> {
 }
 
 impl<F: Float, const L: usize> Products<F, L> {
-    /// Pass 2, the serial part: both recurrences from their ends to the middle contact
-    /// `m = n / 2`, interleaved so that the two dependency chains overlap. Returns the
-    /// products and `(a, b, c, d)` with `N_m = a N_0 + b = c N_L + d`.
+    /// Pass 2, the serial part ([`links`]), into `pr`. Returns `(a, b, c, d)` with
+    /// `N_m = a N_0 + b = c N_L + d`.
     #[inline(always)]
     fn sweep<W: Walls<F>>(pr: &mut Self, p: &Params<F, W>, keys: &[F; L], n: usize) -> [F; 4] {
         let n = within::<L>(n);
-        let m = n / 2;
-        let (mut left, mut right) = ((F::ONE, F::ZERO), (F::ONE, F::ZERO));
-        // the key times 16, read from the float's bits
-        let key = |j: usize| (keys[j.min(L - 1)].low_bits() & 0x1f0) >> 4;
-        // one link `(a, b) -> (a f, b f + g)`, stored at index `at`
-        let mut link = |(a, b): (F, F), [f, g]: [F; 2], at: Option<usize>| {
-            let next = (a * f, b * f + g);
-            if let Some(i) = at {
-                (pr.coef[i.min(L - 1)], pr.offs[i.min(L - 1)]) = next;
-            }
-            next
+        let one = (F::ONE, F::ZERO);
+        let mut sweep = Sweep {
+            p,
+            keys,
+            pr,
+            left: one,
+            right: one,
         };
-        // left cylinder j gives contact j + 1 (index j); right cylinder j gives contact j
-        // (index j - 1), except at the middle, whose contact m is the left's
-        let at_right = |j: usize| if j > m { Some(j - 1) } else { None };
-        if n == 1 {
-            right = link(right, p.single.backward[key(0)], None);
+        links(n, &mut sweep);
+        [sweep.left.0, sweep.left.1, sweep.right.0, sweep.right.1]
+    }
+}
+
+/// Pass 2 of one chain: the tables, the keys, the products, and both recurrences' running
+/// `(a, b)`.
+struct Sweep<'a, F: Float, W: Walls<F>, const L: usize> {
+    p: &'a Params<F, W>,
+    keys: &'a [F; L],
+    pr: &'a mut Products<F, L>,
+    left: (F, F),
+    right: (F, F),
+}
+
+impl<F: Float, W: Walls<F>, const L: usize> Links for Sweep<'_, F, W, L> {
+    #[inline(always)]
+    fn visit(&mut self, forward: bool, j: usize, table: Table, at: Option<usize>) {
+        let (t, k) = (table.of(self.p), table_key(self.keys[j.min(L - 1)]) & 31);
+        let next = if forward {
+            self.left = link(self.left, t.forward[k]);
+            self.left
         } else {
-            left = link(left, p.first.forward[key(0)], Some(0));
-            right = link(right, p.last.backward[key(n - 1)], at_right(n - 1));
+            self.right = link(self.right, t.backward[k]);
+            self.right
+        };
+        if let Some(i) = at {
+            (self.pr.coef[i.min(L - 1)], self.pr.offs[i.min(L - 1)]) = next;
         }
-        for i in 1..m {
-            left = link(left, p.inner.forward[key(i)], Some(i));
-            let j = n - 1 - i;
-            right = link(right, p.inner.backward[key(j)], at_right(j));
-        }
-        if n >= 2 && n - m > m {
-            right = link(right, p.inner.backward[key(m)], None);
-        }
-        [left.0, left.1, right.0, right.1]
     }
 }
 
 /// The closure: `a N_0 + b = c N_L + d` with `N_0 + N_L = C` (total) or `N_0 = C` (left).
 /// Two divisions side by side rather than `N_L = C - N_0`, so that neither end waits.
 #[inline(always)]
-fn close<F: Float>(control: Control, c: F, [a, b, cr, d]: [F; 4]) -> (F, F) {
+pub(crate) fn close<F: Float>(control: Control, c: F, [a, b, cr, d]: [F; 4]) -> (F, F) {
     match control {
         Control::Total => {
             let den = a + cr;
@@ -165,26 +273,25 @@ fn close<F: Float>(control: Control, c: F, [a, b, cr, d]: [F; 4]) -> (F, F) {
 }
 
 /// The wall forces `T_0 = -mu'' sigma_0 N_0`, `T_L = -mu'' sigma_L N_L` (0 for frictionless
-/// walls, at compile time).
+/// walls, at compile time), from the end cylinders' velocities (the walls do not rotate).
 #[inline(always)]
-fn wall_tangentials<F: Float, W: Walls<F>, const L: usize>(
+pub(crate) fn wall_tangentials<F: Float, W: Walls<F>>(
     p: &Params<F, W>,
-    omega: &[F; L],
+    (w_first, w_last): (F, F),
     (n0, n_last): (F, F),
     n: usize,
 ) -> (F, F) {
     if W::FRICTIONLESS {
         return (F::ZERO, F::ZERO);
     }
-    let n = within::<L>(n);
     let (first, last) = if n == 1 {
         (&p.single, &p.single)
     } else {
         (&p.first, &p.last)
     };
     (
-        first.tan_left[sign_slot(omega[0]) & 3] * n0,
-        last.tan[sign_slot(omega[n - 1]) & 3] * n_last,
+        first.tan_left[sign_slot(w_first) & 3] * n0,
+        last.tan[sign_slot(w_last) & 3] * n_last,
     )
 }
 
@@ -211,16 +318,9 @@ impl<F: Float, K: ForceSink<F, L>, const L: usize> Pass3<'_, F, K, L> {
     #[inline(always)]
     fn cylinder(&mut self, j: usize, t_l: F, (n_r, t_r): (F, F)) {
         let j = j.min(L - 1);
-        let (w, s) = (self.omega[j], self.signs.plane[j]);
-        let r = F::ONE - t_r + t_l;
-        let u = &self.update;
-        let next = w + (u.contacts * (t_l + t_r) + (u.plane * s) * r);
-        // min(N, R, 0 x next) >= 0: `x < y` selects as the processor's min does, and a NaN
-        // `0 x next` (next infinite or NaN) is kept, since the second operand wins a NaN
-        // comparison; a NaN force makes `next` NaN through `T`
-        let low = if n_r < r { n_r } else { r };
-        let z = next * F::ZERO;
-        self.ok &= (if low < z { low } else { z }) >= F::ZERO;
+        let s = self.signs.plane[j];
+        let (next, r, ok) = advance_cylinder(&self.update, (self.omega[j], s), t_l, (n_r, t_r));
+        self.ok &= ok;
         // only for the sink (dropped by the compiler for `()`)
         let plane = (self.mu_plane * s) * r;
         let accel = F::TWO * ((t_l + t_r) + plane);
@@ -234,8 +334,7 @@ impl<F: Float, K: ForceSink<F, L>, const L: usize> Pass3<'_, F, K, L> {
     fn span(&mut self, pr: &Products<F, L>, e: F, (from, to): (usize, usize), t_l: F) -> F {
         let mut t_l = t_l;
         for j in from..to.min(L) {
-            let nk = pr.coef[j] * e + pr.offs[j];
-            let t = (self.mu * (F::ZERO - self.signs.right[j])) * nk;
+            let (nk, t) = contact(self.mu, (pr.coef[j], pr.offs[j]), e, self.signs.right[j]);
             self.cylinder(j, t_l, (nk, t));
             t_l = t;
         }
@@ -247,11 +346,11 @@ impl<F: Float, K: ForceSink<F, L>, const L: usize> Pass3<'_, F, K, L> {
 /// update into `out` and the forces to `sink`. Returns `true` when every `N_k >= 0`, every
 /// `R_i >= 0` and every new angular velocity is finite.
 ///
-/// Three passes over the chain: the table keys ([`keys`], independent across cylinders); the
-/// two recurrences' running products from both ends to the middle contact, the only serial
-/// pass (two chains of `n / 2` dependent multiply-adds), closed by the control (the step's
-/// only divisions); then every force and new `omega'` (`Pass3`, independent again). Work arrays
-/// on the stack: the keys (`L` bytes) and the products (`2 L` floats).
+/// Three passes over the chain: the table keys and signs ([`Signs::fill`], independent across
+/// cylinders); the two recurrences' running products from both ends to the middle contact,
+/// the only serial pass (two chains of `n / 2` dependent multiply-adds, [`links`]), closed by
+/// the control (the step's only divisions); then every force and new `omega'` (`Pass3`,
+/// independent again). Work arrays on the stack: five of `L` floats.
 #[inline(always)]
 pub(crate) fn solve<F: Float, W: Walls<F>, N: Length, K: ForceSink<F, L>, const L: usize>(
     ctx: &StepContext<'_, F, W, N>,
@@ -276,7 +375,7 @@ pub(crate) fn solve<F: Float, W: Walls<F>, N: Length, K: ForceSink<F, L>, const 
     };
     let ends = Products::sweep(&mut pr, p, &signs.key, n);
     let (n0, n_last) = close(ctx.control, c, ends);
-    let (t0, t_last) = wall_tangentials(p, omega, (n0, n_last), n);
+    let (t0, t_last) = wall_tangentials(p, (omega[0], omega[n - 1]), (n0, n_last), n);
     sink.left_wall(n0, t0, c);
     let mut pass = Pass3 {
         omega,

@@ -2,17 +2,23 @@
 //! floors of the solve measured in the same run (`rollchain::floors`), so that the ratios can
 //! be compared between machines.
 //!
+//! The ensemble figure steps [`LANES`] chains together ([`Ensemble`]) and reports their
+//! cylinder-steps per second beside one chain's.
+//!
 //! Scene (the kernel's `benches/step.rs`): f64, `mu = 0.05`, `mu' = 0.02`, frictionless walls,
 //! total compression `0.02 L + 0.5` (m g), `dt' = 0.01`, steady (2000 steps from rest first),
 //! angles not kept. Each figure is the median over `repeats` timed batches of about
 //! [`BATCH_NS`] of ns per step (per call for the floors).
 
-use rollchain::{floors, Chain, Constant, Control, Implicit, Params, Sign, Stepper};
+use rollchain::{floors, Chain, Constant, Control, Ensemble, Implicit, Params, Sign, Stepper};
 use std::hint::black_box;
 use std::time::Instant;
 
 /// The chain lengths of the report.
 pub const LENGTHS: [usize; 4] = [4, 16, 64, 256];
+
+/// Lanes of the ensemble figure.
+pub const LANES: usize = 8;
 
 /// Target duration of one timed batch (ns).
 pub const BATCH_NS: f64 = 2e6;
@@ -25,6 +31,9 @@ pub struct Row {
     pub implicit_ns: f64,
     pub floor_serial_ns: f64,
     pub floor_critical_ns: f64,
+    /// ns per step of an [`Ensemble`] of [`LANES`] chains (lane `k`'s compression raised by
+    /// `0.01 k`).
+    pub ensemble_ns: f64,
 }
 
 impl Row {
@@ -35,6 +44,18 @@ impl Row {
     /// The stick-capturing step over the sign step (target: 3).
     pub fn implicit_over_sign(&self) -> f64 {
         self.implicit_ns / self.sign_ns
+    }
+    /// Cylinder-steps per second of one chain (sign stepper).
+    pub fn chain_cylinder_steps_per_s(&self) -> f64 {
+        self.cylinders as f64 / self.sign_ns * 1e9
+    }
+    /// Cylinder-steps per second of the ensemble, all lanes.
+    pub fn ensemble_cylinder_steps_per_s(&self) -> f64 {
+        (LANES * self.cylinders) as f64 / self.ensemble_ns * 1e9
+    }
+    /// The ensemble's throughput over one chain's (target: 3 at L = 16 and 64).
+    pub fn ensemble_over_chain(&self) -> f64 {
+        self.ensemble_cylinder_steps_per_s() / self.chain_cylinder_steps_per_s()
     }
 }
 
@@ -81,6 +102,19 @@ fn step_ns<M: Stepper<f64, L>, const L: usize>(m: M, repeats: usize) -> f64 {
     })
 }
 
+/// ns per step of an ensemble of [`LANES`] bench-scene chains of `L` cylinders.
+fn ensemble_ns<const L: usize>(repeats: usize) -> f64 {
+    let p = [Params::new(0.05, 0.02).expect("fixed coefficients"); LANES];
+    let c: [Constant<f64>; LANES] = core::array::from_fn(|k| {
+        Constant::new(0.02 * L as f64 + 0.5 + 0.01 * k as f64).expect("fixed compression")
+    });
+    let mut e = Ensemble::<f64, L, LANES>::new(p, Control::Total, c, 0.01).expect("fixed scene");
+    e.run(2000).expect("the bench scene is admissible");
+    median_ns(repeats, || {
+        let _ = black_box(&mut e).step();
+    })
+}
+
 /// Both floors for `L` (ns per call).
 fn floors_ns<const L: usize>(repeats: usize) -> (f64, f64) {
     let [a, b, c, d] = floors::inputs::<f64, L>();
@@ -113,6 +147,7 @@ fn row<const L: usize>(repeats: usize) -> Row {
         implicit_ns: step_ns::<_, L>(Implicit::<L>::default(), repeats),
         floor_serial_ns,
         floor_critical_ns,
+        ensemble_ns: ensemble_ns::<L>(repeats),
     }
 }
 
@@ -145,25 +180,32 @@ pub fn json(rows: &[Row], repeats: usize) -> serde_json::Value {
         "floor_critical_ns": by_l(&|r| r.floor_critical_ns),
         "sign_over_critical": by_l(&|r| r.sign_over_critical()),
         "implicit_over_sign": by_l(&|r| r.implicit_over_sign()),
+        "lanes": LANES,
+        "ensemble_ns": by_l(&|r| r.ensemble_ns),
+        "chain_cylinder_steps_per_s": by_l(&|r| r.chain_cylinder_steps_per_s()),
+        "ensemble_cylinder_steps_per_s": by_l(&|r| r.ensemble_cylinder_steps_per_s()),
+        "ensemble_over_chain": by_l(&|r| r.ensemble_over_chain()),
     })
 }
 
 /// The report as a markdown table.
 pub fn table(rows: &[Row]) -> String {
     let mut s = String::from(
-        "| L | sign (ns) | implicit (ns) | floor serial (ns) | floor critical (ns) | sign / critical | implicit / sign |\n\
-         |---:|---:|---:|---:|---:|---:|---:|\n",
+        "| L | sign (ns) | implicit (ns) | floor serial (ns) | floor critical (ns) | sign / critical | implicit / sign | ensemble of 8 (ns) | ensemble / chain throughput |\n\
+         |---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
     );
     for r in rows {
         s += &format!(
-            "| {} | {:.1} | {:.1} | {:.1} | {:.1} | {:.2} | {:.2} |\n",
+            "| {} | {:.1} | {:.1} | {:.1} | {:.1} | {:.2} | {:.2} | {:.1} | {:.2} |\n",
             r.cylinders,
             r.sign_ns,
             r.implicit_ns,
             r.floor_serial_ns,
             r.floor_critical_ns,
             r.sign_over_critical(),
-            r.implicit_over_sign()
+            r.implicit_over_sign(),
+            r.ensemble_ns,
+            r.ensemble_over_chain()
         );
     }
     s

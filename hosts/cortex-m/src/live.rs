@@ -59,12 +59,14 @@ pub fn run(mut syst: SYST) -> Option<(Report, SYST)> {
     let queue: &'static mut SampleQueue = cortex_m::singleton!(: SampleQueue = Queue::new())?;
     let (producer, mut consumer) = queue.split();
     cortex_m::interrupt::free(|cs| PRODUCER.borrow(cs).replace(Some(producer)));
+    // the chain is built before the first interrupt, so that the consumer starts at an empty
+    // queue (building it takes longer than one period: its tables' divisions)
+    let (mut live, mut received, mut waits) = (Live::new(), 0, 0);
     syst.set_clock_source(SystClkSource::Core);
     syst.set_reload(PERIOD_TICKS - 1);
     syst.clear_current();
     syst.enable_interrupt();
     syst.enable_counter();
-    let (mut live, mut received, mut waits) = (Live::new(), 0, 0);
     while received < LIVE_SAMPLES {
         match consumer.dequeue() {
             Some(c) => {
