@@ -170,8 +170,6 @@ pub struct Params<F: Float, W: Walls<F> = Frictionless> {
     pub(crate) last: Recurrence<F>,
     /// The single cylinder of `L = 1`.
     pub(crate) single: Recurrence<F>,
-    /// `mu' s` indexed by `s + 1`: `S_i = mu' s_i R_i`.
-    pub(crate) plane: [F; 4],
 }
 
 impl<F: Float> Params<F, Frictionless> {
@@ -216,7 +214,6 @@ impl<F: Float, W: Walls<F>> Params<F, W> {
             first: Recurrence::new(mu_wall, mu, mu_plane),
             last: Recurrence::new(mu, mu_wall, mu_plane),
             single: Recurrence::new(mu_wall, mu_wall, mu_plane),
-            plane: [-mu_plane, F::ZERO, mu_plane, F::ZERO],
         })
     }
 

@@ -96,10 +96,16 @@ fn step_ns<M: Stepper<f64, L>, const L: usize>(m: M, repeats: usize) -> f64 {
         .expect("fixed scene")
         .with_stepper(m);
     chain.run(2000).expect("the bench scene is admissible");
-    median_ns(repeats, || {
-        // admissible at every step (the scene is steady); an error would show as a fast step
-        let _ = black_box(&mut chain).step();
-    })
+    let mut failed = false;
+    let ns = median_ns(repeats, || {
+        failed |= black_box(&mut chain).step().is_err();
+    });
+    // a refused step is no step: NaN rather than a figure that only looks fast
+    if failed {
+        f64::NAN
+    } else {
+        ns
+    }
 }
 
 /// ns per step of an ensemble of [`LANES`] bench-scene chains of `L` cylinders.
@@ -110,9 +116,15 @@ fn ensemble_ns<const L: usize>(repeats: usize) -> f64 {
     });
     let mut e = Ensemble::<f64, L, LANES>::new(p, Control::Total, c, 0.01).expect("fixed scene");
     e.run(2000).expect("the bench scene is admissible");
-    median_ns(repeats, || {
-        let _ = black_box(&mut e).step();
-    })
+    let mut failed = false;
+    let ns = median_ns(repeats, || {
+        failed |= black_box(&mut e).step().is_err();
+    });
+    if failed {
+        f64::NAN
+    } else {
+        ns
+    }
 }
 
 /// Both floors for `L` (ns per call).
