@@ -15,6 +15,7 @@ pub mod run;
 pub mod scenes;
 pub mod sim;
 pub mod speed;
+pub mod sweep;
 
 use oracle::Coefficients;
 use rollchain::Control;

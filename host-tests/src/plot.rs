@@ -96,7 +96,7 @@ pub fn stroke(k: usize) -> (RGBColor, f64, bool) {
     (PALETTE[k % PALETTE.len()], width, k % 2 == 1)
 }
 
-type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
+pub(crate) type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
 
 /// A figure could not be drawn or written.
 #[derive(Debug, thiserror::Error)]
@@ -109,21 +109,21 @@ pub enum PlotError {
     File(#[from] crate::files::FileError),
 }
 
-fn err(e: impl std::fmt::Display) -> PlotError {
+pub(crate) fn err(e: impl std::fmt::Display) -> PlotError {
     PlotError::Draw(e.to_string())
 }
 
 /// Drawing units for `v` px.
-fn px(v: f64) -> u32 {
+pub(crate) fn px(v: f64) -> u32 {
     (v * SCALE as f64).round() as u32
 }
 
-fn font(size: f64) -> TextStyle<'static> {
+pub(crate) fn font(size: f64) -> TextStyle<'static> {
     ("sans-serif", px(size)).into()
 }
 
 /// A tick label with at most `digits` decimals and no negative zero.
-fn tick(v: f64, digits: usize) -> String {
+pub(crate) fn tick(v: f64, digits: usize) -> String {
     let text = format!("{v:.digits$}");
     let text = if text.contains('.') {
         text.trim_end_matches('0').trim_end_matches('.').to_string()
@@ -244,7 +244,7 @@ fn subscript_text(text: &str) -> String {
 }
 
 /// Draws a `w x h` px figure with `draw` and writes it to `path`.
-fn render(
+pub(crate) fn render(
     path: &Path,
     (w, h): (u32, u32),
     draw: impl FnOnce(&Area) -> Result<(), PlotError>,
@@ -268,7 +268,12 @@ fn render(
 }
 
 /// One centred line of text at the top of `area`; returns the rest.
-fn banner<'a>(area: &Area<'a>, text: &str, size: f64, grey: bool) -> Result<Area<'a>, PlotError> {
+pub(crate) fn banner<'a>(
+    area: &Area<'a>,
+    text: &str,
+    size: f64,
+    grey: bool,
+) -> Result<Area<'a>, PlotError> {
     let (top, rest) = area.split_vertically(px(1.6 * size));
     let (w, h) = top.dim_in_pixel();
     let colour = if grey { RGBColor(80, 80, 80) } else { BLACK };
@@ -287,13 +292,13 @@ const ABOVE: f64 = 6.0;
 const BELOW: f64 = 4.0;
 
 /// Height of [`headed`]'s lines, px (a [`banner`] is 1.6 font sizes).
-fn heading_height(heading: &Heading) -> u32 {
+pub(crate) fn heading_height(heading: &Heading) -> u32 {
     let lines = 1.6 * (TITLE + SUBTITLE * heading.subtitle.len() as f64);
     (ABOVE + BELOW + lines).ceil() as u32
 }
 
 /// The heading's lines at the top of `root`; returns the rest.
-fn headed<'a>(root: &Area<'a>, heading: &Heading) -> Result<Area<'a>, PlotError> {
+pub(crate) fn headed<'a>(root: &Area<'a>, heading: &Heading) -> Result<Area<'a>, PlotError> {
     let root = root.margin(px(ABOVE), 0, 0, 0);
     let mut body = banner(&root, &heading.title, TITLE, false)?;
     for line in &heading.subtitle {
