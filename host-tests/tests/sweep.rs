@@ -91,9 +91,11 @@ fn steady_l1_is_the_oracles_wherever_it_predicts_one() {
     );
     let mut compared = 0;
     let mut seen = std::collections::BTreeSet::new();
+    let mut sim_l1 = Vec::new();
     for p in 0..s.points() {
         let at = s.values_at(p);
         let o = point::run(&s, &at).unwrap();
+        sim_l1.push(o.l1);
         if let (Some(sim), Some(oracle)) = (o.l1, boundaries::oracle_l1(&s, &at)) {
             assert_eq!(sim, oracle, "{}: pattern {}", s.describe(&at), o.pattern);
             compared += 1;
@@ -106,6 +108,24 @@ fn steady_l1_is_the_oracles_wherever_it_predicts_one() {
         s.points()
     );
     assert!([1, 2, 4].iter().all(|k| seen.contains(k)), "{seen:?}");
+    // every boundary segment of the phase map crosses a grid cell whose corners' simulated
+    // L_1 are not all the same (16 x 15 points: cell (i, j) has corners p = 15 i + j, ...)
+    let axes = s.axes();
+    let ((x0, x1), (y0, y1)) = (axes[0].1.range(), axes[1].1.range());
+    let lines = boundaries::boundaries(&s);
+    assert!(lines.len() > 20, "{} segments", lines.len());
+    for seg in &lines {
+        let (x, y) = ((seg[0].0 + seg[1].0) / 2.0, (seg[0].1 + seg[1].1) / 2.0);
+        let i = (((x - x0) / (x1 - x0) * 15.0).floor() as usize).min(14);
+        let j = (((y - y0) / (y1 - y0) * 14.0).floor() as usize).min(13);
+        let corners: Vec<Option<usize>> = [(i, j), (i + 1, j), (i, j + 1), (i + 1, j + 1)]
+            .map(|(a, b)| sim_l1[15 * a + b])
+            .to_vec();
+        assert!(
+            corners.iter().any(|c| *c != corners[0]),
+            "segment at ({x}, {y}) inside a cell of one L_1 {corners:?}"
+        );
+    }
 }
 
 /// Along the total compression of Fig. 7's chain, each oracle boundary lies between two
@@ -132,7 +152,14 @@ fn oracle_boundaries_separate_the_simulated_patterns() {
     let lines = boundaries::boundaries(&s);
     assert!(!lines.is_empty());
     let xs: Vec<f64> = lines.iter().map(|seg| seg[0].0).collect();
+    // bisected to 2^-24 of a fine-grid edge: the oracle differs 1e-7 m g either side
+    let side = |x: f64| {
+        let mut at = s.values_at(0);
+        at.insert(Param::Total, x);
+        boundaries::oracle_l1(&s, &at)
+    };
     for &x in &xs {
+        assert_ne!(side(x - 1e-7), side(x + 1e-7), "boundary at {x}");
         let k = totals.iter().position(|&t| t > x).expect("inside the grid");
         assert!(k > 0);
         assert_ne!(l1[k - 1], l1[k], "boundary at {x} between equal L_1");

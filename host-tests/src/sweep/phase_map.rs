@@ -306,7 +306,7 @@ impl Map<'_> {
                     let (u0, u1) = (s as f64 / steps as f64, (s + 1) as f64 / steps as f64);
                     let colour = ViridisRGB::get_color_normalized((u0 + u1) / 2.0, 0.0, 1.0);
                     area.draw(&Rectangle::new(
-                        [(x, y_of(u1)), (x + w, y_of(u0))],
+                        [(x, y_of(u1) - 1), (x + w, y_of(u0))], // one unit of overlap: no seam
                         colour.filled(),
                     ))
                     .map_err(err)?;

@@ -218,11 +218,13 @@ impl Table {
         std::fs::create_dir_all(dir).map_err(|e| FileError::new(dir, e))?;
         match read_spec(dir)? {
             Some(old) if &old == spec => {}
-            Some(_) => return Err(SweepError::Mismatch(format!(
+            Some(_) => {
+                return Err(SweepError::Mismatch(format!(
                 "{} holds another sweep ({}): give another --out, or the same flags to resume it",
                 dir.display(),
                 spec_file(dir).display()
-            ))),
+            )))
+            }
             None => {
                 let text = serde_json::to_string_pretty(spec).unwrap_or_default() + "\n";
                 write_atomic(&spec_file(dir), text.as_bytes())?;
