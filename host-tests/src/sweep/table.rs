@@ -185,7 +185,7 @@ pub fn read(dir: &Path, spec: &Spec) -> Result<BTreeMap<usize, Record>, SweepErr
                 point,
                 l1: field(1).and_then(|s| s.parse().ok()),
                 t_trans: field(2).and_then(|s| s.parse().ok()),
-                failed: rec.iter().last().is_some_and(|e| !e.is_empty()),
+                failed: rec.iter().next_back().is_some_and(|e| !e.is_empty()),
                 line: line.to_string(),
             },
         );
