@@ -464,6 +464,17 @@ fn grid_order_and_report() {
             (0.2, 2.0)
         ]
     );
+    let mut incomplete = s.clone();
+    incomplete.values.remove(&Param::Total);
+    assert!(incomplete
+        .check()
+        .unwrap_err()
+        .0
+        .contains("--total, --left"));
+    incomplete.values.insert(Param::Left, Values::Fixed(0.5));
+    incomplete.values.remove(&Param::MuPlane);
+    assert_eq!(incomplete.check().unwrap_err().0, "--mu-plane is required");
+    assert_eq!(s.check(), Ok(()));
     let d = tmpdir("report");
     let r = sweep::run(&s, &d, || {}).unwrap();
     assert_eq!((r.points, r.ran, r.resumed, r.failed), (6, 6, 0, 0));

@@ -316,6 +316,24 @@ impl Spec {
     /// Checks the sweep as a whole and every point's parameters (the kernel's checks), so a
     /// bad grid is refused before anything runs; the error names the flag and the point.
     pub fn check(&self) -> Result<(), SpecError> {
+        let has = |p: Param| self.values.contains_key(&p);
+        let missing = [Param::Mu, Param::MuPlane].into_iter().find(|&p| !has(p));
+        if let Some(p) = missing {
+            return Err(SpecError(format!("--{} is required", p.flag())));
+        }
+        if has(Param::Total) == has(Param::Left) {
+            return Err(SpecError(
+                "exactly one of --total, --left is required".into(),
+            ));
+        }
+        if has(Param::Noise) != has(Param::CorrelationTime) {
+            return Err(SpecError(
+                "--noise and --correlation-time go together".into(),
+            ));
+        }
+        if self.realisations == 0 {
+            return Err(SpecError("--realisations must be at least 1".into()));
+        }
         let axes = self.axes();
         if axes.len() > 2 {
             let flags: Vec<String> = axes
@@ -383,7 +401,7 @@ pub struct Report {
     pub figures: Vec<std::path::PathBuf>,
 }
 
-/// Runs the points of `spec`'s shard that `dir` does not hold yet, in parallel (rayon), each
+/// Checks `spec` ([`Spec::check`]) and runs the points of its shard that `dir` does not hold yet, in parallel (rayon), each
 /// row appended to `points.csv` as it finishes and `tick()` called; then sorts the table
 /// and, when `dir` holds the whole grid, draws the phase maps.
 pub fn run(
@@ -392,6 +410,7 @@ pub fn run(
     tick: impl Fn() + Sync,
 ) -> Result<Report, table::SweepError> {
     use rayon::prelude::*;
+    spec.check()?;
     let (table, done) = table::Table::open(dir, spec)?;
     let pending: Vec<usize> = (0..spec.points())
         .filter(|&p| spec.shard.holds(p) && !done.contains_key(&p))
