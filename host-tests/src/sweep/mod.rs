@@ -59,16 +59,25 @@ impl Param {
         }
     }
 
-    /// The axis label of a figure, with its unit.
-    pub fn label(self) -> &'static str {
+    /// The symbol in a figure.
+    pub fn symbol(self) -> &'static str {
         match self {
             Param::Mu => "μ",
             Param::MuPlane => "μ′",
             Param::MuWall => "μ″",
-            Param::Total => "N_0 + N_L  (m g)",
-            Param::Left => "N_0  (m g)",
-            Param::Noise => "σ  (m g)",
-            Param::CorrelationTime => "T  (v_p / g)",
+            Param::Total => "N_0 + N_L",
+            Param::Left => "N_0",
+            Param::Noise => "σ",
+            Param::CorrelationTime => "T",
+        }
+    }
+
+    /// The axis label of a figure: the symbol and its unit.
+    pub fn label(self) -> String {
+        match self {
+            Param::Mu | Param::MuPlane | Param::MuWall => self.symbol().into(),
+            Param::Total | Param::Left | Param::Noise => format!("{}  (m g)", self.symbol()),
+            Param::CorrelationTime => format!("{}  (v_p / g)", self.symbol()),
         }
     }
 
@@ -145,13 +154,7 @@ impl Values {
     pub fn at(&self, k: usize) -> f64 {
         match *self {
             Values::Fixed(x) => x,
-            Values::Axis { from, to, count } if k + 1 >= count => {
-                if count == 1 {
-                    from
-                } else {
-                    to
-                }
-            }
+            Values::Axis { to, count, .. } if k + 1 >= count => to,
             Values::Axis { from, to, count } => {
                 from + (to - from) * (k as f64 / (count - 1) as f64)
             }
@@ -333,6 +336,13 @@ impl Spec {
         }
         if self.realisations == 0 {
             return Err(SpecError("--realisations must be at least 1".into()));
+        }
+        if self
+            .values
+            .values()
+            .any(|v| matches!(v, Values::Axis { count, .. } if *count < 2))
+        {
+            return Err(SpecError("an axis A:B:N has N >= 2 points".into()));
         }
         let axes = self.axes();
         if axes.len() > 2 {

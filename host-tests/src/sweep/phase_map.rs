@@ -6,7 +6,7 @@
 
 use super::boundaries::{boundaries, Segment};
 use super::table::Record;
-use super::{Param, Spec, Values};
+use super::{Spec, Values};
 use crate::plot::{banner, err, font, headed, px, render, tick, Area, Heading, PlotError};
 use plotters::prelude::*;
 use plotters::style::colors::colormaps::ViridisRGB;
@@ -84,7 +84,7 @@ fn heading(spec: &Spec, what: &str) -> Heading {
         .values
         .iter()
         .filter_map(|(p, v)| match v {
-            Values::Fixed(x) => Some(format!("{} = {x}", symbol(*p))),
+            Values::Fixed(x) => Some(format!("{} = {x}", p.symbol())),
             Values::Axis { .. } => None,
         })
         .collect();
@@ -103,19 +103,6 @@ fn heading(spec: &Spec, what: &str) -> Heading {
     Heading {
         title: what.into(),
         subtitle: sub,
-    }
-}
-
-/// A parameter's symbol in a heading.
-fn symbol(p: Param) -> &'static str {
-    match p {
-        Param::Mu => "μ",
-        Param::MuPlane => "μ′",
-        Param::MuWall => "μ″",
-        Param::Total => "N_0 + N_L",
-        Param::Left => "N_0",
-        Param::Noise => "σ",
-        Param::CorrelationTime => "T",
     }
 }
 
@@ -202,7 +189,7 @@ impl Map<'_> {
                 let (a, b, d) = cell_range(v);
                 (a, b, d, p.label())
             }
-            None => (-0.5, 0.5, 1.0, ""),
+            None => (-0.5, 0.5, 1.0, String::new()),
         };
         let mut chart = ChartBuilder::on(area)
             .margin(px(10.0))
@@ -306,7 +293,7 @@ impl Map<'_> {
                     let (u0, u1) = (s as f64 / steps as f64, (s + 1) as f64 / steps as f64);
                     let colour = ViridisRGB::get_color_normalized((u0 + u1) / 2.0, 0.0, 1.0);
                     area.draw(&Rectangle::new(
-                        [(x, y_of(u1) - 1), (x + w, y_of(u0))], // one unit of overlap: no seam
+                        [(x, y_of(u1) - px(1.0) as i32), (x + w, y_of(u0))], // 1 px overlap: no seam
                         colour.filled(),
                     ))
                     .map_err(err)?;
