@@ -152,6 +152,19 @@ impl<F: Float, const L: usize> Forces<F, L> {
     /// allowance relative to the forces (0 for a strict check). The first `n` cylinders.
     pub(crate) fn admissible(&self, slack: F, time: F, n: usize) -> Result<(), StepError> {
         let tol = |v: F| slack * (F::ONE + v.abs() + self.compression.abs());
+        // the common case first, in one pass without early exit (it vectorises); the loops
+        // below name the first violation. `!(v < ..)`: a NaN passes here, as in the loops.
+        #[allow(clippy::neg_cmp_op_on_partial_ord)]
+        let ok = |v: F| !(v < -tol(v));
+        let normal = self.normal.iter().take(n).fold(true, |all, &v| all & ok(v));
+        let reaction = self
+            .reaction
+            .iter()
+            .take(n)
+            .fold(true, |all, &v| all & ok(v));
+        if ok(self.n_left) & normal & reaction {
+            return Ok(());
+        }
         let opens = |contact: usize, n: F| StepError::ChainOpens {
             contact,
             normal: n.to_f64(),

@@ -308,7 +308,7 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
             solve_states(iv, &w, &m, &mut x).map_err(|d| d.at(t))?;
             let mut trial = m;
             let frozen = if last { None } else { Some(&frozen) };
-            x = implicit_solve(iv, &w, &mut trial, x, frozen)?;
+            implicit_solve(iv, &w, &mut trial, &mut x, frozen)?;
             let (c0, c1) = (schedule.at(t), schedule.at(stop));
             let mut ends = None;
             let event = match knot {

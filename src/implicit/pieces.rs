@@ -104,7 +104,7 @@ impl<F: Float, W: Walls<F>, N: Length> Ramp<'_, F, W, N> {
         let mut states = *m;
         let mut first = Solution::zero();
         solve_states(at, w, &states, &mut first).map_err(|d| d.at(t))?;
-        implicit_solve(at, w, &mut states, first, frozen)?;
+        implicit_solve(at, w, &mut states, &mut first, frozen)?;
         *trial = states;
         solve_states(self.iv, w, trial, x).map_err(|d| d.at(t))?;
         self.ends(w, trial)

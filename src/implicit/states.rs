@@ -243,18 +243,19 @@ fn resolve<F: Float, const L: usize>(
 }
 
 /// The active-set iteration (see the module docs), completed by [`search`] where it does not
-/// settle. On success `m` holds the consistent states.
+/// settle. On success `m` holds the consistent states and `x` (on entry the solve of `m`'s
+/// states) their solve.
 /// Errors are dated at the start of the whole step, `iv.ctx.time`.
 pub(super) fn implicit_solve<F: Float, W: Walls<F>, N: Length, const L: usize>(
     iv: Interval<'_, F, W, N>,
     omega: &[F; L],
     m: &mut Implicit<L>,
-    first: Solution<F, L>,
+    x: &mut Solution<F, L>,
     frozen: Option<&Frozen<L>>,
-) -> Result<Solution<F, L>, StepError> {
-    match iterate(iv, omega, m, first, frozen) {
+) -> Result<(), StepError> {
+    match iterate(iv, omega, m, x, frozen) {
         Err(StepError::NoConvergence { iterations, time }) => match frozen {
-            Some(f) => search(iv, omega, m, f).map_err(|e| match e {
+            Some(f) => search(iv, omega, m, x, f).map_err(|e| match e {
                 StepError::NoConvergence { .. } => StepError::NoConvergence { iterations, time },
                 e => e,
             }),
@@ -284,8 +285,9 @@ fn search<F: Float, W: Walls<F>, N: Length, const L: usize>(
     iv: Interval<'_, F, W, N>,
     omega: &[F; L],
     m: &mut Implicit<L>,
+    x: &mut Solution<F, L>,
     frozen: &Frozen<L>,
-) -> Result<Solution<F, L>, StepError> {
+) -> Result<(), StepError> {
     let (t, p, n) = (iv.ctx.time, iv.ctx.params, iv.ctx.n::<L>());
     let origin = *m;
     let mut base = origin;
@@ -293,14 +295,13 @@ fn search<F: Float, W: Walls<F>, N: Length, const L: usize>(
     let mut inadmissible = None;
     let mut tried = 0u32;
     // One candidate: Some(x) if it leads to admissible consistent states.
-    let mut attempt = |cand: &Implicit<L>, tried: &mut u32| {
+    let mut attempt = |cand: &Implicit<L>, tried: &mut u32, x: &mut Solution<F, L>| {
         *tried += 1;
-        let mut x = Solution::zero();
         let mut trial = *cand;
-        solve_states(iv, omega, cand, &mut x).ok()?;
-        let x = iterate(iv, omega, &mut trial, x, Some(frozen)).ok()?;
+        solve_states(iv, omega, cand, x).ok()?;
+        iterate(iv, omega, &mut trial, x, Some(frozen)).ok()?;
         match x.admissible(t, n) {
-            Ok(()) => Some((trial, x)),
+            Ok(()) => Some(trial),
             Err(e) => {
                 inadmissible.get_or_insert(e);
                 None
@@ -324,8 +325,9 @@ fn search<F: Float, W: Walls<F>, N: Length, const L: usize>(
                 if tried >= SEARCH_BUDGET {
                     break 'near;
                 }
-                if let Some((trial, x)) = attempt(&cand, &mut tried) {
-                    return Ok(found(m, trial, origin, x));
+                if let Some(trial) = attempt(&cand, &mut tried, x) {
+                    found(m, trial, origin);
+                    return Ok(());
                 }
             }
         }
@@ -333,8 +335,9 @@ fn search<F: Float, W: Walls<F>, N: Length, const L: usize>(
     // Everything, in odometer order.
     let mut cand = base;
     while tried < SEARCH_BUDGET {
-        if let Some((trial, x)) = attempt(&cand, &mut tried) {
-            return Ok(found(m, trial, origin, x));
+        if let Some(trial) = attempt(&cand, &mut tried, x) {
+            found(m, trial, origin);
+            return Ok(());
         }
         if !next_candidate(p, &mut cand, &origin, frozen, n) {
             break;
@@ -347,15 +350,9 @@ fn search<F: Float, W: Walls<F>, N: Length, const L: usize>(
 }
 
 /// Takes the search's states `trial` (with the iteration budget of `origin`) into `m`.
-fn found<F, const L: usize>(
-    m: &mut Implicit<L>,
-    mut trial: Implicit<L>,
-    origin: Implicit<L>,
-    x: Solution<F, L>,
-) -> Solution<F, L> {
+fn found<const L: usize>(m: &mut Implicit<L>, mut trial: Implicit<L>, origin: Implicit<L>) {
     trial.max_iterations = origin.max_iterations;
     *m = trial;
-    x
 }
 
 /// Whether slot `i` of the search (plane contacts `0..n`, contacts `n..2n`, the right wall
@@ -463,12 +460,11 @@ fn iterate<F: Float, W: Walls<F>, N: Length, const L: usize>(
     iv: Interval<'_, F, W, N>,
     omega: &[F; L],
     m: &mut Implicit<L>,
-    first: Solution<F, L>,
+    x: &mut Solution<F, L>,
     frozen: Option<&Frozen<L>>,
-) -> Result<Solution<F, L>, StepError> {
+) -> Result<(), StepError> {
     let (c, t) = (iv.c, iv.ctx.time);
-    // `first` is the solve of the states in `m`.
-    let mut x = first;
+    // on entry `x` is the solve of the states in `m`
     let mut solved = true;
     let mut flips = Flips {
         flipped: [false; L],
@@ -479,20 +475,20 @@ fn iterate<F: Float, W: Walls<F>, N: Length, const L: usize>(
     };
     for _ in 0..m.max_iterations {
         if !solved {
-            solve_states(iv, omega, m, &mut x).map_err(|d| d.at(t))?;
+            solve_states(iv, omega, m, x).map_err(|d| d.at(t))?;
         }
         solved = false;
-        finite(&x, t, iv.ctx.n::<L>())?;
-        let mut v = classify(iv, omega, m, &x, frozen);
+        finite(x, t, iv.ctx.n::<L>())?;
+        let mut v = classify(iv, omega, m, x, frozen);
         // Contacts that stick are settled before any contact is released: a release decided on
         // forces computed with a contact still sliding past rest would be spurious.
         if v.sticking {
             *m = v.next;
             continue;
         }
-        if !resolve(&mut v, &x, &mut flips, c) {
+        if !resolve(&mut v, x, &mut flips, c) {
             // Consistent (admissibility is checked by the caller on the accepted solve).
-            return Ok(x);
+            return Ok(());
         }
         *m = v.next;
     }

@@ -32,26 +32,25 @@ pub(super) fn subst<F: Float>(a: Aff<F>, e: [F; 3]) -> Aff<F> {
 /// No generation.
 pub(super) const NONE: usize = usize::MAX;
 
-/// Eliminates the current `lambda` with the equation `r = 0` (`r` affine in `lambda`), and
-/// substitutes it in `carried`.
+/// Eliminates the current `lambda` with the equation `r = 0` (`r` affine in `lambda`): returns
+/// its resolution `e`, which the caller substitutes in the forms it carries. (Returned rather
+/// than applied through references, so that the carried forms stay in registers along the
+/// sweep's serial chain.)
+#[inline(always)]
 pub(super) fn eliminate<F: Float, const L: usize>(
     r: Aff<F>,
     lam: &mut Option<usize>,
-    carried: &mut [&mut Aff<F>],
     cyl: usize,
     elim: &mut [[F; 3]; L],
-) -> Result<(), Degenerate> {
+) -> Result<[F; 3], Degenerate> {
     let g = lam.ok_or(Degenerate(cyl))?;
     let e = [-r[0] / r[2], -r[1] / r[2], F::ZERO];
     if r[2] == F::ZERO || !e[0].is_finite() || !e[1].is_finite() {
         return Err(Degenerate(cyl));
     }
     *elim.get_mut(g).ok_or(Degenerate(cyl))? = e; // g < L: a multiplier's index
-    for v in carried.iter_mut() {
-        **v = subst(**v, e);
-    }
     *lam = None;
-    Ok(())
+    Ok(e)
 }
 
 /// A degenerate pivot of the per-step solve (cylinder, 1-based).
@@ -81,14 +80,53 @@ pub(super) struct Solution<F, const L: usize> {
     pub(super) sat_right: bool,
 }
 
+/// One quantity's affine forms along the chain, by component (`c[0]` the constants, `c[1]` the
+/// coefficients of `N_0`, `c[2]` those of `lambda`): the evaluation pass then runs down whole
+/// columns, independent across cylinders, in the lanes of `F`.
+struct Column<F, const L: usize> {
+    c: [[F; L]; 3],
+}
+
+impl<F: Float, const L: usize> Column<F, L> {
+    fn new() -> Self {
+        Column {
+            c: [[F::ZERO; L]; 3],
+        }
+    }
+
+    #[inline(always)]
+    fn set(&mut self, j: usize, f: Aff<F>) {
+        let j = j.min(L - 1); // j < n <= L by every caller
+        (self.c[0][j], self.c[1][j], self.c[2][j]) = (f[0], f[1], f[2]);
+    }
+
+    #[inline(always)]
+    fn get(&self, j: usize) -> Aff<F> {
+        let j = j.min(L - 1);
+        [self.c[0][j], self.c[1][j], self.c[2][j]]
+    }
+
+    /// `out_j = f0 + f1 nu + f2 l_j` over `j < n`, with `l_j` the value of cylinder `j`'s
+    /// multiplier (no multiplier where `f2 = 0`, whatever `l_j`).
+    #[inline(always)]
+    fn evaluate(&self, nu: F, lam: &[F; L], out: &mut [F; L], n: usize) {
+        let n = within::<L>(n);
+        let [c0, c1, c2] = &self.c;
+        for j in 0..n {
+            let l = if c2[j] == F::ZERO { F::ZERO } else { lam[j] };
+            out[j] = c0[j] + c1[j] * nu + c2[j] * l;
+        }
+    }
+}
+
 /// The sweep's forms along the chain: per cylinder `S`, `N`, `T`, `a` as affine forms and the
 /// generation of their `lambda`; how each generation is resolved; and the forms of the contact
 /// left of the current cylinder.
 struct Sweep<F, const L: usize> {
-    ss: [Aff<F>; L],
-    nn: [Aff<F>; L],
-    tt: [Aff<F>; L],
-    aa: [Aff<F>; L],
+    ss: Column<F, L>,
+    nn: Column<F, L>,
+    tt: Column<F, L>,
+    aa: Column<F, L>,
     gen: [usize; L],
     // Each lambda generation (indexed by its contact k, lambda_k = T_k) is resolved as
     // lambda_k = e0 + e1 N_0 + e2 lambda_next: eliminated by an equation (e2 = 0) or, inside a
@@ -98,32 +136,48 @@ struct Sweep<F, const L: usize> {
     elim: [[F; 3]; L],
     next: [usize; L],
     used: [bool; L],
+    /// The number of cylinders, `1 <= n <= L`.
+    n: usize,
+}
+
+/// What the sweep carries from one cylinder to the next: the current generation and the forms
+/// of the contact left of the current cylinder. A local of its own, apart from the arrays of
+/// [`Sweep`], so that it stays in registers along the serial chain.
+#[derive(Clone, Copy)]
+struct Carry<F> {
     /// The current generation.
     lam: Option<usize>,
     /// `N` and `T` of the contact left of the current cylinder.
     nl: Aff<F>,
     tl: Aff<F>,
-    /// The number of cylinders, `1 <= n <= L`.
-    n: usize,
+}
+
+impl<F: Float> Carry<F> {
+    /// At the left wall: `N_0 = nu`, `T_0` still to set.
+    fn new() -> Self {
+        let z = F::ZERO;
+        Carry {
+            lam: None,
+            nl: [z, F::ONE, z],
+            tl: [z; 3],
+        }
+    }
 }
 
 impl<F: Float, const L: usize> Sweep<F, L> {
-    /// At the left wall: `N_0 = nu`, `T_0` still to set.
+    /// Empty forms for `n` cylinders.
     fn new(n: usize) -> Self {
         let z = F::ZERO;
         Sweep {
             n: within::<L>(n),
-            ss: [[z; 3]; L],
-            nn: [[z; 3]; L],
-            tt: [[z; 3]; L],
-            aa: [[z; 3]; L],
+            ss: Column::new(),
+            nn: Column::new(),
+            tt: Column::new(),
+            aa: Column::new(),
             gen: [NONE; L],
             elim: [[z; 3]; L],
             next: [NONE; L],
             used: [false; L],
-            lam: None,
-            nl: [z, F::ONE, z],
-            tl: [z; 3],
         }
     }
 
@@ -131,8 +185,10 @@ impl<F: Float, const L: usize> Sweep<F, L> {
     /// condition makes the acceleration `target`. The cluster's first ground imposes it (and
     /// eliminates the pending `lambda` if the cluster's acceleration is already known); a later
     /// ground is redundant: `true`, and the caller saturates its force (module docs).
+    #[inline(always)]
     fn ground(
         &mut self,
+        k: &mut Carry<F>,
         target: Aff<F>,
         a_known: &mut Option<Aff<F>>,
         grounded: &mut bool,
@@ -142,8 +198,9 @@ impl<F: Float, const L: usize> Sweep<F, L> {
             None => {}
             Some(pa) if !*grounded => {
                 let r = sub(pa, target);
-                let mut carried = [&mut self.nl, &mut self.tl];
-                eliminate(r, &mut self.lam, &mut carried, cyl, &mut self.elim)?;
+                let e = eliminate(r, &mut k.lam, cyl, &mut self.elim)?;
+                k.nl = subst(k.nl, e);
+                k.tl = subst(k.tl, e);
             }
             Some(_) => return Ok(true),
         }
@@ -155,8 +212,10 @@ impl<F: Float, const L: usize> Sweep<F, L> {
     /// Cylinder `j`'s `(S, N, T, a)` from what is known of it: its acceleration `a_known` (from
     /// a stuck contact or ground), its plane law `S = pl R` and its right contact's law
     /// `T = -mc N` (`None`: stuck).
+    #[inline(always)]
     fn cylinder(
         &mut self,
+        k: &mut Carry<F>,
         j: usize,
         a_known: Option<Aff<F>>,
         pl: Option<F>,
@@ -165,32 +224,25 @@ impl<F: Float, const L: usize> Sweep<F, L> {
         let z = F::ZERO;
         let tiny = ulps::<F>(PIVOT_ULPS);
         let last = j + 1 == self.n;
-        let (nl, tl) = (self.nl, self.tl);
+        let (nl, tl) = (k.nl, k.tl);
         let (s, n, t, a);
         match (a_known, pl, cl) {
             (Some(ak), Some(pl), Some(mc)) => {
                 // Over-determined by one: the cluster ends here and fixes its lambda.
-                let mut s1 = mul(
+                let s1 = mul(
                     pl / (F::ONE - pl * mc),
                     add(cst(F::ONE), add(mul(mc, nl), tl)),
                 );
-                let mut n1 = add(nl, s1);
-                let mut t1 = mul(-mc, n1);
+                let n1 = add(nl, s1);
+                let t1 = mul(-mc, n1);
                 let r = sub(mul(F::TWO, add(add(tl, t1), s1)), ak);
-                let mut a1 = ak;
-                let mut carried = [
-                    &mut s1,
-                    &mut n1,
-                    &mut t1,
-                    &mut a1,
-                    &mut self.nl,
-                    &mut self.tl,
-                ];
-                eliminate(r, &mut self.lam, &mut carried, j + 1, &mut self.elim)?;
-                s = s1;
-                n = n1;
-                t = t1;
-                a = a1;
+                let e = eliminate(r, &mut k.lam, j + 1, &mut self.elim)?;
+                s = subst(s1, e);
+                n = subst(n1, e);
+                t = subst(t1, e);
+                a = subst(ak, e);
+                k.nl = subst(k.nl, e);
+                k.tl = subst(k.tl, e);
             }
             (Some(ak), Some(pl), None) => {
                 let piv = F::ONE - pl;
@@ -202,7 +254,7 @@ impl<F: Float, const L: usize> Sweep<F, L> {
                     sub(sub(mul(F::HALF, ak), mul(F::ONE + pl, tl)), cst(pl)),
                 );
                 let mut ak = ak;
-                match self.lam {
+                match k.lam {
                     Some(g) if t1[2] != F::ZERO && !last => {
                         // lambda_g = (T_k - t0 - t1 N_0) / t2, T_k the next generation.
                         let e = [-t1[0] / t1[2], -t1[1] / t1[2], F::ONE / t1[2]];
@@ -214,16 +266,16 @@ impl<F: Float, const L: usize> Sweep<F, L> {
                         *self.elim.get_mut(g).ok_or(Degenerate(j + 1))? = e;
                         *self.next.get_mut(g).ok_or(Degenerate(j + 1))? = j + 1;
                         *self.used.get_mut(j + 1).ok_or(Degenerate(j + 1))? = true;
-                        self.lam = Some(j + 1);
-                        self.tl = subst(self.tl, e);
-                        self.nl = subst(self.nl, e);
+                        k.lam = Some(j + 1);
+                        k.tl = subst(k.tl, e);
+                        k.nl = subst(k.nl, e);
                         ak = subst(ak, e);
                         t = [z, z, F::ONE];
                     }
                     _ => t = t1,
                 }
-                s = mul(pl, add(sub(cst(F::ONE), t), self.tl));
-                n = add(self.nl, s);
+                s = mul(pl, add(sub(cst(F::ONE), t), k.tl));
+                n = add(k.nl, s);
                 a = ak;
             }
             (Some(ak), None, Some(mc)) => {
@@ -237,7 +289,7 @@ impl<F: Float, const L: usize> Sweep<F, L> {
                 a = ak;
             }
             (Some(ak), None, None) => {
-                t = self.open(j)?;
+                t = self.open(k, j)?;
                 s = sub(sub(mul(F::HALF, ak), tl), t);
                 n = add(nl, s);
                 a = ak;
@@ -252,7 +304,7 @@ impl<F: Float, const L: usize> Sweep<F, L> {
                 a = mul(F::TWO, add(add(tl, t), s));
             }
             (None, Some(pl), None) => {
-                t = self.open(j)?;
+                t = self.open(k, j)?;
                 s = mul(pl, add(sub(cst(F::ONE), t), tl));
                 n = add(nl, s);
                 a = mul(F::TWO, add(add(tl, t), s));
@@ -263,17 +315,19 @@ impl<F: Float, const L: usize> Sweep<F, L> {
     }
 
     /// Opens a generation at the stuck contact right of cylinder `j`: its force `T = lambda`.
-    fn open(&mut self, j: usize) -> Result<Aff<F>, Degenerate> {
-        if self.lam.is_some() {
+    #[inline(always)]
+    fn open(&mut self, k: &mut Carry<F>, j: usize) -> Result<Aff<F>, Degenerate> {
+        if k.lam.is_some() {
             return Err(Degenerate(j + 1));
         }
-        self.lam = Some(j + 1);
+        k.lam = Some(j + 1);
         *self.used.get_mut(j + 1).ok_or(Degenerate(j + 1))? = true;
         Ok([F::ZERO, F::ZERO, F::ONE])
     }
 
     /// Closes the chain with the control (`N_0 + N_L = c` or `N_0 = c`), back-substitutes the
     /// generations, last first, and evaluates every force, acceleration and new velocity.
+    #[inline(always)]
     fn evaluate(
         &self,
         control: Control,
@@ -285,7 +339,7 @@ impl<F: Float, const L: usize> Sweep<F, L> {
     ) -> Result<(), Degenerate> {
         // N_L = n0 + n1 nu.
         let n = within::<L>(self.n);
-        let nlast = self.nn[n - 1];
+        let nlast = self.nn.get(n - 1);
         let nu = match control {
             Control::Total => {
                 let den = F::ONE + nlast[1];
@@ -297,35 +351,46 @@ impl<F: Float, const L: usize> Sweep<F, L> {
             Control::Left => c,
         };
         let mut lam_val = [F::ZERO; L];
+        // the generation resolved last and its value: most often the next one of the one at
+        // hand, then read from a register rather than through memory (the serial chain)
+        let mut prev: Option<(usize, F)> = None;
         for g in (0..n).rev() {
             if self.used[g] {
                 let e = self.elim[g];
-                // the next generation's index (< L), or NONE, which `get` reads as none
-                let tail = lam_val.get(self.next[g]).map_or(F::ZERO, |&l| e[2] * l);
-                lam_val[g] = e[0] + e[1] * nu + tail;
+                let tail = match prev {
+                    Some((k, l)) if k == self.next[g] => e[2] * l,
+                    // the next generation's index (< L), or NONE, which `get` reads as none
+                    _ => lam_val.get(self.next[g]).map_or(F::ZERO, |&l| e[2] * l),
+                };
+                let v = e[0] + e[1] * nu + tail;
+                lam_val[g] = v;
+                prev = Some((g, v));
             }
         }
-        let val = |f: Aff<F>, g: usize| -> F {
-            // g is a multiplier's index (< L) or NONE, which `get` reads as no multiplier
-            let l = if f[2] == F::ZERO {
-                F::ZERO
-            } else {
-                lam_val.get(g).copied().unwrap_or(F::ZERO)
-            };
-            f[0] + f[1] * nu + f[2] * l
-        };
+        // each cylinder's multiplier value: its generation's (< L), or none (NONE), which `get`
+        // reads as 0
+        let mut lam = [F::ZERO; L];
+        for j in 0..n {
+            lam[j] = lam_val.get(self.gen[j]).copied().unwrap_or(F::ZERO);
+        }
         x.f.compression = c;
         x.f.n_left = nu;
-        x.f.t_left = val(t0_form, 0);
-        let mut t_prev = x.f.t_left;
+        let l0 = if t0_form[2] == F::ZERO {
+            F::ZERO
+        } else {
+            lam_val[0]
+        };
+        x.f.t_left = t0_form[0] + t0_form[1] * nu + t0_form[2] * l0;
+        self.ss.evaluate(nu, &lam, &mut x.f.plane, n);
+        self.nn.evaluate(nu, &lam, &mut x.f.normal, n);
+        self.tt.evaluate(nu, &lam, &mut x.f.tangential, n);
+        self.aa.evaluate(nu, &lam, &mut x.f.accel, n);
+        let t = &x.f.tangential;
+        x.f.reaction[0] = F::ONE - t[0] + x.f.t_left;
+        for j in 1..n {
+            x.f.reaction[j] = F::ONE - t[j] + t[j - 1];
+        }
         for j in 0..n {
-            let g = self.gen[j];
-            x.f.plane[j] = val(self.ss[j], g);
-            x.f.normal[j] = val(self.nn[j], g);
-            x.f.tangential[j] = val(self.tt[j], g);
-            x.f.accel[j] = val(self.aa[j], g);
-            x.f.reaction[j] = F::ONE - x.f.tangential[j] + t_prev;
-            t_prev = x.f.tangential[j];
             x.omega[j] = omega[j] + dt * x.f.accel[j];
         }
         Ok(())
@@ -347,21 +412,22 @@ pub(super) fn solve_states<F: Float, W: Walls<F>, N: Length, const L: usize>(
     let z = F::ZERO;
     let n = iv.ctx.n::<L>();
     let mut sw = Sweep::<F, L>::new(n);
+    let mut carry = Carry::new();
 
     // Left wall: N_0 = nu; a stuck left wall opens the first generation.
     let mut pend: Option<Aff<F>> = None;
     let mut grounded = false;
     let left_free = muw == z;
     if left_free || m.contact[0] != STUCK {
-        sw.tl = [z, -muw * F::from_f64(m.contact[0] as f64), z];
+        carry.tl = [z, -muw * F::from_f64(m.contact[0] as f64), z];
     } else {
-        sw.tl = [z, z, F::ONE];
-        sw.lam = Some(0);
+        carry.tl = [z, z, F::ONE];
+        carry.lam = Some(0);
         sw.used[0] = true;
         pend = Some(cst(-omega[0] * inv_dt));
         grounded = true;
     }
-    let t0_form: Aff<F> = sw.tl;
+    let t0_form: Aff<F> = carry.tl;
 
     let mut start = 0usize;
     for j in 0..n {
@@ -389,7 +455,7 @@ pub(super) fn solve_states<F: Float, W: Walls<F>, N: Length, const L: usize>(
             pl = Some(mup * F::from_f64(m.plane[j] as f64));
         } else {
             let target = cst((F::ONE - omega[j]) * inv_dt);
-            if sw.ground(target, &mut a_known, &mut grounded_now, j + 1)? {
+            if sw.ground(&mut carry, target, &mut a_known, &mut grounded_now, j + 1)? {
                 x.sat_plane[j] = true;
                 pl = Some(mup * F::from_f64(m.plane_q[j] as f64));
             }
@@ -408,20 +474,20 @@ pub(super) fn solve_states<F: Float, W: Walls<F>, N: Length, const L: usize>(
         if last && cl.is_none() {
             // Right wall stuck: omega'^+_L = 0.
             let target = cst(-omega[j] * inv_dt);
-            if sw.ground(target, &mut a_known, &mut grounded_now, j + 1)? {
+            if sw.ground(&mut carry, target, &mut a_known, &mut grounded_now, j + 1)? {
                 x.sat_right = true;
                 cl = Some(muw * F::from_f64(m.right_q as f64));
             }
         }
 
-        let [s, nj, t, a] = sw.cylinder(j, a_known, pl, cl)?;
-        sw.ss[j] = s;
-        sw.nn[j] = nj;
-        sw.tt[j] = t;
-        sw.aa[j] = a;
-        sw.gen[j] = sw.lam.unwrap_or(NONE);
-        sw.nl = nj;
-        sw.tl = t;
+        let [s, nj, t, a] = sw.cylinder(&mut carry, j, a_known, pl, cl)?;
+        sw.ss.set(j, s);
+        sw.nn.set(j, nj);
+        sw.tt.set(j, t);
+        sw.aa.set(j, a);
+        sw.gen[j] = carry.lam.unwrap_or(NONE);
+        carry.nl = nj;
+        carry.tl = t;
         if cl.is_none() && !last {
             let u = u_at(omega, j + 1, n);
             pend = Some(sub(cst(-u * inv_dt), a));
@@ -429,7 +495,7 @@ pub(super) fn solve_states<F: Float, W: Walls<F>, N: Length, const L: usize>(
         } else {
             pend = None;
             grounded = false;
-            if sw.lam.is_some() {
+            if carry.lam.is_some() {
                 return Err(Degenerate(j + 1));
             }
         }
