@@ -78,6 +78,12 @@ pub trait Float:
     /// `true` unless NaN or infinite.
     fn is_finite(self) -> bool;
 
+    /// Signum with `sgn(0) = 0` as a float: `+-1` with the sign of `self`, `+0` for `+-0`
+    /// (and `+-1` by the sign bit for NaN, which no state reaches). Bit operations and one
+    /// compare (`copysign(1, x)` where `x != 0`), which vectorise in the lanes of `F` without
+    /// a blend.
+    fn unit_sign(self) -> Self;
+
     /// Signum with `sgn(0) = 0` (the paper's convention), as an integer in {-1, 0, 1}.
     /// NaN maps to 0.
     #[inline(always)]
@@ -113,6 +119,18 @@ macro_rules! impl_float {
             #[inline(always)]
             fn low_bits(self) -> usize {
                 self.to_bits() as usize
+            }
+            #[inline(always)]
+            fn unit_sign(self) -> Self {
+                // the sign bit of `self` on 1.0
+                let sign = self.to_bits() & (-0.0 as $t).to_bits();
+                let one = <$t>::from_bits(sign | (1.0 as $t).to_bits());
+                // `!=` (unordered): one compare; `|x| > 0` would take two for NaN
+                if self != 0.0 {
+                    one
+                } else {
+                    0.0
+                }
             }
             #[inline]
             fn cos(self) -> Self {

@@ -51,16 +51,15 @@ impl<F: Float> Update<F> {
     }
 }
 
-/// The sign of `x` (`-1`, `0`, `1`; `+-0` gives `+0`, NaN gives `0`) in floating point:
-/// `(x > 0) - (x < 0)`, two compares and two selects, which vectorise in the lanes of `F`.
-/// (A clamp `clamp(x 2^600 2^600, -1, 1)` takes one instruction less per lane, but the
-/// compiler turns its selects into branches in the unvectorised loops of short chains, and
-/// their mispredictions cost more than the whole pass.)
+/// The sign of `x` (`-1`, `0`, `1`; `+-0` gives `+0`) in floating point: [`Float::unit_sign`],
+/// `copysign(1, x)` masked by `x != 0`: four instructions per pair of lanes, which vectorise.
+/// `x` is finite here (a state's velocities, or the sum of two of them).
+/// (`(x > 0) - (x < 0)` gives the same values, but the compiler folds the subtraction into a
+/// blend, eight instructions; a clamp `clamp(x 2^600 2^600, -1, 1)` becomes branches in the
+/// unvectorised loops of short chains.)
 #[inline(always)]
 pub(crate) fn sign<F: Float>(x: F) -> F {
-    let pos = if x > F::ZERO { F::ONE } else { F::ZERO };
-    let neg = if x < F::ZERO { F::ONE } else { F::ZERO };
-    pos - neg
+    x.unit_sign()
 }
 
 /// Pass 1's results, by cylinder `j < n`: the table key `9 (s+1) + 3 (sigma_l+1) +
@@ -188,10 +187,9 @@ pub(crate) fn contact<F: Float>(mu: F, (a, b): (F, F), e: F, sr: F) -> (F, F) {
 }
 
 /// Pass 3's cylinder element: `R = 1 - T_r + T_l` and the new
-/// `omega' = w + (2 dt (T_l + T_r) + 2 dt mu' s R)`, and whether `min(N_r, R, 0 x omega') >= 0`
-/// (`x < y` selects as the processor's min does; a NaN `0 x omega'`, from an infinite or NaN
-/// `omega'`, is kept since the second operand wins a NaN comparison; a NaN force makes
-/// `omega'` NaN through `T`). Returns `(omega', R, ok)`.
+/// `omega' = w + (2 dt (T_l + T_r) + 2 dt mu' s R)`, and whether `min(N_r, R) + 0 x omega' >= 0`
+/// (`0 x omega'` is `+-0`, or NaN for an infinite or NaN `omega'`, which fails the test; a
+/// NaN force makes `omega'` NaN through `T` or `R`). Returns `(omega', R, ok)`.
 #[inline(always)]
 pub(crate) fn advance_cylinder<F: Float>(
     u: &Update<F>,
@@ -202,8 +200,7 @@ pub(crate) fn advance_cylinder<F: Float>(
     let r = F::ONE - t_r + t_l;
     let next = w + (u.contacts * (t_l + t_r) + (u.plane * s) * r);
     let low = if n_r < r { n_r } else { r };
-    let z = next * F::ZERO;
-    (next, r, (if low < z { low } else { z }) >= F::ZERO)
+    (next, r, low + next * F::ZERO >= F::ZERO)
 }
 
 /// The running products of both recurrences, by contact: `N_k = coef N_0 + offs` for

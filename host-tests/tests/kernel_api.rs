@@ -582,3 +582,41 @@ fn non_finite_messages_name_the_quantity() {
         assert!(s.contains(text) && s.ends_with("t' = 1.5"), "{s}");
     }
 }
+
+/// `Float::unit_sign` (the sign step's branch-free contact sign) is the paper's `sgn` exactly:
+/// `+-1` for every non-zero finite value, including subnormals and the extremes, and `+0`
+/// (not `-0`, whose sign would reach the forces as `-0 x`) for both zeros. A sign slip, an
+/// ordered compare that drops negatives or a `-0` leaks out here.
+#[test]
+fn unit_sign_is_sgn_bit_for_bit() {
+    use rand::{Rng, SeedableRng};
+    use rollchain::Float;
+    fn check<F: Float + core::fmt::Debug>(x: F, bits: fn(F) -> u64) {
+        let want = match x.sgn() {
+            1 => F::ONE,
+            -1 => -F::ONE,
+            _ => F::ZERO,
+        };
+        assert_eq!(bits(x.unit_sign()), bits(want), "unit_sign({x:?})");
+    }
+    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(11);
+    let edges = [
+        0.0,
+        -0.0,
+        1.0,
+        -1.0,
+        f64::MIN_POSITIVE,
+        -5e-324,
+        f64::MAX,
+        f64::MIN,
+    ];
+    for x in edges
+        .into_iter()
+        .chain((0..100_000).map(|_| f64::from_bits(rng.gen())))
+    {
+        if x.is_finite() {
+            check(x, f64::to_bits);
+            check(x as f32, |y: f32| y.to_bits() as u64);
+        }
+    }
+}
