@@ -19,8 +19,8 @@ use crate::error::{ParamError, Quantity, StepError};
 use crate::float::Float;
 use crate::params::{finite, positive, Control, Frictionless, Params, Walls};
 use crate::recurrence::{
-    advance_cylinder, close, contact, cylinder_signs, link, links, sign, table_key,
-    wall_tangentials, Links, Table, Update,
+    advance_cylinder, close, contact, cylinder_signs, link, links, table_key, wall_tangentials,
+    Links, Table, Update,
 };
 use crate::state::NoAngles;
 use crate::steppers::{Sign, StepContext, Stepper};
@@ -265,7 +265,7 @@ impl<F: Float, const L: usize, const K: usize, S: Compression<F>, W: Walls<F>>
 /// Pass 1, every lane (`recurrence::Signs::fill`).
 #[inline(always)]
 fn signs<F: Float, const L: usize, const K: usize>(w: &[[F; K]; L], out: &mut Work<F, L, K>) {
-    let mut sl: [F; K] = core::array::from_fn(|k| sign(w[0][k]));
+    let mut sl: [F; K] = core::array::from_fn(|k| w[0][k].unit_sign());
     for j in 0..L {
         let right: [F; K] = if j + 1 < L { w[j + 1] } else { [F::ZERO; K] };
         for k in 0..K {

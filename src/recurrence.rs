@@ -51,17 +51,6 @@ impl<F: Float> Update<F> {
     }
 }
 
-/// The sign of `x` (`-1`, `0`, `1`; `+-0` gives `+0`) in floating point: [`Float::unit_sign`],
-/// `copysign(1, x)` masked by `x != 0`: four instructions per pair of lanes, which vectorise.
-/// `x` is finite here (a state's velocities, or the sum of two of them).
-/// (`(x > 0) - (x < 0)` gives the same values, but the compiler folds the subtraction into a
-/// blend, eight instructions; a clamp `clamp(x 2^600 2^600, -1, 1)` becomes branches in the
-/// unvectorised loops of short chains.)
-#[inline(always)]
-pub(crate) fn sign<F: Float>(x: F) -> F {
-    x.unit_sign()
-}
-
 /// Pass 1's results, by cylinder `j < n`: the table key `9 (s+1) + 3 (sigma_l+1) +
 /// (sigma_r+1)` of its plane sign `s = sgn(1 - omega'_j)` and its contacts' signs
 /// `sigma = sgn(u)` (the walls do not rotate), and the signs `s` and `sigma_r` alone. All are
@@ -87,7 +76,7 @@ impl<F: Float, const L: usize> Signs<F, L> {
             sr
         };
         // the left contact's sign is the right one's of the cylinder before
-        let mut sl = sign(omega[0]);
+        let mut sl = omega[0].unit_sign();
         for j in 0..n - 1 {
             let w = omega[j];
             sl = cylinder(j, w, sl, w + omega[(j + 1).min(L - 1)]);
@@ -102,7 +91,7 @@ impl<F: Float, const L: usize> Signs<F, L> {
 /// velocity `ur`. `16 (..) = 208 + 144 s + 48 sigma_l + 16 sigma_r`.
 #[inline(always)]
 pub(crate) fn cylinder_signs<F: Float>(w: F, sl: F, ur: F) -> (F, F, F) {
-    let (s, sr) = (sign(F::ONE - w), sign(ur));
+    let (s, sr) = ((F::ONE - w).unit_sign(), ur.unit_sign());
     let base = F::KEY_BASE + F::from_u64(208);
     let key = ((base + F::from_u64(144) * s) + F::from_u64(48) * sl) + F::KEY_STEP * sr;
     (key, s, sr)

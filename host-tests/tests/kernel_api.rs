@@ -620,3 +620,46 @@ fn unit_sign_is_sgn_bit_for_bit() {
         }
     }
 }
+
+/// A step whose forces are finite and admissible but whose new `omega'` overflows is refused
+/// with `NotFinite` naming `omega'`, and changes nothing. At `dt = f64::MAX` the update's
+/// `2 dt` is infinite: from rest the forces are the rest forces (finite, `N >= 0`, `R = 1`),
+/// and the first cylinder's `omega' = 0 + (inf (T_l + T_r) + 2 dt mu' s R)` is not finite.
+/// Only the finiteness part of the step's admissibility test can refuse it.
+#[test]
+fn overflowing_velocities_with_admissible_forces_are_refused() {
+    fn check<const L: usize>() {
+        let p = Params::new(0.4, 0.3).unwrap();
+        let c = Constant::new(L as f64 * 0.3 + 2.0).unwrap();
+        let mut chain = Chain::<f64, L>::new(p, Control::Total, c, f64::MAX).unwrap();
+        let w = *chain.omega();
+        match chain.step() {
+            Err(StepError::NotFinite {
+                quantity: Quantity::Omega,
+                index,
+                ..
+            }) => assert!((1..=L).contains(&index), "L = {L}: index {index}"),
+            r => panic!("L = {L}: expected a non-finite omega', got {r:?}"),
+        }
+        assert_eq!((chain.omega(), chain.steps()), (&w, 0));
+    }
+    check::<1>();
+    check::<2>();
+    check::<16>();
+    // the ensemble's lanes take the same test: lane 0 fails first, nothing moves
+    let p = [Params::new(0.4, 0.3).unwrap(); 2];
+    let c = [Constant::new(2.6).unwrap(); 2];
+    let mut lanes = rollchain::Ensemble::<f64, 2, 2>::new(p, Control::Total, c, f64::MAX).unwrap();
+    let e = lanes.step().unwrap_err();
+    assert!(matches!(
+        (e.lane, e.error),
+        (
+            0,
+            StepError::NotFinite {
+                quantity: Quantity::Omega,
+                ..
+            }
+        )
+    ));
+    assert_eq!((lanes.lane(0), lanes.steps()), ([0.0; 2], 0));
+}
