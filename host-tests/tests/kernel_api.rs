@@ -75,18 +75,18 @@ fn failed_step_names_the_contact_and_leaves_the_state_untouched() {
         .with_omega([0.95])
         .unwrap()
         .with_angles();
-    let err = loop {
-        let before = chain.clone();
-        match chain.step() {
-            Ok(()) => continue,
-            Err(e) => {
-                assert_eq!(chain.omega(), before.omega());
-                assert_eq!(chain.angles(), before.angles());
-                assert_eq!(chain.steps(), before.steps());
-                break e;
-            }
-        }
-    };
+    // omega' reaches 1 at rate 2 mu' R_1 = 0.6: after 0.05 / 0.6 / dt ~ 9 steps, and the next
+    // step fails; 100 steps bound the search, so that a lost check fails rather than hangs
+    let err = (0..100)
+        .find_map(|_| {
+            let before = chain.clone();
+            let e = chain.step().err()?;
+            assert_eq!(chain.omega(), before.omega());
+            assert_eq!(chain.angles(), before.angles());
+            assert_eq!(chain.steps(), before.steps());
+            Some(e)
+        })
+        .expect("N_1 < 0 refused within 100 steps");
     match err {
         StepError::ChainOpens {
             contact,
