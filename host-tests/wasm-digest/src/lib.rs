@@ -18,7 +18,10 @@ mod live;
 mod scenes;
 
 pub use live::{sample, Live, LIVE_HOLD, LIVE_SAMPLES};
-pub use scenes::{scene, SceneChain, Visit, CASES, LIVE, NAMES};
+pub use scenes::{
+    cosine_lanes, ensemble_scene, scene, walls_lanes, Lanes, SceneChain, Visit, VisitEnsemble,
+    CASES, COSINE_LANES_L, ENSEMBLES, LIVE, NAMES,
+};
 
 /// One FNV-1a round over the eight bytes of `bits`.
 pub fn fnv(hash: u64, bits: u64) -> u64 {
@@ -34,8 +37,8 @@ pub fn fnv(hash: u64, bits: u64) -> u64 {
 pub const BASIS: u64 = 0xcbf2_9ce4_8422_2325;
 
 /// `hash` folded over the bits of one state (`omega` then `theta`, each widened to f64, which
-/// is exact).
-pub fn fold<F: rollchain::Float, const L: usize>(hash: u64, omega: &[F; L], theta: &[F; L]) -> u64 {
+/// is exact; `theta` empty for a state without angles).
+pub fn fold<F: rollchain::Float>(hash: u64, omega: &[F], theta: &[F]) -> u64 {
     omega
         .iter()
         .chain(theta)
@@ -69,11 +72,40 @@ impl Visit for Digest {
     }
 }
 
+/// An ensemble's digest: after each step, every lane's `omega` in lane order (as [`fold`]
+/// with no angles), so that it equals the digest of its lanes' chains stepped side by side.
+/// A failed step gives 0.
+impl VisitEnsemble for Digest {
+    type Out = u64;
+    fn visit_ensemble<F, const L: usize, const K: usize, S, W>(
+        &mut self,
+        ensemble: &mut rollchain::Ensemble<F, L, K, S, W>,
+        steps: u64,
+    ) -> u64
+    where
+        F: rollchain::Float,
+        S: rollchain::Compression<F>,
+        W: rollchain::Walls<F>,
+    {
+        let mut h = BASIS;
+        for _ in 0..steps {
+            if ensemble.step().is_err() {
+                return 0;
+            }
+            h = (0..K).fold(h, |h, k| fold::<F>(h, &ensemble.lane(k), &[]));
+        }
+        h
+    }
+}
+
 /// Digest of case `case` (`0..CASES`, see [`NAMES`]), or 0 for an unknown case or a failed
 /// run. The live-input case ([`Live`]) is fed its samples directly.
 pub fn digest(case: u32) -> u64 {
     if case == LIVE {
         return Live::fed_directly();
+    }
+    if ENSEMBLES.contains(&case) {
+        return ensemble_scene(case, &mut Digest).unwrap_or(0);
     }
     scene(case, &mut Digest).unwrap_or(0)
 }

@@ -2,8 +2,8 @@
 //! units of `m g`, time in reduced units `t' = t g / v_p`.
 
 use rollchain::{
-    Angles, Chain, Compression, Constant, Control, Float, Fluctuating, Implicit, Micromath,
-    Oscillating, Params, Ramp, Regularized, Stepper, Tanh, WallFriction,
+    Angles, Chain, Compression, Constant, Control, Ensemble, Float, Fluctuating, Implicit,
+    Micromath, Oscillating, Params, Ramp, Regularized, Stepper, Tanh, WallFriction, Walls,
 };
 
 /// The chain type of every scene: wall friction by value (zero where a scene has none) and
@@ -23,8 +23,29 @@ pub trait Visit {
     ) -> Self::Out;
 }
 
+/// What a host does with an ensemble scene's [`Ensemble`], fresh from rest, and the number of
+/// steps the scene runs. By reference: an ensemble of `f64` lanes is tens of kilobytes (each
+/// lane's [`Params`] holds its recurrence tables), which a move would copy on a host's stack.
+pub trait VisitEnsemble {
+    /// What the visit gives (a digest, an instruction count).
+    type Out;
+    /// Visit one ensemble scene.
+    fn visit_ensemble<F, const L: usize, const K: usize, S, W>(
+        &mut self,
+        ensemble: &mut Ensemble<F, L, K, S, W>,
+        steps: u64,
+    ) -> Self::Out
+    where
+        F: Float,
+        S: Compression<F>,
+        W: Walls<F>;
+}
+
 /// Number of cases.
-pub const CASES: u32 = 12;
+pub const CASES: u32 = 14;
+
+/// The ensemble cases ([`ensemble_scene`]; [`scene`] gives `None` for them).
+pub const ENSEMBLES: core::ops::Range<u32> = 12..14;
 
 /// The case fed live ([`crate::Live`]); [`scene`] gives `None` for it.
 pub const LIVE: u32 = 10;
@@ -43,6 +64,8 @@ pub const NAMES: [&str; CASES as usize] = [
     "fig6_f32_regularized_explicit_ramp",
     "live_queue_f32_sign",
     "fig8_cosine_f32_sign_micromath",
+    "ensemble4_l16_f64_sign_walls_left",
+    "ensemble8_l32_f32_sign_cosine",
 ];
 
 fn chain<F: Float, const L: usize, S: Compression<F>>(
@@ -74,7 +97,7 @@ fn cosine<F: Float>() -> Result<Oscillating<F>, rollchain::ParamError> {
 /// (f64, libm tanh); 7: Fig. 7's chain under the random drive 1.58 +- 0.05, T' = 5, seed 7
 /// (f64, libm log, sqrt, cos); 8: the same drive on the left force, implicit stepper, in f32;
 /// 9: Fig. 6's pair with the explicit regularised ramp law (f32); 10: live input; 11: case 2
-/// with micromath's cosine.
+/// with micromath's cosine; 12 and 13: ensembles ([`ensemble_scene`]).
 pub fn scene<V: Visit>(case: u32, v: &mut V) -> Option<V::Out> {
     // one function per case, none inlined: a host's stack holds one scene's chain, not all
     match case {
@@ -151,4 +174,91 @@ fn cosine_micromath<V: Visit>(v: &mut V) -> Option<V::Out> {
     let d = cosine::<f32>().map(|d| d.with_trig::<Micromath>());
     let c = chain::<f32, 4, _>(0.4, 0.3, 0.0, Control::Total, d, 0.015)?;
     Some(v.visit(c, 20_000))
+}
+
+/// The inputs of an ensemble scene, lane by lane: what its [`Ensemble`] is built from, and what
+/// `K` [`Chain`]s with the same inputs are built from (the native test of the digests).
+pub struct Lanes<F: Float, S, W: Walls<F>, const K: usize> {
+    pub params: [Params<F, W>; K],
+    pub control: Control,
+    pub schedules: [S; K],
+    /// `dt'`, shared.
+    pub dt: F,
+    /// Steps the scene runs.
+    pub steps: u64,
+}
+
+impl<F: Float, S: Compression<F>, W: Walls<F>, const K: usize> Lanes<F, S, W, K> {
+    /// The ensemble of these lanes, at rest, and the steps the scene runs.
+    pub fn ensemble<const L: usize>(self) -> Option<(Ensemble<F, L, K, S, W>, u64)> {
+        let e = Ensemble::new(self.params, self.control, self.schedules, self.dt).ok()?;
+        Some((e, self.steps))
+    }
+}
+
+/// Case 12: four lanes of L = 16 with wall friction and left control (f64): case 3's chain
+/// and three other coefficient sets `(mu, mu', mu'')` and left forces `N_0`.
+pub fn walls_lanes() -> Option<Lanes<f64, Constant<f64>, WallFriction<f64>, 4>> {
+    let lanes = [
+        (0.1, 0.2, 0.1, 0.5),
+        (0.15, 0.05, 0.0, 0.6),
+        (0.05, 0.02, 0.2, 0.4),
+        (0.2, 0.1, 0.05, 0.8),
+    ];
+    let p = |(mu, mup, muw, _): (f64, f64, f64, f64)| Params::with_wall_friction(mu, mup, muw).ok();
+    let params = [p(lanes[0])?, p(lanes[1])?, p(lanes[2])?, p(lanes[3])?];
+    let c = |(.., n0): (f64, f64, f64, f64)| Constant::new(n0).ok();
+    let schedules = [c(lanes[0])?, c(lanes[1])?, c(lanes[2])?, c(lanes[3])?];
+    let (control, dt, steps) = (Control::Left, 0.01, 3000);
+    Some(Lanes {
+        params,
+        control,
+        schedules,
+        dt,
+        steps,
+    })
+}
+
+/// The cylinders of case 13.
+pub const COSINE_LANES_L: usize = 32;
+
+/// Case 13: eight lanes of L = 32 (f32) with the bench scene's coefficients, each under its
+/// own cosine drive `0.02 L + 0.5 + 0.01 k + 0.05 cos(0.2 t')` on the total (libm cos).
+pub fn cosine_lanes() -> Option<Lanes<f32, Oscillating<f32>, rollchain::Frictionless, 8>> {
+    let p = Params::new(0.05f32, 0.02).ok()?;
+    let mut schedules = [Oscillating::new(0.0f32, 0.0, 0.0).ok()?; 8];
+    for (k, d) in schedules.iter_mut().enumerate() {
+        let mean = 0.02 * COSINE_LANES_L as f64 + 0.5 + 0.01 * k as f64;
+        *d = Oscillating::new(mean as f32, 0.05, 0.2).ok()?;
+    }
+    let (control, dt, steps) = (Control::Total, 0.01, 4000);
+    Some(Lanes {
+        params: [p; 8],
+        control,
+        schedules,
+        dt,
+        steps,
+    })
+}
+
+/// Visit ensemble case `case` ([`ENSEMBLES`]: [`walls_lanes`], [`cosine_lanes`]): `None` for
+/// any other case or parameters the kernel refuses.
+pub fn ensemble_scene<V: VisitEnsemble>(case: u32, v: &mut V) -> Option<V::Out> {
+    match case {
+        12 => ensemble_walls(v),
+        13 => ensemble_cosine(v),
+        _ => None,
+    }
+}
+
+#[inline(never)]
+fn ensemble_walls<V: VisitEnsemble>(v: &mut V) -> Option<V::Out> {
+    let (mut e, steps) = walls_lanes()?.ensemble::<16>()?;
+    Some(v.visit_ensemble(&mut e, steps))
+}
+
+#[inline(never)]
+fn ensemble_cosine<V: VisitEnsemble>(v: &mut V) -> Option<V::Out> {
+    let (mut e, steps) = cosine_lanes()?.ensemble::<COSINE_LANES_L>()?;
+    Some(v.visit_ensemble(&mut e, steps))
 }

@@ -5,8 +5,8 @@
 //! * `calibration R`: instructions counted per instruction executed (1 when SysTick's 40
 //!   instructions per tick hold);
 //! * `digest CASE NAME D instr_per_step N stack B`: the digest of every state of each fixed
-//!   scene (`rollchain-digest`, compared by `.ci/run` with the native and wasm32 ones), the
-//!   mean instructions per step, and the peak stack of the run in bytes;
+//!   scene, ensembles included (`rollchain-digest`, compared by `.ci/run` with the native and
+//!   wasm32 ones), the mean instructions per step, and the peak stack of the run in bytes;
 //! * `cost ...`: instructions per step and stack per stepper, float type and L
 //!   ([`costs`]); `cost f64+angles ...`: the same with the angles kept, for sign and implicit
 //!   (the reference of the `fp_ffi` image's `ffi cost` lines);
@@ -23,7 +23,9 @@ use core::sync::atomic::{AtomicBool, Ordering};
 use cortex_m_rt::{entry, exception};
 use cortex_m_semihosting::hprintln;
 use rollchain::{Compression, Float, Stepper};
-use rollchain_digest::{scene, Digest, SceneChain, Visit, CASES, LIVE, NAMES};
+use rollchain_digest::{
+    ensemble_scene, scene, Digest, SceneChain, Visit, VisitEnsemble, CASES, ENSEMBLES, LIVE, NAMES,
+};
 use rollchain_firmware::{clock, costs, exit, live, micro, stack};
 
 /// SysTick's role: counting wraps for [`clock::Clock`] (false) or producing live samples.
@@ -55,14 +57,37 @@ impl Visit for Meter<'_> {
     }
 }
 
+impl VisitEnsemble for Meter<'_> {
+    type Out = Option<u64>;
+    fn visit_ensemble<F, const L: usize, const K: usize, S, W>(
+        &mut self,
+        ensemble: &mut rollchain::Ensemble<F, L, K, S, W>,
+        steps: u64,
+    ) -> Option<u64>
+    where
+        F: Float,
+        S: Compression<F>,
+        W: rollchain::Walls<F>,
+    {
+        let (n, ok) = self.0.instructions(|| ensemble.run(steps));
+        ok.ok()?;
+        Some(n / steps)
+    }
+}
+
 fn scenes(clock: &clock::Clock) -> bool {
     let mut ok = true;
     for case in 0..CASES {
         if case == LIVE {
             continue;
         }
-        let (stack, d) = stack::peak(|| scene(case, &mut Digest));
-        let cost = scene(case, &mut Meter(clock)).flatten();
+        let (stack, d, cost) = if ENSEMBLES.contains(&case) {
+            let (stack, d) = stack::peak(|| ensemble_scene(case, &mut Digest));
+            (stack, d, ensemble_scene(case, &mut Meter(clock)).flatten())
+        } else {
+            let (stack, d) = stack::peak(|| scene(case, &mut Digest));
+            (stack, d, scene(case, &mut Meter(clock)).flatten())
+        };
         let name = NAMES[case as usize];
         match (d, cost) {
             (Some(d), Some(n)) if d != 0 => {
