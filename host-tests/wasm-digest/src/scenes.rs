@@ -179,8 +179,11 @@ fn cosine_micromath<V: Visit>(v: &mut V) -> Option<V::Out> {
 /// The inputs of an ensemble scene, lane by lane: what its [`Ensemble`] is built from, and what
 /// `K` [`Chain`]s with the same inputs are built from (the native test of the digests).
 pub struct Lanes<F: Float, S, W: Walls<F>, const K: usize> {
+    /// Each lane's coefficients.
     pub params: [Params<F, W>; K],
+    /// The control, shared.
     pub control: Control,
+    /// Each lane's compression or left force `C(t')` (units of `m g`).
     pub schedules: [S; K],
     /// `dt'`, shared.
     pub dt: F,
