@@ -80,10 +80,11 @@ pub trait Float:
 
     /// Signum with `sgn(0) = 0` as a float: `+-1` with the sign of `self`, `+0` for `+-0`
     /// (and `+-1` by the sign bit for NaN, which no state reaches: the sign step takes it of
-    /// finite velocities and their sums, never NaN). Bit operations and one compare (`copysign(1, x)`
-    /// where `x != 0`): four instructions per vector of lanes of `F`. (`(x > 0) - (x < 0)` gives
-    /// the same values, but compiles to a blend of eight; a clamp `clamp(x 2^600 2^600, -1, 1)`
-    /// becomes branches in the unvectorised loops of short chains.)
+    /// finite velocities and their sums, never NaN). Bit operations and one compare
+    /// (`copysign(1, x)` where `x != 0`): four instructions per vector of lanes of `F`.
+    /// (`(x > 0) - (x < 0)` gives the same values, but compiles to a blend of eight; a clamp
+    /// `clamp(x 2^600 2^600, -1, 1)` becomes branches in the unvectorised loops of short
+    /// chains.)
     fn unit_sign(self) -> Self;
 
     /// Signum with `sgn(0) = 0` (the paper's convention), as an integer in {-1, 0, 1}.

@@ -661,5 +661,8 @@ fn overflowing_velocities_with_admissible_forces_are_refused() {
             }
         )
     ));
-    assert_eq!((lanes.lane(0), lanes.steps()), ([0.0; 2], 0));
+    assert_eq!(
+        (lanes.lane(0), lanes.lane(1), lanes.steps()),
+        ([0.0; 2], [0.0; 2], 0)
+    );
 }
