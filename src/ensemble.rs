@@ -212,6 +212,7 @@ impl<F: Float, const L: usize, const K: usize, S: Compression<F>, W: Walls<F>>
         let old = self.lane(k);
         let mut new = old;
         match Sign.advance(
+            &mut <Sign as Stepper<F, L>>::work(),
             &ctx,
             &self.schedules[k],
             &old,

@@ -17,7 +17,7 @@ use crate::float::Float;
 use crate::forces::{ForceSink, Forces};
 use crate::length::Length;
 use crate::params::{positive, Control, Frictionless, Params, Walls};
-use crate::recurrence::{solve_checked, Update};
+use crate::recurrence::{solve_checked, SignWork, Update};
 use crate::state::{Rotation, State};
 use crate::steppers::{StepContext, Stepper};
 
@@ -110,7 +110,8 @@ impl<F: Float, S: Compression<F>, W: Walls<F>> Model<F, S, W> {
         let c = self.schedule.at(ctx.time);
         let mut f = Forces::default();
         let mut next = state.omega;
-        solve_checked(&ctx, c, &state.omega, &mut f, &mut next).map(|()| f)
+        let mut work = SignWork::new();
+        solve_checked(&ctx, c, &state.omega, &mut work, &mut f, &mut next).map(|()| f)
     }
 
     /// One step of the state's stepper (for [`crate::Sign`], the explicit step of the paper,
@@ -120,7 +121,36 @@ impl<F: Float, S: Compression<F>, W: Walls<F>> Model<F, S, W> {
         &self,
         state: &mut State<F, L, A, M, N>,
     ) -> Result<(), StepError> {
-        self.step_into(state, &mut ())
+        self.step_into(&self.schedule, state, &mut ())
+    }
+
+    /// [`Model::step`] under the schedule `drive` for this step instead of the model's own
+    /// (read at this step's time, as the model's would be): live input, a sample of the
+    /// compression per step (a load cell's, `C` in units of m g), without rebuilding the model
+    /// and its tables. On error the state is unchanged.
+    ///
+    /// ```
+    /// use rollchain::{Constant, Control, Model, Params, State};
+    /// let model = Model::new(Params::new(0.4, 0.3)?, Control::Total, Constant::new(1.58)?, 0.015)?;
+    /// let mut live = State::<f32, 4>::new();
+    /// for sample in [1.5, 1.6, 1.55] {
+    ///     model.step_with(&mut live, &Constant::new(sample)?)?;
+    /// }
+    /// # Ok::<(), Box<dyn core::error::Error>>(())
+    /// ```
+    #[inline]
+    pub fn step_with<
+        const L: usize,
+        A: Rotation<F, L>,
+        M: Stepper<F, L>,
+        N: Length,
+        D: Compression<F>,
+    >(
+        &self,
+        state: &mut State<F, L, A, M, N>,
+        drive: &D,
+    ) -> Result<(), StepError> {
+        self.step_into(drive, state, &mut ())
     }
 
     /// [`Model::step`], also writing the step's forces into `forces` (left unspecified on
@@ -131,7 +161,7 @@ impl<F: Float, S: Compression<F>, W: Walls<F>> Model<F, S, W> {
         state: &mut State<F, L, A, M, N>,
         forces: &mut Forces<F, L>,
     ) -> Result<(), StepError> {
-        self.step_into(state, forces)
+        self.step_into(&self.schedule, state, forces)
     }
 
     /// `n` steps, stopping at the first error (the state is that before the failed step).
@@ -156,22 +186,26 @@ impl<F: Float, S: Compression<F>, W: Walls<F>> Model<F, S, W> {
         M: Stepper<F, L>,
         N: Length,
         K: ForceSink<F, L>,
+        D: Compression<F>,
     >(
         &self,
+        schedule: &D,
         st: &mut State<F, L, A, M, N>,
         sink: &mut K,
     ) -> Result<(), StepError> {
         let ctx = self.context(self.time(st), st.len);
         self.check_time(st, ctx.time)?;
         // Where the new state is written is a matter of speed only (the arithmetic is the same):
-        // a short chain's new state stays in registers and is stored once; a long chain keeps a
-        // copy of the old state and is updated in place (one copy instead of two). The stepper
-        // advances the angles, and leaves them unchanged on error.
+        // a short chain's new state stays in registers and is stored once; a longer one keeps a
+        // copy of the first `n` old velocities in the state's scratch and is updated in place
+        // (one copy of `n` instead of two of `L`). The stepper advances the angles, and leaves
+        // them unchanged on error.
         if L <= Self::IN_REGISTERS {
             let mut next = st.omega;
             st.stepper.advance(
+                &mut st.scratch.stepper,
                 &ctx,
-                &self.schedule,
+                schedule,
                 &st.omega,
                 &mut next,
                 &mut st.angles,
@@ -179,17 +213,20 @@ impl<F: Float, S: Compression<F>, W: Walls<F>> Model<F, S, W> {
             )?;
             st.omega = next;
         } else {
-            let old = st.omega;
+            let n = ctx.n::<L>();
+            let old = &mut st.scratch.old;
+            old[..n].copy_from_slice(&st.omega[..n]);
             let stepped = st.stepper.advance(
+                &mut st.scratch.stepper,
                 &ctx,
-                &self.schedule,
-                &old,
+                schedule,
+                old,
                 &mut st.omega,
                 &mut st.angles,
                 sink,
             );
             if let Err(e) = stepped {
-                st.omega = old;
+                st.omega[..n].copy_from_slice(&old[..n]);
                 return Err(e);
             }
         }

@@ -57,6 +57,7 @@ impl<F: Float> Update<F> {
 /// small integers held in floats (exact), so that the pass vectorises in the lanes of `F`; the
 /// key sits in the low bits of `KEY_BASE + 16 key` (a power of two whose last mantissa bit
 /// weighs 1), which the sweep reads as bits.
+#[derive(Clone)]
 struct Signs<F, const L: usize> {
     key: [F; L],
     plane: [F; L],
@@ -194,6 +195,7 @@ pub(crate) fn advance_cylinder<F: Float>(
 
 /// The running products of both recurrences, by contact: `N_k = coef N_0 + offs` for
 /// `k = 1..=m` and `N_k = coef N_L + offs` for `k = m+1..n-1`, at index `k - 1`.
+#[derive(Clone)]
 struct Products<F, const L: usize> {
     coef: [F; L],
     offs: [F; L],
@@ -328,6 +330,36 @@ impl<F: Float, K: ForceSink<F, L>, const L: usize> Pass3<'_, F, K, L> {
     }
 }
 
+/// The sign step's work space ([`crate::Stepper::Work`] of [`crate::Sign`]): pass 1's keys
+/// and signs and pass 2's running products, five arrays of `L` floats (`40 L` bytes in f64).
+/// Every solve writes the first `n` slots of each before it reads them.
+#[derive(Clone)]
+pub struct SignWork<F, const L: usize> {
+    signs: Signs<F, L>,
+    pr: Products<F, L>,
+}
+
+impl<F: Float, const L: usize> SignWork<F, L> {
+    /// Zeros.
+    pub(crate) fn new() -> Self {
+        let z = [F::ZERO; L];
+        Self {
+            signs: Signs {
+                key: z,
+                plane: z,
+                right: z,
+            },
+            pr: Products { coef: z, offs: z },
+        }
+    }
+}
+
+impl<F, const L: usize> core::fmt::Debug for SignWork<F, L> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str("SignWork { .. }")
+    }
+}
+
 /// One force solve at angular velocities `omega` and compression `c`, writing the explicit
 /// update into `out` and the forces to `sink`. Returns `true` when every `N_k >= 0`, every
 /// `R_i >= 0` and every new angular velocity is finite.
@@ -336,36 +368,28 @@ impl<F: Float, K: ForceSink<F, L>, const L: usize> Pass3<'_, F, K, L> {
 /// cylinders); the two recurrences' running products from both ends to the middle contact,
 /// the only serial pass (two chains of `n / 2` dependent multiply-adds, [`links`]), closed by
 /// the control (the step's only divisions); then every force and new `omega'` (`Pass3`,
-/// independent again). Work arrays on the stack: five of `L` floats.
+/// independent again). The work arrays are `work`'s, of which the first `n` slots are written
+/// and read (nothing is cleared).
 #[inline(always)]
 pub(crate) fn solve<F: Float, W: Walls<F>, N: Length, K: ForceSink<F, L>, const L: usize>(
     ctx: &StepContext<'_, F, W, N>,
     c: F,
     omega: &[F; L],
+    work: &mut SignWork<F, L>,
     sink: &mut K,
     out: &mut [F; L],
 ) -> bool {
     let p = ctx.params;
     let n = ctx.n::<L>();
-    // each array zeroed on its own (one large memset would be `rep stosb`, which callgrind
-    // counts byte by byte)
-    let mut signs = Signs {
-        key: [F::ZERO; L],
-        plane: [F::ZERO; L],
-        right: [F::ZERO; L],
-    };
-    Signs::fill(&mut signs, omega, n);
-    let mut pr = Products {
-        coef: [F::ZERO; L],
-        offs: [F::ZERO; L],
-    };
-    let ends = Products::sweep(&mut pr, p, &signs.key, n);
+    let SignWork { signs, pr } = work;
+    Signs::fill(signs, omega, n);
+    let ends = Products::sweep(pr, p, &signs.key, n);
     let (n0, n_last) = close(ctx.control, c, ends);
     let (t0, t_last) = wall_tangentials(p, (omega[0], omega[n - 1]), (n0, n_last), n);
     sink.left_wall(n0, t0, c);
     let mut pass = Pass3 {
         omega,
-        signs: &signs,
+        signs,
         out,
         sink,
         // by value: loads through `ctx` may alias `out` for all the compiler knows, and would
@@ -376,8 +400,8 @@ pub(crate) fn solve<F: Float, W: Walls<F>, N: Length, K: ForceSink<F, L>, const 
         ok: n0 >= F::ZERO,
     };
     let m = n / 2;
-    let t_l = pass.span(&pr, n0, (0, m), t0);
-    let t_l = pass.span(&pr, n_last, (m, n - 1), t_l);
+    let t_l = pass.span(pr, n0, (0, m), t0);
+    let t_l = pass.span(pr, n_last, (m, n - 1), t_l);
     pass.cylinder(n - 1, t_l, (n_last, t_last));
     pass.ok
 }
@@ -394,10 +418,11 @@ pub(crate) fn solve_checked<
     ctx: &StepContext<'_, F, W, N>,
     c: F,
     omega: &[F; L],
+    work: &mut SignWork<F, L>,
     sink: &mut K,
     out: &mut [F; L],
 ) -> Result<(), StepError> {
-    if solve(ctx, c, omega, sink, out) {
+    if solve(ctx, c, omega, work, sink, out) {
         Ok(())
     } else {
         Err(diagnose(ctx, c, omega))
@@ -417,7 +442,7 @@ pub(crate) fn diagnose<F: Float, W: Walls<F>, N: Length, const L: usize>(
     let mut f = Forces::default();
     let mut next = *omega;
     if c.is_finite() {
-        solve(ctx, c, omega, &mut f, &mut next);
+        solve(ctx, c, omega, &mut SignWork::new(), &mut f, &mut next);
     } else {
         f.compression = c;
     }

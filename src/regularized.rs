@@ -183,24 +183,83 @@ impl<F: Float, G: Law<F>> Regularized<F, G, Forward> {
     }
 }
 
+/// The regularised steppers' work space ([`Stepper::Work`]): the forces of a solve and the
+/// Newton iteration's arrays, nine arrays of `L` floats and a [`Forces`] (`112 L` bytes in
+/// f64). Every step writes the first `n` slots before it reads them.
+#[derive(Clone)]
+pub struct RegWork<F, const L: usize> {
+    x: Forces<F, L>,
+    /// A sub-step's start, its iterate and trial, their residuals, the tridiagonal Jacobian
+    /// `(d, e)`, the Thomas algorithm's `c'`, `d'` and the Newton update.
+    from: [F; L],
+    w: [F; L],
+    trial: [F; L],
+    g: [F; L],
+    gt: [F; L],
+    d: [F; L],
+    e: [F; L],
+    cp: [F; L],
+    dp: [F; L],
+    delta: [F; L],
+}
+
+impl<F: Float, const L: usize> RegWork<F, L> {
+    fn new() -> Self {
+        let z = [F::ZERO; L];
+        Self {
+            x: Forces::default(),
+            from: z,
+            w: z,
+            trial: z,
+            g: z,
+            gt: z,
+            d: z,
+            e: z,
+            cp: z,
+            dp: z,
+            delta: z,
+        }
+    }
+}
+
+impl<F, const L: usize> core::fmt::Debug for RegWork<F, L> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str("RegWork { .. }")
+    }
+}
+
 impl<F: Float, G: Law<F>> Regularized<F, G, Backward> {
-    /// One backward-Euler step of size `h` under compression `c` from `old` by Newton's method: the true residual
-    /// `g(w) = w - old - h a(w)` (normals recomputed at every iterate), the frozen-normal
-    /// tridiagonal Jacobian (Thomas algorithm) and a backtracking line search on `|g|^2`.
-    /// `Ok(None)` when it does not converge in `max_iterations`.
+    /// One backward-Euler step of size `h` under compression `c` from `work.from` by Newton's
+    /// method: the true residual `g(w) = w - from - h a(w)` (normals recomputed at every
+    /// iterate), the frozen-normal tridiagonal Jacobian (Thomas algorithm) and a backtracking
+    /// line search on `|g|^2`. `Ok(true)` with the solution in `work.w` and its forces in
+    /// `work.x`; `Ok(false)` when it does not converge in `max_iterations`.
     fn newton<W: Walls<F>, N: Length, const L: usize>(
         &self,
         ctx: &StepContext<'_, F, W, N>,
         (c, h): (F, F),
-        old: &[F; L],
-        x: &mut Forces<F, L>,
-    ) -> Result<Option<[F; L]>, StepError> {
+        work: &mut RegWork<F, L>,
+    ) -> Result<bool, StepError> {
         let (p, control, t) = (ctx.params, ctx.control, ctx.time);
         let n = ctx.n::<L>();
         let inv_eps = F::ONE / self.eps;
         let z = F::ZERO;
         let mup = p.mu_plane();
         let tol = ulps::<F>(NEWTON_ULPS);
+        let RegWork {
+            x,
+            from,
+            w,
+            trial,
+            g,
+            gt,
+            d,
+            e,
+            cp,
+            dp,
+            delta,
+        } = work;
+        let old: &[F; L] = from;
         // `move`: a closure that borrowed `n` would keep the compiler from seeing it constant
         // (or in range) in the loops below
         let residual = move |w: &[F; L], x: &mut Forces<F, L>, g: &mut [F; L]| -> F {
@@ -213,27 +272,25 @@ impl<F: Float, G: Law<F>> Regularized<F, G, Backward> {
             }
             norm
         };
-        let mut w = *old;
-        let mut g = [z; L];
-        let mut norm = residual(&w, x, &mut g);
+        let n = within::<L>(n);
+        w[..n].copy_from_slice(&old[..n]);
+        let mut norm = residual(w, x, g);
         for _ in 0..self.scheme.max_iterations {
-            check(x, &w, t, n)?;
-            let mut d = [z; L];
-            let mut e = [z; L];
+            check(x, w, t, n)?;
             let mut nl = x.n_left;
             for j in 0..n {
                 let mu_l = if j == 0 { p.mu_wall() } else { p.mu() };
                 let mu_r = if j == n - 1 { p.mu_wall() } else { p.mu() };
-                let kl = F::TWO * mu_l * nl * G::slope(u_at(&w, j, n) * inv_eps) * inv_eps;
+                let kl = F::TWO * mu_l * nl * G::slope(u_at(w, j, n) * inv_eps) * inv_eps;
                 let kr =
-                    F::TWO * mu_r * x.normal[j] * G::slope(u_at(&w, j + 1, n) * inv_eps) * inv_eps;
+                    F::TWO * mu_r * x.normal[j] * G::slope(u_at(w, j + 1, n) * inv_eps) * inv_eps;
                 let kp =
                     F::TWO * mup * x.reaction[j] * G::slope((F::ONE - w[j]) * inv_eps) * inv_eps;
                 d[j] = F::ONE + h * (kl + kr + kp);
                 e[j] = if j + 1 < n { h * kr } else { z };
                 nl = x.normal[j];
             }
-            let delta = thomas(&d, &e, &g, n);
+            thomas((d, e, g), (cp, dp), delta, n);
             let (mut big, mut scale) = (z, F::ONE);
             for j in 0..n {
                 if delta[j].abs() > big {
@@ -244,21 +301,19 @@ impl<F: Float, G: Law<F>> Regularized<F, G, Backward> {
                 }
             }
             if !big.is_finite() {
-                return Ok(None);
+                return Ok(false);
             }
             if big <= tol * scale {
                 // Converged: x holds the forces at w.
-                return Ok(Some(w));
+                return Ok(true);
             }
             let mut alpha = F::ONE;
-            let mut trial = w;
-            let mut gt = [z; L];
             let mut accepted = false;
             for _ in 0..30 {
                 for j in 0..n {
                     trial[j] = w[j] + alpha * delta[j];
                 }
-                let nt = residual(&trial, x, &mut gt);
+                let nt = residual(trial, x, gt);
                 if nt < norm || nt == F::ZERO {
                     norm = nt;
                     accepted = true;
@@ -267,12 +322,12 @@ impl<F: Float, G: Law<F>> Regularized<F, G, Backward> {
                 alpha = alpha * F::HALF;
             }
             if !accepted {
-                return Ok(None);
+                return Ok(false);
             }
-            w = trial;
-            g = gt;
+            w[..n].copy_from_slice(&trial[..n]);
+            g[..n].copy_from_slice(&gt[..n]);
         }
-        Ok(None)
+        Ok(false)
     }
 }
 
@@ -359,9 +414,15 @@ fn finite_compression<F: Float>(c: F, t: F) -> Result<F, StepError> {
 
 impl<F: Float, G: Law<F>, const L: usize> Stepper<F, L> for Regularized<F, G, Forward> {
     const NAME: &'static str = "regularized";
+    type Work = RegWork<F, L>;
+
+    fn work() -> RegWork<F, L> {
+        RegWork::new()
+    }
 
     fn advance<S: Compression<F>, W: Walls<F>, N: Length, A: Rotation<F, L>, K: ForceSink<F, L>>(
         &mut self,
+        work: &mut RegWork<F, L>,
         ctx: &StepContext<'_, F, W, N>,
         schedule: &S,
         old: &[F; L],
@@ -371,11 +432,11 @@ impl<F: Float, G: Law<F>, const L: usize> Stepper<F, L> for Regularized<F, G, Fo
     ) -> Result<(), StepError> {
         let (dt, t, n) = (ctx.dt, ctx.time, ctx.n::<L>());
         let c = finite_compression(schedule.at(t), t)?;
-        let mut x = Forces::default();
+        let x = &mut work.x;
         let inv_eps = F::ONE / self.eps;
-        reg_forces::<F, W, G, L>(ctx.params, ctx.control, c, inv_eps, old, n, &mut x);
-        check(&x, old, t, n)?;
-        let limit = self.bound(ctx.params, &x, n);
+        reg_forces::<F, W, G, L>(ctx.params, ctx.control, c, inv_eps, old, n, x);
+        check(x, old, t, n)?;
+        let limit = self.bound(ctx.params, x, n);
         if dt > limit {
             return Err(StepError::Unstable {
                 dt: dt.to_f64(),
@@ -383,26 +444,32 @@ impl<F: Float, G: Law<F>, const L: usize> Stepper<F, L> for Regularized<F, G, Fo
                 time: t.to_f64(),
             });
         }
-        let mut next = *old;
+        // `new` holds `old` past `n`; on error the chain restores its first `n` slots
+        let n = within::<L>(n);
         for j in 0..n {
-            next[j] = old[j] + dt * x.accel[j];
+            new[j] = old[j] + dt * x.accel[j];
         }
         // the forces are those checked above; only the new velocities are new
-        finite_omega(&next, t, n)?;
-        trapezoid(angles, old, &next, dt, t, n)?;
+        finite_omega(new, t, n)?;
+        trapezoid(angles, old, new, dt, t, n)?;
         x.report(sink, n);
-        *new = next;
         Ok(())
     }
 }
 
 impl<F: Float, G: Law<F>, const L: usize> Stepper<F, L> for Regularized<F, G, Backward> {
     const NAME: &'static str = "regularized-implicit";
+    type Work = RegWork<F, L>;
+
+    fn work() -> RegWork<F, L> {
+        RegWork::new()
+    }
 
     /// Backward Euler over the step; a step whose Newton iteration fails is retried as 2, 4,
     /// ... up to 64 backward-Euler sub-steps.
     fn advance<S: Compression<F>, W: Walls<F>, N: Length, A: Rotation<F, L>, K: ForceSink<F, L>>(
         &mut self,
+        work: &mut RegWork<F, L>,
         ctx: &StepContext<'_, F, W, N>,
         schedule: &S,
         old: &[F; L],
@@ -410,28 +477,35 @@ impl<F: Float, G: Law<F>, const L: usize> Stepper<F, L> for Regularized<F, G, Ba
         angles: &mut A,
         sink: &mut K,
     ) -> Result<(), StepError> {
-        let (dt, t, n) = (ctx.dt, ctx.time, ctx.n::<L>());
+        let (dt, t) = (ctx.dt, ctx.time);
+        let n = within::<L>(ctx.n::<L>());
         let c = finite_compression(schedule.mean_over(t, t + dt), t)?;
-        let mut x = Forces::default();
         let mut pieces = 1u32;
         while pieces <= 64 {
             let h = dt / F::from_u64(pieces as u64);
-            let mut w = Some(*old);
+            work.from[..n].copy_from_slice(&old[..n]);
+            let mut converged = true;
             for k in 0..pieces {
                 let t0 = t + h * F::from_u64(k as u64);
                 let ck = schedule.mean_over(t0, t0 + h);
-                let Some(from) = w else { break };
-                w = self.newton(ctx, (ck, h), &from, &mut x)?;
+                if k > 0 {
+                    work.from[..n].copy_from_slice(&work.w[..n]);
+                }
+                if !self.newton(ctx, (ck, h), work)? {
+                    converged = false;
+                    break;
+                }
             }
-            if let Some(w) = w {
+            if converged {
+                let (x, w) = (&mut work.x, &work.w);
                 for j in 0..n {
                     x.accel[j] = (w[j] - old[j]) / dt;
                 }
                 // the record's compression is the step's mean
                 x.compression = c;
-                trapezoid(angles, old, &w, dt, t, n)?;
+                trapezoid(angles, old, w, dt, t, n)?;
                 x.report(sink, n);
-                *new = w;
+                new[..n].copy_from_slice(&w[..n]);
                 return Ok(());
             }
             pieces *= 2;
@@ -444,12 +518,16 @@ impl<F: Float, G: Law<F>, const L: usize> Stepper<F, L> for Regularized<F, G, Ba
 }
 
 /// Solves the symmetric tridiagonal system `(d, e) delta = -g` (Thomas algorithm; the
-/// matrix `I - dt J` is diagonally dominant, so no pivoting is needed).
-fn thomas<F: Float, const L: usize>(d: &[F; L], e: &[F; L], g: &[F; L], n: usize) -> [F; L] {
+/// matrix `I - dt J` is diagonally dominant, so no pivoting is needed), with the work arrays
+/// `(cp, dp)`: the first `n` slots.
+#[allow(clippy::type_complexity)] // the system, the work arrays and the solution, each named
+fn thomas<F: Float, const L: usize>(
+    (d, e, g): (&[F; L], &[F; L], &[F; L]),
+    (cp, dp): (&mut [F; L], &mut [F; L]),
+    delta: &mut [F; L],
+    n: usize,
+) {
     let n = within::<L>(n);
-    let z = F::ZERO;
-    let mut cp = [z; L];
-    let mut dp = [z; L];
     let mut den = d[0];
     cp[0] = e[0] / den;
     dp[0] = -g[0] / den;
@@ -458,10 +536,8 @@ fn thomas<F: Float, const L: usize>(d: &[F; L], e: &[F; L], g: &[F; L], n: usize
         cp[j] = e[j] / den;
         dp[j] = (-g[j] - e[j - 1] * dp[j - 1]) / den;
     }
-    let mut delta = [z; L];
     delta[n - 1] = dp[n - 1];
     for j in (0..n - 1).rev() {
         delta[j] = dp[j] - cp[j] * delta[j + 1];
     }
-    delta
 }

@@ -153,6 +153,31 @@ pub struct State<
     pub(crate) steps: u64,
     pub(crate) stepper: M,
     pub(crate) len: N,
+    pub(crate) scratch: Scratch<F, L, M::Work>,
+}
+
+/// What a step writes before it reads, kept with the state so that no step clears it: a copy
+/// of the old `omega'` (first `n` slots, for chains longer than the model's register copy)
+/// and the stepper's work space ([`Stepper::Work`]). Its contents between steps mean nothing.
+#[derive(Clone)]
+pub(crate) struct Scratch<F, const L: usize, W> {
+    pub(crate) old: [F; L],
+    pub(crate) stepper: W,
+}
+
+impl<F: Float, const L: usize, W> Scratch<F, L, W> {
+    fn new(stepper: W) -> Self {
+        Self {
+            old: [F::ZERO; L],
+            stepper,
+        }
+    }
+}
+
+impl<F, const L: usize, W> core::fmt::Debug for Scratch<F, L, W> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str("Scratch { .. }")
+    }
 }
 
 impl<F: Float, const L: usize> State<F, L, NoAngles, Sign> {
@@ -168,6 +193,7 @@ impl<F: Float, const L: usize> State<F, L, NoAngles, Sign> {
             steps: 0,
             stepper: Sign,
             len: Fixed,
+            scratch: Scratch::new(<Sign as Stepper<F, L>>::work()),
         }
     }
 
@@ -198,6 +224,7 @@ impl<F: Float, const L: usize> State<F, L, NoAngles, Sign> {
             steps: self.steps,
             stepper: Sign,
             len: Runtime::new(n),
+            scratch: self.scratch,
         })
     }
 }
@@ -216,6 +243,7 @@ impl<F: Float, const L: usize, M: Stepper<F, L>, N: Length> State<F, L, NoAngles
             steps,
             stepper,
             len,
+            scratch,
             ..
         } = self;
         let angles = Angles::start();
@@ -225,6 +253,7 @@ impl<F: Float, const L: usize, M: Stepper<F, L>, N: Length> State<F, L, NoAngles
             steps,
             stepper,
             len,
+            scratch,
         }
     }
 }
@@ -245,6 +274,7 @@ impl<F: Float, const L: usize, A: Rotation<F, L>, N: Length> State<F, L, A, Sign
             steps,
             stepper,
             len,
+            scratch: Scratch::new(M::work()),
         }
     }
 }

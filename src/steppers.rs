@@ -14,7 +14,7 @@ use crate::float::Float;
 use crate::forces::{u_at, ForceSink, Forces};
 use crate::length::{Fixed, Length};
 use crate::params::{Control, Params, Walls};
-use crate::recurrence::{solve, solve_checked, Update};
+use crate::recurrence::{solve, solve_checked, SignWork, Update};
 use crate::state::{NoAngles, Rotation};
 
 /// What a stepper sees of the chain for one step.
@@ -45,13 +45,25 @@ pub trait Stepper<F: Float, const L: usize>: Clone + core::fmt::Debug {
     /// The scheme's name, as the benchmarks and the `rollchain` program's `--stepper` give it.
     const NAME: &'static str;
 
+    /// The scheme's work space: arrays that every step writes, for the `n` cylinders in use,
+    /// before it reads them. The [`crate::State`] keeps one, made once by [`Stepper::work`],
+    /// so that a step neither clears nor copies storage beyond the chain's length: the cost of
+    /// a step is sized by `n`, not by the capacity `L`. Its contents between steps mean
+    /// nothing (no result depends on them).
+    type Work: Clone + core::fmt::Debug;
+
+    /// A new work space (zeros).
+    fn work() -> Self::Work;
+
     /// Writes the angular velocities at `t'_n + dt` into `new` (which holds a copy of `old` on
-    /// entry), advances `angles` by the integral of `omega'` over the step (the trapezoid
+    /// entry, in the first `n` slots at least; `work` is the state's work space), advances `angles` by the integral of `omega'` over the step (the trapezoid
     /// [`trapezoid`] for a step with constant acceleration) and reports the step's forces to
     /// `sink`. On error the stepper's own state and `angles` are unchanged (the chain restores
     /// `new`).
+    #[allow(clippy::too_many_arguments)] // the step's inputs and outputs, each named
     fn advance<S: Compression<F>, W: Walls<F>, N: Length, A: Rotation<F, L>, K: ForceSink<F, L>>(
         &mut self,
+        work: &mut Self::Work,
         ctx: &StepContext<'_, F, W, N>,
         schedule: &S,
         old: &[F; L],
@@ -86,17 +98,23 @@ pub fn trapezoid<F: Float, A: Rotation<F, L>, const L: usize>(
     Ok(())
 }
 
-/// The paper's explicit sign-ansatz step (zero-sized, the default). Bit-for-bit the scheme of
-/// the kernel's first release.
+/// The paper's explicit sign-ansatz step (zero-sized, the default; its work space, five arrays
+/// of `L` floats, is the state's).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Sign;
 
 impl<F: Float, const L: usize> Stepper<F, L> for Sign {
     const NAME: &'static str = "sign";
+    type Work = SignWork<F, L>;
+
+    fn work() -> SignWork<F, L> {
+        SignWork::new()
+    }
 
     #[inline(always)]
     fn advance<S: Compression<F>, W: Walls<F>, N: Length, A: Rotation<F, L>, K: ForceSink<F, L>>(
         &mut self,
+        work: &mut SignWork<F, L>,
         ctx: &StepContext<'_, F, W, N>,
         schedule: &S,
         old: &[F; L],
@@ -105,7 +123,8 @@ impl<F: Float, const L: usize> Stepper<F, L> for Sign {
         sink: &mut K,
     ) -> Result<(), StepError> {
         let c = schedule.at(ctx.time);
-        solve_checked(ctx, c, old, sink, new).map_err(|e| chatter(ctx, schedule, old, c, e))?;
+        solve_checked(ctx, c, old, work, sink, new)
+            .map_err(|e| chatter(ctx, schedule, old, c, e))?;
         trapezoid(angles, old, new, ctx.dt, ctx.time, ctx.n::<L>())
     }
 }
@@ -135,7 +154,7 @@ fn chatter<F: Float, W: Walls<F>, N: Length, S: Compression<F>, const L: usize>(
     };
     let mut forces = Forces::<F, L>::default();
     let mut scratch = *old;
-    let _ = solve(ctx, c, old, &mut forces, &mut scratch);
+    let _ = solve(ctx, c, old, &mut SignWork::new(), &mut forces, &mut scratch);
     let n = ctx.n::<L>();
     let a_max = forces
         .accel
@@ -149,10 +168,19 @@ fn chatter<F: Float, W: Walls<F>, N: Length, S: Compression<F>, const L: usize>(
     let (left, right) = (u_at(old, j, n), u_at(old, j + 1, n));
     let chatter = near_rest(left) || near_rest(right) || near_rest(F::ONE - old[j]);
     let mut implicit = crate::Implicit::<L>::default();
+    let mut work = <crate::Implicit<L> as Stepper<F, L>>::work();
     let mut new = *old;
     if chatter
         || implicit
-            .advance(ctx, schedule, old, &mut new, &mut NoAngles, &mut ())
+            .advance(
+                &mut work,
+                ctx,
+                schedule,
+                old,
+                &mut new,
+                &mut NoAngles,
+                &mut (),
+            )
             .is_ok()
     {
         return StepError::ChatterLiftOff {

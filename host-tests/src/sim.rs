@@ -1,14 +1,19 @@
-//! Run-time sized access to the const-generic kernel: one monomorphisation per chain length
-//! `L = 1..=256` (f64, wall friction by value, angles kept), behind a trait object.
+//! Run-time sized access to the const-generic kernel: every chain of `n = 1..=256` cylinders
+//! in the storage of one capacity, 256 (a run-time length, [`rollchain::Runtime`]: its steps
+//! are sized by `n`), one monomorphisation per stepper (f64, wall friction by value, angles
+//! kept), behind a trait object.
 
 use rollchain::{
-    Angles, Backward, Chain, Compression, Constant, Control, Fluctuating, ForceSink, Forces,
-    Forward, Implicit, Length, Oscillating, Params, Ramp, Regularized, Rotation, Sign, StepContext,
-    StepError, Stepper, Tanh, WallFriction, Walls,
+    Angles, Backward, Chain, Compression, Constant, Control, Fluctuating, Forces, Forward,
+    Implicit, Oscillating, Params, Ramp, Regularized, Runtime, Sign, StepError, Stepper, Tanh,
+    WallFriction,
 };
 
 /// Largest chain length the host programs accept.
 pub const MAX_CYLINDERS: usize = 256;
+
+/// The capacity that every chain of the host programs is stored in.
+const CAPACITY: usize = MAX_CYLINDERS;
 
 /// A compression drive chosen at run time: constant, `mean + A cos(w t')`, or fluctuating.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -161,69 +166,6 @@ impl StepperChoice {
     /// The CLI name: `sign`, `implicit`, `regularized`, `regularized-implicit`.
     pub fn name(&self) -> &'static str {
         self.kind().name()
-    }
-}
-
-/// A stepper chosen at run time (one monomorphisation of the chain per length).
-#[derive(Clone, Debug)]
-pub enum AnyStepper<const L: usize> {
-    /// [`Sign`].
-    Sign(Sign),
-    /// [`Implicit`].
-    Implicit(Box<Implicit<L>>),
-    /// [`Regularized`] with [`Ramp`], forward Euler.
-    Ramp(Regularized<f64, Ramp, Forward>),
-    /// [`Regularized`] with [`Tanh`], forward Euler.
-    Tanh(Regularized<f64, Tanh, Forward>),
-    /// [`Regularized`] with [`Ramp`], backward Euler.
-    RampImplicit(Regularized<f64, Ramp, Backward>),
-    /// [`Regularized`] with [`Tanh`], backward Euler.
-    TanhImplicit(Regularized<f64, Tanh, Backward>),
-}
-
-impl<const L: usize> AnyStepper<L> {
-    fn new(choice: StepperChoice) -> Result<Self, rollchain::ParamError> {
-        Ok(match choice {
-            StepperChoice::Sign => AnyStepper::Sign(Sign),
-            StepperChoice::Implicit => AnyStepper::Implicit(Box::default()),
-            StepperChoice::Regularized { law, epsilon } => match law {
-                LawChoice::Ramp => AnyStepper::Ramp(Regularized::explicit(epsilon)?),
-                LawChoice::Tanh => AnyStepper::Tanh(Regularized::explicit(epsilon)?),
-            },
-            StepperChoice::RegularizedImplicit { law, epsilon } => match law {
-                LawChoice::Ramp => AnyStepper::RampImplicit(Regularized::implicit(epsilon)?),
-                LawChoice::Tanh => AnyStepper::TanhImplicit(Regularized::implicit(epsilon)?),
-            },
-        })
-    }
-}
-
-impl<const L: usize> Stepper<f64, L> for AnyStepper<L> {
-    const NAME: &'static str = "any";
-
-    fn advance<
-        S: Compression<f64>,
-        W: Walls<f64>,
-        N: Length,
-        A: Rotation<f64, L>,
-        K: ForceSink<f64, L>,
-    >(
-        &mut self,
-        ctx: &StepContext<'_, f64, W, N>,
-        schedule: &S,
-        old: &[f64; L],
-        new: &mut [f64; L],
-        angles: &mut A,
-        sink: &mut K,
-    ) -> Result<(), StepError> {
-        match self {
-            AnyStepper::Sign(s) => s.advance(ctx, schedule, old, new, angles, sink),
-            AnyStepper::Implicit(s) => s.advance(ctx, schedule, old, new, angles, sink),
-            AnyStepper::Ramp(s) => s.advance(ctx, schedule, old, new, angles, sink),
-            AnyStepper::Tanh(s) => s.advance(ctx, schedule, old, new, angles, sink),
-            AnyStepper::RampImplicit(s) => s.advance(ctx, schedule, old, new, angles, sink),
-            AnyStepper::TanhImplicit(s) => s.advance(ctx, schedule, old, new, angles, sink),
-        }
     }
 }
 
@@ -416,20 +358,22 @@ pub struct DynForces {
 }
 
 impl DynForces {
-    fn fill<const L: usize>(&mut self, f: &Forces<f64, L>) {
+    /// The first `n` cylinders' entries of `f`.
+    fn fill<const L: usize>(&mut self, f: &Forces<f64, L>, n: usize) {
+        let n = n.min(L);
         self.compression = f.compression;
         self.normal.clear();
         self.normal.push(f.n_left);
-        self.normal.extend_from_slice(&f.normal);
+        self.normal.extend_from_slice(&f.normal[..n]);
         self.tangential.clear();
         self.tangential.push(f.t_left);
-        self.tangential.extend_from_slice(&f.tangential);
+        self.tangential.extend_from_slice(&f.tangential[..n]);
         self.reaction.clear();
-        self.reaction.extend_from_slice(&f.reaction);
+        self.reaction.extend_from_slice(&f.reaction[..n]);
         self.plane.clear();
-        self.plane.extend_from_slice(&f.plane);
+        self.plane.extend_from_slice(&f.plane[..n]);
         self.accel.clear();
-        self.accel.extend_from_slice(&f.accel);
+        self.accel.extend_from_slice(&f.accel[..n]);
     }
 }
 
@@ -447,35 +391,41 @@ pub trait DynChain {
     fn time(&self) -> f64;
 }
 
-type HostChain<const L: usize> =
-    Chain<f64, L, Drive, WallFriction<f64>, Angles<f64, L>, AnyStepper<L>>;
+type HostChain<M> =
+    Chain<f64, CAPACITY, Drive, WallFriction<f64>, Angles<f64, CAPACITY>, M, Runtime>;
 
-impl<const L: usize> DynChain for HostChain<L> {
+/// A chain of the host programs, with the record its observed steps write (its first `n`
+/// entries; kept, so that a step clears nothing of the capacity).
+struct Host<M: Stepper<f64, CAPACITY>> {
+    chain: HostChain<M>,
+    forces: Forces<f64, CAPACITY>,
+}
+
+impl<M: Stepper<f64, CAPACITY>> DynChain for Host<M> {
     fn step(&mut self, forces: Option<&mut DynForces>) -> Result<(), StepError> {
         match forces {
-            None => Chain::step(self),
+            None => self.chain.step(),
             Some(out) => {
-                let mut f = Forces::default();
-                self.step_observed(&mut f)?;
-                out.fill(&f);
+                self.chain.step_observed(&mut self.forces)?;
+                out.fill(&self.forces, self.chain.cylinders());
                 Ok(())
             }
         }
     }
     fn forces(&self) -> Result<DynForces, StepError> {
-        let f = Chain::forces(self)?;
+        let f = self.chain.forces()?;
         let mut out = DynForces::default();
-        out.fill(&f);
+        out.fill(&f, self.chain.cylinders());
         Ok(out)
     }
     fn omega(&self) -> &[f64] {
-        Chain::omega(self)
+        &self.chain.omega()[..self.chain.cylinders()]
     }
     fn theta(&self) -> Vec<f64> {
-        self.angles().to_vec()
+        self.chain.angles()[..self.chain.cylinders()].to_vec()
     }
     fn time(&self) -> f64 {
-        Chain::time(self)
+        self.chain.time()
     }
 }
 
@@ -528,38 +478,59 @@ impl From<rollchain::ParamError> for BuildError {
     }
 }
 
-fn build_fixed<const L: usize>(scene: &Scene) -> Result<Box<dyn DynChain>, BuildError> {
+/// The chain of `scene` with the stepper `stepper`, in the storage of [`CAPACITY`].
+fn build_with<M: Stepper<f64, CAPACITY> + 'static>(
+    scene: &Scene,
+    stepper: M,
+) -> Result<Box<dyn DynChain>, BuildError> {
+    let n = cylinder_count(i64::try_from(scene.cylinders).unwrap_or(i64::MAX))?;
     let params = Params::with_wall_friction(scene.mu, scene.mu_plane, scene.mu_wall)?;
-    let mut chain = Chain::<f64, L, Drive, WallFriction<f64>>::new(
+    let mut chain = Chain::<f64, CAPACITY, Drive, WallFriction<f64>>::new(
         params,
         scene.control,
         scene.drive()?,
         scene.dt,
     )?
-    .with_stepper(AnyStepper::<L>::new(scene.stepper)?)
+    .with_length(n)?
+    .with_stepper(stepper)
     .with_angles();
     if !scene.omega0.is_empty() {
-        let mut w = [0.0; L];
-        if scene.omega0.len() != L {
+        if scene.omega0.len() != n {
             return Err(BuildError::Omega0Length {
                 given: scene.omega0.len(),
-                expected: L,
+                expected: n,
             });
         }
-        w.copy_from_slice(&scene.omega0);
+        let mut w = [0.0; CAPACITY];
+        w[..n].copy_from_slice(&scene.omega0);
         chain.set_omega(w)?;
     }
-    Ok(Box::new(chain))
+    Ok(Box::new(Host {
+        chain,
+        forces: Forces::default(),
+    }))
 }
 
 /// Builds the chain of a scene.
 pub fn build(scene: &Scene) -> Result<Box<dyn DynChain>, BuildError> {
-    seq_macro::seq!(N in 1..=256 {
-        match scene.cylinders {
-            #( N => build_fixed::<N>(scene), )*
-            l => Err(BuildError::Cylinders(i64::try_from(l).unwrap_or(i64::MAX))),
-        }
-    })
+    let n = cylinder_count(i64::try_from(scene.cylinders).unwrap_or(i64::MAX))?;
+    match scene.stepper {
+        StepperChoice::Sign => build_with(scene, Sign),
+        // the default budget of a chain of n, 8 + 4 n solves (`Implicit::<n>::default()`)
+        StepperChoice::Implicit => build_with(scene, Implicit::new(8 + 4 * n as u16)),
+        StepperChoice::Regularized { law, epsilon } => match law {
+            LawChoice::Ramp => {
+                build_with(scene, Regularized::<f64, Ramp, Forward>::explicit(epsilon)?)
+            }
+            LawChoice::Tanh => {
+                build_with(scene, Regularized::<f64, Tanh, Forward>::explicit(epsilon)?)
+            }
+        },
+        StepperChoice::RegularizedImplicit { law, epsilon } => match law {
+            LawChoice::Ramp => build_with(scene, Regularized::<f64, Ramp>::implicit(epsilon)?),
+            LawChoice::Tanh => build_with(scene, Regularized::<f64, Tanh>::implicit(epsilon)?),
+        },
+    }
 }
 
 #[cfg(test)]

@@ -9,8 +9,16 @@
 //! total compression `0.02 L + 0.5` (m g), `dt' = 0.01`, steady (2000 steps from rest first),
 //! angles not kept. Each figure is the median over `repeats` timed batches of about
 //! [`BATCH_NS`] of ns per step (per call for the floors).
+//!
+//! Beside `Chain<f64, L>`: the same chain in the storage of 256 (a run-time length, what the
+//! harness, the C interface and the browser step), and the same chain under the random drive
+//! of the experiments ([`Fluctuating`]: `sigma = 0.05` m g about the same mean, correlation
+//! time `T = 50`, seed 0).
 
-use rollchain::{floors, Chain, Constant, Control, Ensemble, Implicit, Params, Sign, Stepper};
+use rollchain::{
+    floors, Chain, Compression, Constant, Control, Ensemble, Fluctuating, Implicit, Params, Sign,
+    StepError, Stepper,
+};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -34,6 +42,12 @@ pub struct Row {
     /// ns per step of an [`Ensemble`] of [`LANES`] chains (lane `k`'s compression raised by
     /// `0.01 k`).
     pub ensemble_ns: f64,
+    /// The sign and stick-capturing steps of the same chain in the storage of 256.
+    pub sign_runtime_ns: f64,
+    pub implicit_runtime_ns: f64,
+    /// The sign and stick-capturing steps under the random drive.
+    pub sign_random_ns: f64,
+    pub implicit_random_ns: f64,
 }
 
 impl Row {
@@ -56,6 +70,18 @@ impl Row {
     /// The ensemble's throughput over one chain's (target: 3 at L = 16 and 64).
     pub fn ensemble_over_chain(&self) -> f64 {
         self.ensemble_cylinder_steps_per_s() / self.chain_cylinder_steps_per_s()
+    }
+    /// The sign step in the storage of 256 over `Chain<f64, L>`'s (target: 1.15).
+    pub fn sign_runtime_over_fixed(&self) -> f64 {
+        self.sign_runtime_ns / self.sign_ns
+    }
+    /// The stick-capturing step in the storage of 256 over `Chain<f64, L>`'s (target: 1.15).
+    pub fn implicit_runtime_over_fixed(&self) -> f64 {
+        self.implicit_runtime_ns / self.implicit_ns
+    }
+    /// The stick-capturing step over the sign step under the random drive (target: 4).
+    pub fn implicit_over_sign_random(&self) -> f64 {
+        self.implicit_random_ns / self.sign_random_ns
     }
 }
 
@@ -88,24 +114,54 @@ pub fn median_ns(repeats: usize, mut f: impl FnMut()) -> f64 {
     per_call[per_call.len() / 2]
 }
 
-/// ns per step of stepper `m` on the bench scene of `L` cylinders.
-fn step_ns<M: Stepper<f64, L>, const L: usize>(m: M, repeats: usize) -> f64 {
-    let p = Params::new(0.05, 0.02).expect("fixed coefficients");
-    let c = Constant::new(0.02 * L as f64 + 0.5).expect("fixed compression");
-    let mut chain = Chain::<f64, L>::new(p, Control::Total, c, 0.01)
-        .expect("fixed scene")
-        .with_stepper(m);
-    chain.run(2000).expect("the bench scene is admissible");
+/// ns per step of `step` (a chain's), after 2000 steps to the steady state; NaN if a step is
+/// refused (a refused step is no step: not a figure that only looks fast).
+fn steady_ns(repeats: usize, mut step: impl FnMut() -> Result<(), StepError>) -> f64 {
+    if (0..2000).any(|_| step().is_err()) {
+        return f64::NAN;
+    }
     let mut failed = false;
-    let ns = median_ns(repeats, || {
-        failed |= black_box(&mut chain).step().is_err();
-    });
-    // a refused step is no step: NaN rather than a figure that only looks fast
+    let ns = median_ns(repeats, || failed |= step().is_err());
     if failed {
         f64::NAN
     } else {
         ns
     }
+}
+
+/// The bench scene's coefficients and mean compression for `l` cylinders.
+fn scene(l: usize) -> (Params<f64>, f64) {
+    let p = Params::new(0.05, 0.02).expect("fixed coefficients");
+    (p, 0.02 * l as f64 + 0.5)
+}
+
+/// The random drive about `mean`.
+fn random(mean: f64) -> Fluctuating<f64> {
+    Fluctuating::new(mean, 0.05, 50.0, 0).expect("fixed drive")
+}
+
+/// ns per step of stepper `m` on the bench scene of `L` cylinders under `drive`.
+fn step_ns<M: Stepper<f64, L>, S: Compression<f64>, const L: usize>(
+    m: M,
+    drive: S,
+    repeats: usize,
+) -> f64 {
+    let (p, _) = scene(L);
+    let mut chain = Chain::<f64, L, S>::new(p, Control::Total, drive, 0.01)
+        .expect("fixed scene")
+        .with_stepper(m);
+    steady_ns(repeats, || black_box(&mut chain).step())
+}
+
+/// ns per step of stepper `m` on the bench scene of `l` cylinders in the storage of 256.
+fn runtime_ns<M: Stepper<f64, 256>>(m: M, l: usize, repeats: usize) -> f64 {
+    let (p, c) = scene(l);
+    let c = Constant::new(c).expect("fixed compression");
+    let mut chain = Chain::<f64, 256>::new(p, Control::Total, c, 0.01)
+        .and_then(|ch| ch.with_length(l))
+        .expect("fixed scene")
+        .with_stepper(m);
+    steady_ns(repeats, || black_box(&mut chain).step())
 }
 
 /// ns per step of an ensemble of [`LANES`] bench-scene chains of `L` cylinders.
@@ -153,13 +209,21 @@ fn floors_ns<const L: usize>(repeats: usize) -> (f64, f64) {
 
 fn row<const L: usize>(repeats: usize) -> Row {
     let (floor_serial_ns, floor_critical_ns) = floors_ns::<L>(repeats);
+    let (_, c) = scene(L);
+    let constant = Constant::new(c).expect("fixed compression");
+    // the default budget of length L, 8 + 4 L, in the storage of 256 too
+    let budget = Implicit::<256>::new(8 + 4 * L as u16);
     Row {
         cylinders: L,
-        sign_ns: step_ns::<_, L>(Sign, repeats),
-        implicit_ns: step_ns::<_, L>(Implicit::<L>::default(), repeats),
+        sign_ns: step_ns::<_, _, L>(Sign, constant, repeats),
+        implicit_ns: step_ns::<_, _, L>(Implicit::<L>::default(), constant, repeats),
         floor_serial_ns,
         floor_critical_ns,
         ensemble_ns: ensemble_ns::<L>(repeats),
+        sign_runtime_ns: runtime_ns(Sign, L, repeats),
+        implicit_runtime_ns: runtime_ns(budget, L, repeats),
+        sign_random_ns: step_ns::<_, _, L>(Sign, random(c), repeats),
+        implicit_random_ns: step_ns::<_, _, L>(Implicit::<L>::default(), random(c), repeats),
     }
 }
 
@@ -197,6 +261,14 @@ pub fn json(rows: &[Row], repeats: usize) -> serde_json::Value {
         "chain_cylinder_steps_per_s": by_l(&|r| r.chain_cylinder_steps_per_s()),
         "ensemble_cylinder_steps_per_s": by_l(&|r| r.ensemble_cylinder_steps_per_s()),
         "ensemble_over_chain": by_l(&|r| r.ensemble_over_chain()),
+        "sign_runtime256_ns": by_l(&|r| r.sign_runtime_ns),
+        "implicit_runtime256_ns": by_l(&|r| r.implicit_runtime_ns),
+        "sign_runtime256_over_fixed": by_l(&|r| r.sign_runtime_over_fixed()),
+        "implicit_runtime256_over_fixed": by_l(&|r| r.implicit_runtime_over_fixed()),
+        "random_drive": "sigma = 0.05 about the same mean, T = 50, seed 0",
+        "sign_random_ns": by_l(&|r| r.sign_random_ns),
+        "implicit_random_ns": by_l(&|r| r.implicit_random_ns),
+        "implicit_over_sign_random": by_l(&|r| r.implicit_over_sign_random()),
     })
 }
 
@@ -218,6 +290,21 @@ pub fn table(rows: &[Row]) -> String {
             r.implicit_over_sign(),
             r.ensemble_ns,
             r.ensemble_over_chain()
+        );
+    }
+    s += "\n| L | sign, storage 256 (ns) | / fixed | implicit, storage 256 (ns) | / fixed | sign, random drive (ns) | implicit, random drive (ns) | implicit / sign, random |\n\
+          |---:|---:|---:|---:|---:|---:|---:|---:|\n";
+    for r in rows {
+        s += &format!(
+            "| {} | {:.1} | {:.2} | {:.1} | {:.2} | {:.1} | {:.1} | {:.2} |\n",
+            r.cylinders,
+            r.sign_runtime_ns,
+            r.sign_runtime_over_fixed(),
+            r.implicit_runtime_ns,
+            r.implicit_runtime_over_fixed(),
+            r.sign_random_ns,
+            r.implicit_random_ns,
+            r.implicit_over_sign_random()
         );
     }
     s

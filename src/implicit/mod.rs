@@ -108,8 +108,8 @@ mod states;
 mod sweep;
 
 use events::{first_crossing, Event};
-use pieces::Ramp;
-use states::implicit_solve;
+use pieces::{Ends, Ramp};
+use states::{implicit_solve, Solver};
 use sweep::{solve_states, Solution};
 
 /// Stick-capturing implicit stepper (Moreau-Jean), holding the contact states of the last step
@@ -172,6 +172,20 @@ impl<const L: usize> Implicit<L> {
         (self.plane_q, self.right_q)
     }
 
+    /// Copies the states of the first `n` cylinders' contacts, the right wall's and the
+    /// settings from `src` (what a whole copy gives for the steps of a chain of `n`).
+    #[inline(always)]
+    fn assign(&mut self, src: &Self, n: usize) {
+        let n = within::<L>(n);
+        self.plane[..n].copy_from_slice(&src.plane[..n]);
+        self.plane_q[..n].copy_from_slice(&src.plane_q[..n]);
+        self.contact[..n].copy_from_slice(&src.contact[..n]);
+        self.right = src.right;
+        self.right_q = src.right_q;
+        self.started = src.started;
+        self.max_iterations = src.max_iterations;
+    }
+
     /// Guesses the states from the velocities: sliding with the sign of the relative velocity,
     /// stuck where it is zero.
     fn guess<F: Float>(&mut self, omega: &[F; L], n: usize) {
@@ -187,6 +201,7 @@ impl<const L: usize> Implicit<L> {
 }
 
 /// Contacts whose state is fixed by their velocity at the start of a (sub-)step.
+#[derive(Clone)]
 struct Frozen<const L: usize> {
     plane: [bool; L],
     contact: [bool; L],
@@ -195,15 +210,13 @@ struct Frozen<const L: usize> {
 
 impl<const L: usize> Implicit<L> {
     /// Sets every contact that moves at `w` (beyond round-off) to slide with the sign of its
-    /// velocity, and returns which ones these are.
-    fn freeze<F: Float>(&mut self, w: &[F; L], n: usize) -> Frozen<L> {
+    /// velocity, and marks which ones these are in `f` (its first `n` slots).
+    fn freeze<F: Float>(&mut self, w: &[F; L], n: usize, f: &mut Frozen<L>) {
         let n = within::<L>(n);
         let eps = ulps::<F>(SWEEP_ULPS);
-        let mut f = Frozen {
-            plane: [false; L],
-            contact: [false; L],
-            right: false,
-        };
+        f.plane[..n].fill(false);
+        f.contact[..n].fill(false);
+        f.right = false;
         let moving = |u: F, scale: F| u.abs() > eps * scale;
         for j in 0..n {
             let u = F::ONE - w[j];
@@ -235,7 +248,53 @@ impl<const L: usize> Implicit<L> {
             self.right = u.sgn();
             f.right = true;
         }
-        f
+    }
+}
+
+/// The stick-capturing stepper's work space ([`Stepper::Work`]): the solves (the step's, and
+/// those at the ends of a linear piece of the drive), the sweep's forms, the iteration's
+/// verdicts, working copies of the contact states and of the velocities. About `37 L` floats,
+/// `3 L` indices and `20 L` bytes: 320 bytes per cylinder in f64 (82 KB at `L = 256`). Every
+/// step writes the first `n` slots of what it reads.
+#[derive(Clone)]
+pub struct ImplicitWork<F, const L: usize> {
+    x: Solution<F, L>,
+    ends: Ends<F, L>,
+    sv: Solver<F, L>,
+    /// The states being worked out (`m`), and those of the current piece (`trial`).
+    m: Implicit<L>,
+    trial: Implicit<L>,
+    frozen: Frozen<L>,
+    /// The velocities at the current time, before the last event, and the angles' increments.
+    w: [F; L],
+    before: [F; L],
+    inc: [F; L],
+}
+
+impl<F: Float, const L: usize> ImplicitWork<F, L> {
+    fn new() -> Self {
+        let z = [F::ZERO; L];
+        ImplicitWork {
+            x: Solution::zero(),
+            ends: Ends::new(),
+            sv: Solver::new(),
+            m: Implicit::new(1),
+            trial: Implicit::new(1),
+            frozen: Frozen {
+                plane: [false; L],
+                contact: [false; L],
+                right: false,
+            },
+            w: z,
+            before: z,
+            inc: z,
+        }
+    }
+}
+
+impl<F, const L: usize> core::fmt::Debug for ImplicitWork<F, L> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str("ImplicitWork { .. }")
     }
 }
 
@@ -260,9 +319,15 @@ fn piece<F: Float, S: Compression<F>>(schedule: &S, t: F, start: F, dt: F) -> (O
 
 impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
     const NAME: &'static str = "implicit";
+    type Work = ImplicitWork<F, L>;
+
+    fn work() -> ImplicitWork<F, L> {
+        ImplicitWork::new()
+    }
 
     fn advance<S: Compression<F>, W: Walls<F>, N: Length, A: Rotation<F, L>, K: ForceSink<F, L>>(
         &mut self,
+        work: &mut ImplicitWork<F, L>,
         ctx: &StepContext<'_, F, W, N>,
         schedule: &S,
         old: &[F; L],
@@ -270,8 +335,20 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
         angles: &mut A,
         sink: &mut K,
     ) -> Result<(), StepError> {
-        let (p, n) = (ctx.params, ctx.n::<L>());
-        let mut m = *self;
+        let p = ctx.params;
+        let n = within::<L>(ctx.n::<L>());
+        let ImplicitWork {
+            x,
+            ends,
+            sv,
+            m,
+            trial,
+            frozen,
+            w,
+            before,
+            inc,
+        } = work;
+        m.assign(self, n);
         if !m.started {
             m.guess(old, n);
             m.started = true;
@@ -279,12 +356,13 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
         let start = ctx.time;
         let end = start + ctx.dt;
         let mut t = start;
-        let mut w = *old;
-        let mut x = Solution::zero();
+        w[..n].copy_from_slice(&old[..n]);
         let mut c;
         // The integral of omega' over the pieces so far (only if angles are kept), and whether
         // the step was one piece of constant acceleration (then the trapezoid, as ever).
-        let mut inc = [F::ZERO; L];
+        if A::KEPT {
+            inc[..n].fill(F::ZERO);
+        }
         let mut whole = true;
         // Each split consumes one change of contact state, so 2 n + 2 splits cover a step (or
         // a piece of the drive between knots) in which every contact changes once.
@@ -303,25 +381,25 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
             let last = split >= max_split;
             // Contacts that move at the start slide with the sign of their velocity; the
             // states of those at rest come from the iteration.
-            let frozen = m.freeze(&w, n);
+            m.freeze(w, n, frozen);
             let iv = Interval { ctx, c, h };
-            solve_states(iv, &w, &m, &mut x).map_err(|d| d.at(t))?;
-            let mut trial = m;
-            let frozen = if last { None } else { Some(&frozen) };
-            implicit_solve(iv, &w, &mut trial, &mut x, frozen)?;
+            solve_states(iv, w, m, x, &mut sv.sweep).map_err(|d| d.at(t))?;
+            trial.assign(m, n);
+            let frozen = if last { None } else { Some(&*frozen) };
+            implicit_solve(iv, w, trial, x, frozen, sv)?;
             let (c0, c1) = (schedule.at(t), schedule.at(stop));
-            let mut ends = None;
+            let mut ramp = false;
             let event = match knot {
                 Some(_) if !last && c0 != c1 => {
-                    let (e, found) =
-                        Ramp { iv, c0, c1, t }.event(&w, &m, &mut trial, &mut x, frozen)?;
-                    ends = Some(e);
+                    let found = Ramp { iv, c0, c1, t }.event(w, m, trial, x, frozen, ends, sv)?;
+                    ramp = true;
                     found.map(|(s, hit)| Event::Ramp(s, hit))
                 }
                 _ if last => None,
-                _ => first_crossing(p, &trial, &w, &x.omega, n)
+                _ => first_crossing(p, trial, w, &x.omega, n)
                     .map(|(theta, which)| Event::Linear(theta, which, x.omega)),
             };
+            let ends = if ramp { Some(&*ends) } else { None };
             whole &= event.is_none() && ends.is_none() && stop == end;
             if let Some(event) = event {
                 // An event inside the piece: advance to that instant with the current states,
@@ -330,14 +408,14 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
                 let h1 = h * theta;
                 let c1 = schedule.mean_over(t, t + h1);
                 let part = Interval { ctx, c: c1, h: h1 };
-                solve_states(part, &w, &trial, &mut x).map_err(|d| d.at(t))?;
+                solve_states(part, w, trial, x, &mut sv.sweep).map_err(|d| d.at(t))?;
                 if A::KEPT {
-                    pieces::integral(&mut inc, h, theta, &w, ends.as_ref(), &x.omega, n);
+                    pieces::integral(inc, h, theta, w, ends, &x.omega, n);
                 }
-                m = trial;
-                let before = w;
-                w = x.omega;
-                event.snap(p, &m, &before, ends.as_ref(), &mut w, n);
+                m.assign(trial, n);
+                before[..n].copy_from_slice(&w[..n]);
+                w[..n].copy_from_slice(&x.omega[..n]);
+                event.snap(p, m, before, ends, w, n);
                 t += h1;
                 split += 1;
                 if end - t > F::ZERO {
@@ -347,10 +425,10 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
             }
             x.admissible(start, n)?;
             if A::KEPT {
-                pieces::integral(&mut inc, h, F::ONE, &w, ends.as_ref(), &x.omega, n);
+                pieces::integral(inc, h, F::ONE, w, ends, &x.omega, n);
             }
-            m = trial;
-            w = x.omega;
+            m.assign(trial, n);
+            w[..n].copy_from_slice(&x.omega[..n]);
             if stop < end {
                 // A new piece of the drive: its own budget of splits.
                 t = stop;
@@ -360,15 +438,15 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
             break;
         }
         if whole {
-            trapezoid(angles, old, &w, ctx.dt, start, n)?;
-        } else if let Some(cylinder) = angles.first_non_finite_by(&inc, n) {
+            trapezoid(angles, old, w, ctx.dt, start, n)?;
+        } else if let Some(cylinder) = angles.first_non_finite_by(inc, n) {
             return Err(StepError::NotFinite {
                 quantity: Quantity::Theta,
                 index: cylinder,
                 time: start.to_f64(),
             });
         } else {
-            angles.advance_by(&inc, n);
+            angles.advance_by(inc, n);
         }
         // The record reports the step's mean acceleration and the last sub-step's compression.
         let inv_dt = F::ONE / ctx.dt;
@@ -377,8 +455,8 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
         }
         x.f.compression = c;
         x.f.report(sink, n);
-        *new = w;
-        *self = m;
+        new[..n].copy_from_slice(&w[..n]);
+        self.assign(m, n);
         Ok(())
     }
 }

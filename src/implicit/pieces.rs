@@ -13,14 +13,28 @@
 
 use super::events::Rest;
 use super::states::implicit_solve;
-use super::sweep::solve_states;
+use super::states::Solver;
+use super::sweep::{solve_states, Sweep};
 use super::*;
 
 /// The solves at the two ends of a linear piece of the drive, for the same contact states:
-/// forces and new velocities at `C_0` and at `C_1`.
+/// forces and new velocities at `C_0` and at `C_1` (and the first solve of an iteration run at
+/// a point of the piece). Kept in the stepper's work space.
+#[derive(Clone)]
 pub(super) struct Ends<F, const L: usize> {
     pub(super) start: Solution<F, L>,
     pub(super) end: Solution<F, L>,
+    first: Solution<F, L>,
+}
+
+impl<F: Float, const L: usize> Ends<F, L> {
+    pub(super) fn new() -> Self {
+        Ends {
+            start: Solution::zero(),
+            end: Solution::zero(),
+            first: Solution::zero(),
+        }
+    }
 }
 
 /// A piece of the step over which the drive is linear: the mean solve's interval (its `c` the
@@ -34,15 +48,19 @@ pub(super) struct Ramp<'a, F: Float, W: Walls<F>, N: Length> {
 }
 
 impl<F: Float, W: Walls<F>, N: Length> Ramp<'_, F, W, N> {
-    /// The solves of the states `m` at the two ends.
-    fn ends<const L: usize>(&self, w: &[F; L], m: &Implicit<L>) -> Result<Ends<F, L>, StepError> {
+    /// The solves of the states `m` at the two ends, into `ends`.
+    fn ends<const L: usize>(
+        &self,
+        w: &[F; L],
+        m: &Implicit<L>,
+        ends: &mut Ends<F, L>,
+        sw: &mut Sweep<F, L>,
+    ) -> Result<(), StepError> {
         let t = self.iv.ctx.time;
-        let mut start = Solution::zero();
-        let mut end = Solution::zero();
         let at = |c: F| Interval { c, ..self.iv };
-        solve_states(at(self.c0), w, m, &mut start).map_err(|d| d.at(t))?;
-        solve_states(at(self.c1), w, m, &mut end).map_err(|d| d.at(t))?;
-        Ok(Ends { start, end })
+        solve_states(at(self.c0), w, m, &mut ends.start, sw).map_err(|d| d.at(t))?;
+        solve_states(at(self.c1), w, m, &mut ends.end, sw).map_err(|d| d.at(t))?;
+        Ok(())
     }
 
     /// The earliest event of the piece for the states `trial` that the mean drive gave (from
@@ -51,6 +69,8 @@ impl<F: Float, W: Walls<F>, N: Length> Ramp<'_, F, W, N> {
     /// where that leaves a stuck force on the edge of its cone, leaving it, with the drive a
     /// hair after the start (`trial` and `x` are updated). Without an event, the forces at
     /// both ends must be admissible (they are affine in `C`, so they are inside the piece too).
+    /// The ends' solves are left in `ends`.
+    #[allow(clippy::too_many_arguments)] // the piece's states, solves and work space, each named
     pub(super) fn event<const L: usize>(
         &self,
         w: &[F; L],
@@ -58,56 +78,59 @@ impl<F: Float, W: Walls<F>, N: Length> Ramp<'_, F, W, N> {
         trial: &mut Implicit<L>,
         x: &mut Solution<F, L>,
         frozen: Option<&Frozen<L>>,
-    ) -> Result<(Ends<F, L>, Option<Found<F>>), StepError> {
+        ends: &mut Ends<F, L>,
+        sv: &mut Solver<F, L>,
+    ) -> Result<Option<Found<F>>, StepError> {
         let (p, n) = (self.iv.ctx.params, self.iv.ctx.n::<L>());
-        let mut ends = self.ends(w, trial)?;
-        if !hold_at_start(p, trial, w, &ends, n) {
-            ends = self.iterate_at(F::ZERO, w, m, trial, x, frozen)?;
+        self.ends(w, trial, ends, &mut sv.sweep)?;
+        if !hold_at_start(p, trial, w, ends, n) {
+            self.iterate_at(F::ZERO, w, m, (trial, x, frozen), ends, sv)?;
         }
-        let mut found = first_event(p, trial, w, &ends, n);
+        let mut found = first_event(p, trial, w, ends, n);
         // The shortest fraction of the piece that moves the time `t` on (4 ulps of it).
         let res = F::from_f64(4.0) * F::EPSILON * (F::ONE + self.t.abs()) / self.iv.h;
-        if let Some(hair) = edge_release(p, trial, &ends, res, n) {
+        if let Some(hair) = edge_release(p, trial, ends, res, n) {
             // A stuck force on the edge of its cone at the start, leaving it: the states just
             // after the start, from the drive a hair later (where its margin is `4 EDGE` round-offs
             // below zero; an event inside the hair would be taken at its end).
             let from = *trial;
-            ends = self.iterate_at(hair, w, &from, trial, x, frozen)?;
-            found = first_event(p, trial, w, &ends, n).filter(|&(s, _)| s > hair);
+            self.iterate_at(hair, w, &from, (trial, x, frozen), ends, sv)?;
+            found = first_event(p, trial, w, ends, n).filter(|&(s, _)| s > hair);
         }
         let t = self.iv.ctx.time;
         if found.is_none() {
             ends.start.admissible(t, n)?;
             ends.end.admissible(t, n)?;
         }
-        Ok((ends, found))
+        Ok(found)
     }
 }
 
 impl<F: Float, W: Walls<F>, N: Length> Ramp<'_, F, W, N> {
     /// Runs the iteration with the drive at the fraction `s` of the piece, from the states `m`
-    /// (into `trial`), and solves the mean (`x`) and the ends for those states.
+    /// (into `trial`), and solves the mean (`x`) and the ends (`ends`) for those states.
+    #[allow(clippy::type_complexity)] // the piece's states and solve, as `event` holds them
     fn iterate_at<const L: usize>(
         &self,
         s: F,
         w: &[F; L],
         m: &Implicit<L>,
-        trial: &mut Implicit<L>,
-        x: &mut Solution<F, L>,
-        frozen: Option<&Frozen<L>>,
-    ) -> Result<Ends<F, L>, StepError> {
+        (trial, x, frozen): (&mut Implicit<L>, &mut Solution<F, L>, Option<&Frozen<L>>),
+        ends: &mut Ends<F, L>,
+        sv: &mut Solver<F, L>,
+    ) -> Result<(), StepError> {
         let t = self.iv.ctx.time;
         let at = Interval {
             c: self.c0 + (self.c1 - self.c0) * s,
             ..self.iv
         };
         let mut states = *m;
-        let mut first = Solution::zero();
-        solve_states(at, w, &states, &mut first).map_err(|d| d.at(t))?;
-        implicit_solve(at, w, &mut states, &mut first, frozen)?;
+        let first = &mut ends.first;
+        solve_states(at, w, &states, first, &mut sv.sweep).map_err(|d| d.at(t))?;
+        implicit_solve(at, w, &mut states, first, frozen, sv)?;
         *trial = states;
-        solve_states(self.iv, w, trial, x).map_err(|d| d.at(t))?;
-        self.ends(w, trial)
+        solve_states(self.iv, w, trial, x, &mut sv.sweep).map_err(|d| d.at(t))?;
+        self.ends(w, trial, ends, &mut sv.sweep)
     }
 }
 
@@ -168,28 +191,34 @@ impl<F: Float> Quadratic<F> {
         let n = within::<L>(n);
         let eps = ulps::<F>(SWEEP_ULPS);
         let (w0, w1) = (&ends.start.omega, &ends.end.omega);
+        // `lin` of the increments `d = v - w` (plane contact: `-d_j`; contact `k`: [`u_at`] of
+        // `d`, the walls' `d_0` and `d_{n-1}`)
+        // (`j < n` by every caller; clamped so that the compiler sees it within the array)
+        let d = |v: &[F; L], j: usize| {
+            let j = j.min(L - 1);
+            v[j] - w[j]
+        };
         let lin = |v: &[F; L], j: usize| match which {
-            Rest::Plane(_) => -v[j],
-            Rest::Contact(k) => u_at(v, k, n),
+            Rest::Plane(_) => -d(v, j),
+            Rest::Contact(0) => d(v, 0),
+            Rest::Contact(k) if k >= n => d(v, n - 1),
+            Rest::Contact(k) => d(v, k - 1) + d(v, k),
         };
         // within the array (j < n, k <= n), clamped so that the compiler sees it
         let idx = match which {
             Rest::Plane(j) => j.min(n - 1),
             Rest::Contact(k) => k.min(n - 1),
         };
-        let mut d0 = [F::ZERO; L];
-        let mut d1 = [F::ZERO; L];
+        // the round-off scale of the cylinders `idx - 1 ..= idx` that `lin` reads
         let mut scale = F::ONE;
         for j in idx.saturating_sub(1)..(idx + 1).min(n) {
-            d0[j] = w0[j] - w[j];
-            d1[j] = w1[j] - w[j];
             scale += w[j].abs() + w0[j].abs() + w1[j].abs();
         }
         let u0 = match which {
             Rest::Plane(_) => F::ONE - w[idx],
             Rest::Contact(k) => u_at(w, k, n),
         };
-        let (b, b1) = (lin(&d0, idx), lin(&d1, idx));
+        let (b, b1) = (lin(w0, idx), lin(w1, idx));
         Quadratic {
             u0,
             b,

@@ -3,12 +3,15 @@
 //! cone), settle the sticking ones first, then flip a redundant ground's saturation sign or
 //! release the violating contact.
 
+use super::sweep::Sweep;
 use super::*;
 
 /// What one solve says about each contact: the states for the next solve, and the stuck
 /// contacts whose force leaves its cone (`release`: plane `j`; `release_c`: contact
-/// `k = 0..n-1`; `release_r`: the right wall).
-struct Verdict<const L: usize> {
+/// `k = 0..n-1`; `release_r`: the right wall). Kept in the work space; [`classify`] sets its
+/// first `n` slots.
+#[derive(Clone)]
+pub(super) struct Verdict<const L: usize> {
     next: Implicit<L>,
     changed: bool,
     sticking: bool,
@@ -18,8 +21,10 @@ struct Verdict<const L: usize> {
 }
 
 /// The saturated grounds flipped so far in this step (each at most once) and those chosen in
-/// the current iteration.
-struct Flips<const L: usize> {
+/// the current iteration. Kept in the work space; [`iterate`] and [`resolve`] clear their
+/// first `n` slots.
+#[derive(Clone)]
+pub(super) struct Flips<const L: usize> {
     flipped: [bool; L],
     flipped_right: bool,
     chosen: [bool; L],
@@ -28,7 +33,48 @@ struct Flips<const L: usize> {
     n: usize,
 }
 
+/// The iteration's work space: the sweep's, and what each iteration says of the contacts.
+#[derive(Clone)]
+pub(super) struct Solver<F, const L: usize> {
+    pub(super) sweep: Sweep<F, L>,
+    verdict: Verdict<L>,
+    flips: Flips<L>,
+}
+
+impl<F: Float, const L: usize> Solver<F, L> {
+    pub(super) fn new() -> Self {
+        Solver {
+            sweep: Sweep::new(),
+            verdict: Verdict {
+                next: Implicit::new(1),
+                changed: false,
+                sticking: false,
+                release: [false; L],
+                release_c: [false; L],
+                release_r: false,
+            },
+            flips: Flips {
+                flipped: [false; L],
+                flipped_right: false,
+                chosen: [false; L],
+                chosen_right: false,
+                n: 1,
+            },
+        }
+    }
+}
+
 impl<const L: usize> Flips<L> {
+    /// No ground flipped or chosen, for a chain of `n` cylinders.
+    fn reset(&mut self, n: usize) {
+        let n = within::<L>(n);
+        self.n = n;
+        self.flipped[..n].fill(false);
+        self.flipped_right = false;
+        self.chosen[..n].fill(false);
+        self.chosen_right = false;
+    }
+
     /// Chooses the redundant ground of `j`'s cluster nearest to `j` not yet flipped; `false`
     /// if there is none.
     fn try_flip<F: Float>(&mut self, j: usize, x: &Solution<F, L>) -> bool {
@@ -92,28 +138,28 @@ fn finite<F: Float, const L: usize>(x: &Solution<F, L>, t: F, n: usize) -> Resul
     x.f.finite(&x.omega, t, n)
 }
 
-/// Classifies every contact of the solve `x` of the states `m`: a sliding contact whose new
-/// relative velocity has the wrong sign sticks (unless `frozen` by its motion at the start),
-/// a redundant ground that moves slides, and a stuck contact outside its cone is marked for
-/// release.
+/// Classifies every contact of the solve `x` of the states `m` into `v`: a sliding contact
+/// whose new relative velocity has the wrong sign sticks (unless `frozen` by its motion at the
+/// start), a redundant ground that moves slides, and a stuck contact outside its cone is marked
+/// for release.
 fn classify<F: Float, W: Walls<F>, N: Length, const L: usize>(
     iv: Interval<'_, F, W, N>,
     omega: &[F; L],
     m: &Implicit<L>,
     x: &Solution<F, L>,
     frozen: Option<&Frozen<L>>,
-) -> Verdict<L> {
-    let (p, c, dt, n) = (iv.ctx.params, iv.c, iv.h, iv.ctx.n::<L>());
+    v: &mut Verdict<L>,
+) {
+    let (p, c, dt) = (iv.ctx.params, iv.c, iv.h);
+    let n = within::<L>(iv.ctx.n::<L>());
     let (z, mu, mup, muw) = (F::ZERO, p.mu(), p.mu_plane(), p.mu_wall());
     let eps = ulps::<F>(SWEEP_ULPS);
-    let mut v = Verdict {
-        next: *m,
-        changed: false,
-        sticking: false,
-        release: [false; L],
-        release_c: [false; L],
-        release_r: false,
-    };
+    v.next.assign(m, n);
+    v.changed = false;
+    v.sticking = false;
+    v.release[..n].fill(false);
+    v.release_c[..n].fill(false);
+    v.release_r = false;
     // Velocity tolerance: round-off of omega + dt a.
     // (`get`: k < n <= L, which the closure does not see)
     let tol_u = |k: usize| {
@@ -200,7 +246,6 @@ fn classify<F: Float, W: Walls<F>, N: Length, const L: usize>(
             }
         }
     }
-    v
 }
 
 /// Violations in a hyperstatic cluster (a stuck force outside its cone, a negative reaction)
@@ -214,7 +259,7 @@ fn resolve<F: Float, const L: usize>(
     c: F,
 ) -> bool {
     let n = within::<L>(flips.n);
-    flips.chosen = [false; L];
+    flips.chosen[..n].fill(false);
     flips.chosen_right = false;
     for j in 0..n {
         if x.f.reaction[j] < -force_tol(x.f.reaction[j], F::ZERO, c) {
@@ -252,10 +297,11 @@ pub(super) fn implicit_solve<F: Float, W: Walls<F>, N: Length, const L: usize>(
     m: &mut Implicit<L>,
     x: &mut Solution<F, L>,
     frozen: Option<&Frozen<L>>,
+    sv: &mut Solver<F, L>,
 ) -> Result<(), StepError> {
-    match iterate(iv, omega, m, x, frozen) {
+    match iterate(iv, omega, m, x, frozen, sv) {
         Err(StepError::NoConvergence { iterations, time }) => match frozen {
-            Some(f) => search(iv, omega, m, x, f).map_err(|e| match e {
+            Some(f) => search(iv, omega, m, x, f, sv).map_err(|e| match e {
                 StepError::NoConvergence { .. } => StepError::NoConvergence { iterations, time },
                 e => e,
             }),
@@ -287,6 +333,7 @@ fn search<F: Float, W: Walls<F>, N: Length, const L: usize>(
     m: &mut Implicit<L>,
     x: &mut Solution<F, L>,
     frozen: &Frozen<L>,
+    sv: &mut Solver<F, L>,
 ) -> Result<(), StepError> {
     let (t, p, n) = (iv.ctx.time, iv.ctx.params, iv.ctx.n::<L>());
     let origin = *m;
@@ -298,8 +345,8 @@ fn search<F: Float, W: Walls<F>, N: Length, const L: usize>(
     let mut attempt = |cand: &Implicit<L>, tried: &mut u32, x: &mut Solution<F, L>| {
         *tried += 1;
         let mut trial = *cand;
-        solve_states(iv, omega, cand, x).ok()?;
-        iterate(iv, omega, &mut trial, x, Some(frozen)).ok()?;
+        solve_states(iv, omega, cand, x, &mut sv.sweep).ok()?;
+        iterate(iv, omega, &mut trial, x, Some(frozen), sv).ok()?;
         match x.admissible(t, n) {
             Ok(()) => Some(trial),
             Err(e) => {
@@ -462,35 +509,32 @@ fn iterate<F: Float, W: Walls<F>, N: Length, const L: usize>(
     m: &mut Implicit<L>,
     x: &mut Solution<F, L>,
     frozen: Option<&Frozen<L>>,
+    sv: &mut Solver<F, L>,
 ) -> Result<(), StepError> {
     let (c, t) = (iv.c, iv.ctx.time);
+    let n = iv.ctx.n::<L>();
     // on entry `x` is the solve of the states in `m`
     let mut solved = true;
-    let mut flips = Flips {
-        flipped: [false; L],
-        flipped_right: false,
-        chosen: [false; L],
-        chosen_right: false,
-        n: iv.ctx.n::<L>(),
-    };
+    sv.flips.reset(n);
     for _ in 0..m.max_iterations {
         if !solved {
-            solve_states(iv, omega, m, x).map_err(|d| d.at(t))?;
+            solve_states(iv, omega, m, x, &mut sv.sweep).map_err(|d| d.at(t))?;
         }
         solved = false;
-        finite(x, t, iv.ctx.n::<L>())?;
-        let mut v = classify(iv, omega, m, x, frozen);
+        finite(x, t, n)?;
+        let v = &mut sv.verdict;
+        classify(iv, omega, m, x, frozen, v);
         // Contacts that stick are settled before any contact is released: a release decided on
         // forces computed with a contact still sliding past rest would be spurious.
         if v.sticking {
-            *m = v.next;
+            m.assign(&v.next, n);
             continue;
         }
-        if !resolve(&mut v, x, &mut flips, c) {
+        if !resolve(v, x, &mut sv.flips, c) {
             // Consistent (admissibility is checked by the caller on the accepted solve).
             return Ok(());
         }
-        *m = v.next;
+        m.assign(&v.next, n);
     }
     Err(StepError::NoConvergence {
         iterations: m.max_iterations as u32,

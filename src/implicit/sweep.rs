@@ -67,6 +67,7 @@ impl Degenerate {
 }
 
 /// The solution of one linear solve.
+#[derive(Clone)]
 pub(super) struct Solution<F, const L: usize> {
     /// Forces and accelerations of the solve, and its compression.
     pub(super) f: Forces<F, L>,
@@ -83,6 +84,7 @@ pub(super) struct Solution<F, const L: usize> {
 /// One quantity's affine forms along the chain, by component (`c[0]` the constants, `c[1]` the
 /// coefficients of `N_0`, `c[2]` those of `lambda`): the evaluation pass then runs down whole
 /// columns, independent across cylinders, in the lanes of `F`.
+#[derive(Clone)]
 struct Column<F, const L: usize> {
     c: [[F; L]; 3],
 }
@@ -120,9 +122,11 @@ impl<F: Float, const L: usize> Column<F, L> {
 }
 
 /// The sweep's forms along the chain: per cylinder `S`, `N`, `T`, `a` as affine forms and the
-/// generation of their `lambda`; how each generation is resolved; and the forms of the contact
-/// left of the current cylinder.
-struct Sweep<F, const L: usize> {
+/// generation of their `lambda`; how each generation is resolved; the generations' values and
+/// each cylinder's. Kept in the stepper's work space ([`Sweep::reset`] before each solve clears
+/// the first `n` slots of what a solve reads before it writes: `next` and `used`).
+#[derive(Clone)]
+pub(super) struct Sweep<F, const L: usize> {
     ss: Column<F, L>,
     nn: Column<F, L>,
     tt: Column<F, L>,
@@ -136,6 +140,9 @@ struct Sweep<F, const L: usize> {
     elim: [[F; 3]; L],
     next: [usize; L],
     used: [bool; L],
+    /// Each generation's value and each cylinder's multiplier, of the back-substitution.
+    lam_val: [F; L],
+    lam: [F; L],
     /// The number of cylinders, `1 <= n <= L`.
     n: usize,
 }
@@ -165,11 +172,11 @@ impl<F: Float> Carry<F> {
 }
 
 impl<F: Float, const L: usize> Sweep<F, L> {
-    /// Empty forms for `n` cylinders.
-    fn new(n: usize) -> Self {
+    /// Empty forms.
+    pub(super) fn new() -> Self {
         let z = F::ZERO;
         Sweep {
-            n: within::<L>(n),
+            n: 1,
             ss: Column::new(),
             nn: Column::new(),
             tt: Column::new(),
@@ -178,7 +185,20 @@ impl<F: Float, const L: usize> Sweep<F, L> {
             elim: [[z; 3]; L],
             next: [NONE; L],
             used: [false; L],
+            lam_val: [z; L],
+            lam: [z; L],
         }
+    }
+
+    /// Ready for a solve of `n` cylinders: no generation used or followed by another. (Every
+    /// other slot below `n` that a solve reads it writes first: the forms and `gen` of each
+    /// cylinder, `elim` of each used generation, the values in the back-substitution.)
+    #[inline(always)]
+    fn reset(&mut self, n: usize) {
+        let n = within::<L>(n);
+        self.n = n;
+        self.next[..n].fill(NONE);
+        self.used[..n].fill(false);
     }
 
     /// A stuck ground (plane or right wall) of cylinder `cyl` (1-based) whose velocity
@@ -329,7 +349,7 @@ impl<F: Float, const L: usize> Sweep<F, L> {
     /// generations, last first, and evaluates every force, acceleration and new velocity.
     #[inline(always)]
     fn evaluate(
-        &self,
+        &mut self,
         control: Control,
         c: F,
         dt: F,
@@ -350,7 +370,7 @@ impl<F: Float, const L: usize> Sweep<F, L> {
             }
             Control::Left => c,
         };
-        let mut lam_val = [F::ZERO; L];
+        let lam_val = &mut self.lam_val;
         // the generation resolved last and its value: most often the next one of the one at
         // hand, then read from a register rather than through memory (the serial chain)
         let mut prev: Option<(usize, F)> = None;
@@ -369,7 +389,7 @@ impl<F: Float, const L: usize> Sweep<F, L> {
         }
         // each cylinder's multiplier value: its generation's (< L), or none (NONE), which `get`
         // reads as 0
-        let mut lam = [F::ZERO; L];
+        let lam = &mut self.lam;
         for j in 0..n {
             lam[j] = lam_val.get(self.gen[j]).copied().unwrap_or(F::ZERO);
         }
@@ -381,10 +401,10 @@ impl<F: Float, const L: usize> Sweep<F, L> {
             lam_val[0]
         };
         x.f.t_left = t0_form[0] + t0_form[1] * nu + t0_form[2] * l0;
-        self.ss.evaluate(nu, &lam, &mut x.f.plane, n);
-        self.nn.evaluate(nu, &lam, &mut x.f.normal, n);
-        self.tt.evaluate(nu, &lam, &mut x.f.tangential, n);
-        self.aa.evaluate(nu, &lam, &mut x.f.accel, n);
+        self.ss.evaluate(nu, lam, &mut x.f.plane, n);
+        self.nn.evaluate(nu, lam, &mut x.f.normal, n);
+        self.tt.evaluate(nu, lam, &mut x.f.tangential, n);
+        self.aa.evaluate(nu, lam, &mut x.f.accel, n);
         let t = &x.f.tangential;
         x.f.reaction[0] = F::ONE - t[0] + x.f.t_left;
         for j in 1..n {
@@ -397,12 +417,13 @@ impl<F: Float, const L: usize> Sweep<F, L> {
     }
 }
 
-/// Solves the linear problem for the states in `m`.
+/// Solves the linear problem for the states in `m`, with the sweep's work space `sw`.
 pub(super) fn solve_states<F: Float, W: Walls<F>, N: Length, const L: usize>(
     iv: Interval<'_, F, W, N>,
     omega: &[F; L],
     m: &Implicit<L>,
     x: &mut Solution<F, L>,
+    sw: &mut Sweep<F, L>,
 ) -> Result<(), Degenerate> {
     let (p, control, c, dt) = (iv.ctx.params, iv.ctx.control, iv.c, iv.h);
     let inv_dt = F::ONE / dt;
@@ -411,7 +432,7 @@ pub(super) fn solve_states<F: Float, W: Walls<F>, N: Length, const L: usize>(
     let muw = p.mu_wall();
     let z = F::ZERO;
     let n = iv.ctx.n::<L>();
-    let mut sw = Sweep::<F, L>::new(n);
+    sw.reset(n);
     let mut carry = Carry::new();
 
     // Left wall: N_0 = nu; a stuck left wall opens the first generation.

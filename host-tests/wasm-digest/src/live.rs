@@ -25,8 +25,9 @@ pub fn sample(k: u32) -> f32 {
 /// Fig. 7's chain (`L = 4`, `mu = 0.4`, `mu' = 0.3`, total control, f32, sign stepper) driven
 /// sample by sample.
 pub struct Live {
-    /// Built once: only the compression changes from sample to sample.
-    params: Result<Params<f32>, ParamError>,
+    /// Built once: each sample is the schedule of its steps ([`Model::step_with`]), so the
+    /// model and its tables are not rebuilt.
+    model: Result<Model<f32>, ParamError>,
     state: State<f32, 4, Angles<f32, 4>, Sign>,
     hash: u64,
     failed: bool,
@@ -42,7 +43,8 @@ impl Live {
     /// At rest, no state folded yet.
     pub fn new() -> Self {
         Self {
-            params: Params::new(0.4, 0.3),
+            model: Params::new(0.4, 0.3)
+                .and_then(|p| Model::new(p, Control::Total, Constant::new(1.58)?, 0.015)),
             state: State::new().with_angles(),
             hash: BASIS,
             failed: false,
@@ -55,15 +57,12 @@ impl Live {
         if self.failed {
             return;
         }
-        let model = self
-            .params
-            .and_then(|p| Model::new(p, Control::Total, Constant::new(c)?, 0.015));
-        let Ok(model) = model else {
+        let (Ok(model), Ok(drive)) = (&self.model, Constant::new(c)) else {
             self.failed = true;
             return;
         };
         for _ in 0..LIVE_HOLD {
-            if model.step(&mut self.state).is_err() {
+            if model.step_with(&mut self.state, &drive).is_err() {
                 self.failed = true;
                 return;
             }
