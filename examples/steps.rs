@@ -1,9 +1,12 @@
 //! Runs a fixed number of sign-ansatz steps, for instruction counts:
-//! `valgrind --tool=callgrind target/release/examples/steps 256 5000 [f32 | implicit | ensemble8]`
-//! (`ensemble8`: eight lanes in an `Ensemble`, L = 16 or 64; instructions per
+//! `valgrind --tool=callgrind target/release/examples/steps 256 5000 [f32 | implicit | ensemble8
+//! | sign256 | implicit256 | random | implicit-random]`
+//! (`ensemble8`: eight lanes in an `Ensemble`, L = 16 or 64; `sign256`, `implicit256`: the
+//! chain of L in the storage of 256; `random`, `implicit-random`: under the random drive,
+//! `sigma = 0.05` about the same mean, `T = 50`, seed 0; instructions per
 //! step = (total - total at 0 steps) / steps; per cylinder: divide by L). The bench scene:
 //! `mu = 0.05`, `mu' = 0.02`, total `0.02 L + 0.5`, `dt' = 0.01`, from rest.
-use rollchain::{Chain, Constant, Control, Float, Params};
+use rollchain::{Chain, Compression, Constant, Control, Float, Fluctuating, Implicit, Params};
 
 fn run<F: Float, const L: usize>(steps: u64) -> f64 {
     let f = F::from_f64;
@@ -25,6 +28,47 @@ fn implicit<const L: usize>(steps: u64) -> f64 {
         .with_stepper(rollchain::Implicit::<L>::default());
     chain.run(steps).unwrap();
     chain.omega().iter().sum()
+}
+
+/// The scene of `l` cylinders in the storage of 256 (sign, or implicit with the budget of `l`).
+fn runtime(l: usize, steps: u64, implicit: bool) -> Option<f64> {
+    let p = Params::new(0.05, 0.02).unwrap();
+    let c = Constant::new(l as f64 * 0.02 + 0.5).unwrap();
+    let chain = Chain::<f64, 256>::new(p, Control::Total, c, 0.01)
+        .unwrap()
+        .with_length(l)
+        .ok()?;
+    let omega = if implicit {
+        let mut chain = chain.with_stepper(Implicit::<256>::new(8 + 4 * l as u16));
+        chain.run(steps).unwrap();
+        *chain.omega()
+    } else {
+        let mut chain = chain;
+        chain.run(steps).unwrap();
+        *chain.omega()
+    };
+    Some(omega.iter().sum())
+}
+
+/// The scene under the random drive (sign, or implicit).
+fn random<const L: usize>(steps: u64, implicit: bool) -> f64 {
+    let p = Params::new(0.05, 0.02).unwrap();
+    let c = Fluctuating::new(L as f64 * 0.02 + 0.5, 0.05, 50.0, 0).unwrap();
+    let chain = Chain::<f64, L, Fluctuating<f64>>::new(p, Control::Total, c, 0.01).unwrap();
+    if implicit {
+        let mut chain = chain.with_stepper(Implicit::<L>::default());
+        chain.run(steps).unwrap();
+        sum(chain.omega(), chain.schedule())
+    } else {
+        let mut chain = chain;
+        chain.run(steps).unwrap();
+        sum(chain.omega(), chain.schedule())
+    }
+}
+
+/// What a run returns, so that it is not optimised away.
+fn sum<S: Compression<f64>, const L: usize>(omega: &[f64; L], s: &S) -> f64 {
+    omega.iter().sum::<f64>() + s.at(0.0)
 }
 
 /// Eight lanes of the scene in an `Ensemble` (lane k's compression raised by 0.01 k).
@@ -61,6 +105,18 @@ fn main() {
             256 => Some(implicit::<256>(steps)),
             _ => None,
         },
+        Some("sign256") => runtime(l, steps, false),
+        Some("implicit256") => runtime(l, steps, true),
+        Some(kind @ ("random" | "implicit-random")) => {
+            let implicit = kind == "implicit-random";
+            match l {
+                4 => Some(random::<4>(steps, implicit)),
+                16 => Some(random::<16>(steps, implicit)),
+                64 => Some(random::<64>(steps, implicit)),
+                256 => Some(random::<256>(steps, implicit)),
+                _ => None,
+            }
+        }
         Some("ensemble8") => match l {
             16 => Some(ensemble::<16>(steps)),
             64 => Some(ensemble::<64>(steps)),

@@ -7,8 +7,9 @@ use super::*;
 
 /// An event inside a (sub-)step, at the fraction `theta` of it.
 pub(super) enum Event<F, const L: usize> {
-    /// A sliding contact comes to rest, its velocity linear in time up to `full` at the end.
-    Linear(F, Rest, [F; L]),
+    /// A sliding contact comes to rest, its velocity linear in time up to the solve's at the
+    /// end of the (sub-)step (`full` of [`Event::snap`]).
+    Linear(F, Rest),
     /// Under a linear drive: a sliding contact comes to rest, or a stuck one leaves its cone.
     Ramp(F, Hit),
 }
@@ -17,24 +18,26 @@ impl<F: Float, const L: usize> Event<F, L> {
     /// The fraction of the (sub-)step at which the event happens.
     pub(super) fn theta(&self) -> F {
         match self {
-            Event::Linear(theta, ..) | Event::Ramp(theta, ..) => *theta,
+            Event::Linear(theta, _) | Event::Ramp(theta, _) => *theta,
         }
     }
 
     /// Sets every contact that comes to rest at the event exactly to rest in `w` (the
-    /// velocities at the event; `before` those at the start of the step, `ends` the solves at
-    /// the ends of a linear drive's piece).
+    /// velocities at the event; `before` those at the start of the step, `full` those the
+    /// solve gave at the end of a [`Event::Linear`]'s (sub-)step, `ends` the solves at the ends
+    /// of a linear drive's piece).
+    #[allow(clippy::too_many_arguments)] // the event's states and velocities, each named
     pub(super) fn snap<W: Walls<F>>(
         &self,
         p: &Params<F, W>,
         m: &Implicit<L>,
-        before: &[F; L],
+        (before, full): (&[F; L], &[F; L]),
         ends: Option<&Ends<F, L>>,
         w: &mut [F; L],
         n: usize,
     ) {
         match self {
-            Event::Linear(theta, which, full) => {
+            Event::Linear(theta, which) => {
                 which.snap(p, m, w, n);
                 for other in simultaneous(p, m, before, full, *theta, n) {
                     other.snap(p, m, w, n);

@@ -214,19 +214,18 @@ impl<const L: usize> Implicit<L> {
     fn freeze<F: Float>(&mut self, w: &[F; L], n: usize, f: &mut Frozen<L>) {
         let n = within::<L>(n);
         let eps = ulps::<F>(SWEEP_ULPS);
-        f.plane[..n].fill(false);
-        f.contact[..n].fill(false);
         f.right = false;
         let moving = |u: F, scale: F| u.abs() > eps * scale;
         for j in 0..n {
             let u = F::ONE - w[j];
-            if moving(u, F::ONE + w[j].abs()) {
+            let moves = moving(u, F::ONE + w[j].abs());
+            if moves {
                 if self.plane[j] == STUCK {
                     self.plane_q[j] = u.sgn();
                 }
                 self.plane[j] = u.sgn();
-                f.plane[j] = true;
             }
+            f.plane[j] = moves;
         }
         for k in 0..n {
             let scale = if k == 0 {
@@ -235,10 +234,11 @@ impl<const L: usize> Implicit<L> {
                 F::ONE + w[k - 1].abs() + w[k].abs()
             };
             let u = u_at(w, k, n);
-            if moving(u, scale) {
+            let moves = moving(u, scale);
+            if moves {
                 self.contact[k] = u.sgn();
-                f.contact[k] = true;
             }
+            f.contact[k] = moves;
         }
         let u = w[n - 1];
         if moving(u, F::ONE + u.abs()) {
@@ -261,13 +261,16 @@ pub struct ImplicitWork<F, const L: usize> {
     x: Solution<F, L>,
     ends: Ends<F, L>,
     sv: Solver<F, L>,
-    /// The states being worked out (`m`), and those of the current piece (`trial`).
-    m: Implicit<L>,
+    /// The states at the start of the step (restored on error), and those after the iteration
+    /// on a linear piece of the drive.
+    backup: Implicit<L>,
     trial: Implicit<L>,
     frozen: Frozen<L>,
-    /// The velocities at the current time, before the last event, and the angles' increments.
+    /// The velocities at the current time, before the last event, at the end of the sub-step
+    /// of a crossing, and the angles' increments.
     w: [F; L],
     before: [F; L],
+    full: [F; L],
     inc: [F; L],
 }
 
@@ -278,7 +281,7 @@ impl<F: Float, const L: usize> ImplicitWork<F, L> {
             x: Solution::zero(),
             ends: Ends::new(),
             sv: Solver::new(),
-            m: Implicit::new(1),
+            backup: Implicit::new(1),
             trial: Implicit::new(1),
             frozen: Frozen {
                 plane: [false; L],
@@ -287,6 +290,7 @@ impl<F: Float, const L: usize> ImplicitWork<F, L> {
             },
             w: z,
             before: z,
+            full: z,
             inc: z,
         }
     }
@@ -325,6 +329,7 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
         ImplicitWork::new()
     }
 
+    /// The step works on the states in place (a copy kept to restore them on error).
     fn advance<S: Compression<F>, W: Walls<F>, N: Length, A: Rotation<F, L>, K: ForceSink<F, L>>(
         &mut self,
         work: &mut ImplicitWork<F, L>,
@@ -335,20 +340,50 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
         angles: &mut A,
         sink: &mut K,
     ) -> Result<(), StepError> {
+        let n = ctx.n::<L>();
+        work.backup.assign(self, n);
+        let stepped = self.step(work, ctx, schedule, (old, new), angles, sink);
+        if stepped.is_err() {
+            self.assign(&work.backup, n);
+        }
+        stepped
+    }
+}
+
+impl<const L: usize> Implicit<L> {
+    /// [`Stepper::advance`], changing the states in place (also on error).
+    fn step<
+        F: Float,
+        S: Compression<F>,
+        W: Walls<F>,
+        N: Length,
+        A: Rotation<F, L>,
+        K: ForceSink<F, L>,
+    >(
+        &mut self,
+        work: &mut ImplicitWork<F, L>,
+        ctx: &StepContext<'_, F, W, N>,
+        schedule: &S,
+        (old, new): (&[F; L], &mut [F; L]),
+        angles: &mut A,
+        sink: &mut K,
+    ) -> Result<(), StepError> {
         let p = ctx.params;
         let n = within::<L>(ctx.n::<L>());
         let ImplicitWork {
             x,
             ends,
             sv,
-            m,
             trial,
             frozen,
             w,
             before,
+            full,
             inc,
+            ..
         } = work;
-        m.assign(self, n);
+        // the states being worked out
+        let m = self;
         if !m.started {
             m.guess(old, n);
             m.started = true;
@@ -384,20 +419,24 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
             m.freeze(w, n, frozen);
             let iv = Interval { ctx, c, h };
             solve_states(iv, w, m, x, &mut sv.sweep).map_err(|d| d.at(t))?;
-            trial.assign(m, n);
             let frozen = if last { None } else { Some(&*frozen) };
-            implicit_solve(iv, w, trial, x, frozen, sv)?;
             let (c0, c1) = (schedule.at(t), schedule.at(stop));
-            let mut ramp = false;
-            let event = match knot {
-                Some(_) if !last && c0 != c1 => {
-                    let found = Ramp { iv, c0, c1, t }.event(w, m, trial, x, frozen, ends, sv)?;
-                    ramp = true;
-                    found.map(|(s, hit)| Event::Ramp(s, hit))
+            // On a linear piece of the drive the event search needs the states before the
+            // iteration (`m`) beside those after it (`trial`); otherwise it runs on `m`.
+            let ramp = knot.is_some() && !last && c0 != c1;
+            let event = if ramp {
+                trial.assign(m, n);
+                implicit_solve(iv, w, trial, x, frozen, sv)?;
+                let found = Ramp { iv, c0, c1, t }.event(w, m, trial, x, frozen, ends, sv)?;
+                m.assign(trial, n);
+                found.map(|(s, hit)| Event::Ramp(s, hit))
+            } else {
+                implicit_solve(iv, w, m, x, frozen, sv)?;
+                match last {
+                    true => None,
+                    false => first_crossing(p, m, w, &x.omega, n)
+                        .map(|(theta, which)| Event::Linear(theta, which)),
                 }
-                _ if last => None,
-                _ => first_crossing(p, trial, w, &x.omega, n)
-                    .map(|(theta, which)| Event::Linear(theta, which, x.omega)),
             };
             let ends = if ramp { Some(&*ends) } else { None };
             whole &= event.is_none() && ends.is_none() && stop == end;
@@ -408,14 +447,16 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
                 let h1 = h * theta;
                 let c1 = schedule.mean_over(t, t + h1);
                 let part = Interval { ctx, c: c1, h: h1 };
-                solve_states(part, w, trial, x, &mut sv.sweep).map_err(|d| d.at(t))?;
+                if let Event::Linear(..) = event {
+                    full[..n].copy_from_slice(&x.omega[..n]);
+                }
+                solve_states(part, w, m, x, &mut sv.sweep).map_err(|d| d.at(t))?;
                 if A::KEPT {
                     pieces::integral(inc, h, theta, w, ends, &x.omega, n);
                 }
-                m.assign(trial, n);
                 before[..n].copy_from_slice(&w[..n]);
                 w[..n].copy_from_slice(&x.omega[..n]);
-                event.snap(p, m, before, ends, w, n);
+                event.snap(p, m, (before, full), ends, w, n);
                 t += h1;
                 split += 1;
                 if end - t > F::ZERO {
@@ -427,7 +468,6 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
             if A::KEPT {
                 pieces::integral(inc, h, F::ONE, w, ends, &x.omega, n);
             }
-            m.assign(trial, n);
             w[..n].copy_from_slice(&x.omega[..n]);
             if stop < end {
                 // A new piece of the drive: its own budget of splits.
@@ -456,7 +496,6 @@ impl<F: Float, const L: usize> Stepper<F, L> for Implicit<L> {
         x.f.compression = c;
         x.f.report(sink, n);
         new[..n].copy_from_slice(&w[..n]);
-        self.assign(m, n);
         Ok(())
     }
 }

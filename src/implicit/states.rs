@@ -6,18 +6,19 @@
 use super::sweep::Sweep;
 use super::*;
 
-/// What one solve says about each contact: the states for the next solve, and the stuck
-/// contacts whose force leaves its cone (`release`: plane `j`; `release_c`: contact
-/// `k = 0..n-1`; `release_r`: the right wall). Kept in the work space; [`classify`] sets its
-/// first `n` slots.
+/// What one solve says about each contact (whose states for the next solve [`classify`] and
+/// [`resolve`] write in place): whether they changed, and the stuck contacts whose force
+/// leaves its cone (`release`: plane `j`; `release_c`: contact `k = 0..n-1`; `release_r`: the
+/// right wall). Kept in the work space.
 #[derive(Clone)]
 pub(super) struct Verdict<const L: usize> {
-    next: Implicit<L>,
     changed: bool,
     sticking: bool,
     release: [bool; L],
     release_c: [bool; L],
     release_r: bool,
+    /// Some `release` or `release_c` is set (cleared by the next [`classify`]).
+    released: bool,
 }
 
 /// The saturated grounds flipped so far in this step (each at most once) and those chosen in
@@ -27,8 +28,13 @@ pub(super) struct Verdict<const L: usize> {
 pub(super) struct Flips<const L: usize> {
     flipped: [bool; L],
     flipped_right: bool,
+    /// Some `flipped` is set (cleared by the next [`Flips::reset`]).
+    any_flipped: bool,
+    /// Cleared by [`Flips::apply`], which every [`resolve`] ends with.
     chosen: [bool; L],
     chosen_right: bool,
+    /// Some `chosen` is set.
+    any_chosen: bool,
     /// The number of cylinders, `1 <= n <= L`.
     n: usize,
 }
@@ -46,18 +52,20 @@ impl<F: Float, const L: usize> Solver<F, L> {
         Solver {
             sweep: Sweep::new(),
             verdict: Verdict {
-                next: Implicit::new(1),
                 changed: false,
                 sticking: false,
                 release: [false; L],
                 release_c: [false; L],
                 release_r: false,
+                released: false,
             },
             flips: Flips {
                 flipped: [false; L],
                 flipped_right: false,
+                any_flipped: false,
                 chosen: [false; L],
                 chosen_right: false,
+                any_chosen: false,
                 n: 1,
             },
         }
@@ -69,10 +77,11 @@ impl<const L: usize> Flips<L> {
     fn reset(&mut self, n: usize) {
         let n = within::<L>(n);
         self.n = n;
-        self.flipped[..n].fill(false);
+        if self.any_flipped {
+            self.flipped[..n].fill(false);
+            self.any_flipped = false;
+        }
         self.flipped_right = false;
-        self.chosen[..n].fill(false);
-        self.chosen_right = false;
     }
 
     /// Chooses the redundant ground of `j`'s cluster nearest to `j` not yet flipped; `false`
@@ -97,6 +106,7 @@ impl<const L: usize> Flips<L> {
             Some((_, k)) => {
                 if x.sat_plane[k] && !self.flipped[k] {
                     self.chosen[k] = true;
+                    self.any_chosen = true;
                 } else {
                     self.chosen_right = true;
                 }
@@ -110,14 +120,20 @@ impl<const L: usize> Flips<L> {
     fn apply(&mut self, next: &mut Implicit<L>) -> bool {
         let n = within::<L>(self.n);
         let mut changed = false;
-        for k in 0..n {
+        // (no `chosen` is set unless `any_chosen`)
+        let chosen = if self.any_chosen { 0..n } else { 0..0 };
+        for k in chosen {
             if self.chosen[k] {
+                self.chosen[k] = false;
                 self.flipped[k] = true;
+                self.any_flipped = true;
                 next.plane_q[k] = -next.plane_q[k];
                 changed = true;
             }
         }
+        self.any_chosen = false;
         if self.chosen_right {
+            self.chosen_right = false;
             self.flipped_right = true;
             next.right_q = -next.right_q;
             changed = true;
@@ -138,14 +154,15 @@ fn finite<F: Float, const L: usize>(x: &Solution<F, L>, t: F, n: usize) -> Resul
     x.f.finite(&x.omega, t, n)
 }
 
-/// Classifies every contact of the solve `x` of the states `m` into `v`: a sliding contact
-/// whose new relative velocity has the wrong sign sticks (unless `frozen` by its motion at the
-/// start), a redundant ground that moves slides, and a stuck contact outside its cone is marked
-/// for release.
+/// Classifies every contact of the solve `x` of the states `m`, and changes `m` in place to
+/// the states of the next solve (each contact's state is read before it is written): a
+/// sliding contact whose new relative velocity has the wrong sign sticks (unless `frozen` by
+/// its motion at the start), a redundant ground that moves slides, and a stuck contact outside
+/// its cone is marked for release in `v`.
 fn classify<F: Float, W: Walls<F>, N: Length, const L: usize>(
     iv: Interval<'_, F, W, N>,
     omega: &[F; L],
-    m: &Implicit<L>,
+    m: &mut Implicit<L>,
     x: &Solution<F, L>,
     frozen: Option<&Frozen<L>>,
     v: &mut Verdict<L>,
@@ -154,11 +171,13 @@ fn classify<F: Float, W: Walls<F>, N: Length, const L: usize>(
     let n = within::<L>(iv.ctx.n::<L>());
     let (z, mu, mup, muw) = (F::ZERO, p.mu(), p.mu_plane(), p.mu_wall());
     let eps = ulps::<F>(SWEEP_ULPS);
-    v.next.assign(m, n);
     v.changed = false;
     v.sticking = false;
-    v.release[..n].fill(false);
-    v.release_c[..n].fill(false);
+    if v.released {
+        v.release[..n].fill(false);
+        v.release_c[..n].fill(false);
+        v.released = false;
+    }
     v.release_r = false;
     // Velocity tolerance: round-off of omega + dt a.
     // (`get`: k < n <= L, which the closure does not see)
@@ -176,20 +195,22 @@ fn classify<F: Float, W: Walls<F>, N: Length, const L: usize>(
         if m.plane[j] != STUCK {
             let s = F::from_f64(m.plane[j] as f64);
             if s * w < -tu && !frozen.is_some_and(|f| f.plane[j]) {
-                v.next.plane[j] = STUCK;
-                v.next.plane_q[j] = m.plane[j];
+                // (the saturation sign first: it is the sign before the contact sticks)
+                m.plane_q[j] = m.plane[j];
+                m.plane[j] = STUCK;
                 v.changed = true;
                 v.sticking = true;
             }
         } else if x.sat_plane[j] {
             if w.abs() > tu {
-                v.next.plane[j] = w.sgn();
+                m.plane[j] = w.sgn();
                 v.changed = true;
             }
         } else if x.f.plane[j].abs()
             > mup * x.f.reaction[j] + force_tol(x.f.reaction[j], x.f.plane[j], c)
         {
             v.release[j] = true;
+            v.released = true;
         }
     }
     // Contacts between cylinders and the walls.
@@ -225,9 +246,9 @@ fn classify<F: Float, W: Walls<F>, N: Length, const L: usize>(
             let sgn = F::from_f64(mode as f64);
             if sgn * u < -tu && !is_frozen {
                 if k == n {
-                    v.next.right = STUCK;
-                    v.next.right_q = mode;
-                } else if let Some(state) = v.next.contact.get_mut(k) {
+                    m.right = STUCK;
+                    m.right_q = mode;
+                } else if let Some(state) = m.contact.get_mut(k) {
                     *state = STUCK; // k < n <= L
                 }
                 v.changed = true;
@@ -235,7 +256,7 @@ fn classify<F: Float, W: Walls<F>, N: Length, const L: usize>(
             }
         } else if k == n && x.sat_right {
             if u.abs() > tu {
-                v.next.right = u.sgn();
+                m.right = u.sgn();
                 v.changed = true;
             }
         } else if tk.abs() > muk * nk + force_tol(nk, tk, c) {
@@ -243,6 +264,7 @@ fn classify<F: Float, W: Walls<F>, N: Length, const L: usize>(
                 v.release_r = true;
             } else if let Some(release) = v.release_c.get_mut(k) {
                 *release = true; // k < n <= L
+                v.released = true;
             }
         }
     }
@@ -251,40 +273,42 @@ fn classify<F: Float, W: Walls<F>, N: Length, const L: usize>(
 /// Violations in a hyperstatic cluster (a stuck force outside its cone, a negative reaction)
 /// first flip the saturation sign of the cluster's redundant ground nearest to them, each
 /// ground at most once per step; otherwise a violating contact is released. `true` if the
-/// states in `v.next` changed.
+/// states `m` changed (here or in [`classify`]).
 fn resolve<F: Float, const L: usize>(
-    v: &mut Verdict<L>,
+    v: &Verdict<L>,
+    m: &mut Implicit<L>,
     x: &Solution<F, L>,
     flips: &mut Flips<L>,
     c: F,
 ) -> bool {
     let n = within::<L>(flips.n);
-    flips.chosen[..n].fill(false);
-    flips.chosen_right = false;
     for j in 0..n {
         if x.f.reaction[j] < -force_tol(x.f.reaction[j], F::ZERO, c) {
             flips.try_flip(j, x);
         }
     }
     let mut changed = v.changed;
-    for j in 0..n {
-        if v.release[j] && !flips.try_flip(j, x) {
-            v.next.plane[j] = x.f.plane[j].sgn();
-            changed = true;
+    // (every `release` and `release_c` is false unless `released`)
+    if v.released {
+        for j in 0..n {
+            if v.release[j] && !flips.try_flip(j, x) {
+                m.plane[j] = x.f.plane[j].sgn();
+                changed = true;
+            }
         }
-    }
-    for k in 0..n {
-        let j = if k == 0 { 0 } else { k - 1 };
-        if v.release_c[k] && !flips.try_flip(j, x) {
-            v.next.contact[k] = -x.t_at(k).sgn();
-            changed = true;
+        for k in 0..n {
+            let j = if k == 0 { 0 } else { k - 1 };
+            if v.release_c[k] && !flips.try_flip(j, x) {
+                m.contact[k] = -x.t_at(k).sgn();
+                changed = true;
+            }
         }
     }
     if v.release_r && !flips.try_flip(n - 1, x) {
-        v.next.right = -x.f.tangential[n - 1].sgn();
+        m.right = -x.f.tangential[n - 1].sgn();
         changed = true;
     }
-    flips.apply(&mut v.next) || changed
+    flips.apply(m) || changed
 }
 
 /// The active-set iteration (see the module docs), completed by [`search`] where it does not
@@ -527,14 +551,13 @@ fn iterate<F: Float, W: Walls<F>, N: Length, const L: usize>(
         // Contacts that stick are settled before any contact is released: a release decided on
         // forces computed with a contact still sliding past rest would be spurious.
         if v.sticking {
-            m.assign(&v.next, n);
             continue;
         }
-        if !resolve(v, x, &mut sv.flips, c) {
-            // Consistent (admissibility is checked by the caller on the accepted solve).
+        if !resolve(v, m, x, &mut sv.flips, c) {
+            // Consistent (admissibility is checked by the caller on the accepted solve): the
+            // states did not change.
             return Ok(());
         }
-        m.assign(&v.next, n);
     }
     Err(StepError::NoConvergence {
         iterations: m.max_iterations as u32,

@@ -123,8 +123,9 @@ impl<F: Float, const L: usize> Column<F, L> {
 
 /// The sweep's forms along the chain: per cylinder `S`, `N`, `T`, `a` as affine forms and the
 /// generation of their `lambda`; how each generation is resolved; the generations' values and
-/// each cylinder's. Kept in the stepper's work space ([`Sweep::reset`] before each solve clears
-/// the first `n` slots of what a solve reads before it writes: `next` and `used`).
+/// each cylinder's. Kept in the stepper's work space: a solve writes every slot below `n` that
+/// it reads (`used` of generation `k` is cleared at cylinder `k - 1`, `next` when the
+/// generation opens: [`Sweep::open_generation`]), so nothing is cleared in bulk.
 #[derive(Clone)]
 pub(super) struct Sweep<F, const L: usize> {
     ss: Column<F, L>,
@@ -190,15 +191,13 @@ impl<F: Float, const L: usize> Sweep<F, L> {
         }
     }
 
-    /// Ready for a solve of `n` cylinders: no generation used or followed by another. (Every
-    /// other slot below `n` that a solve reads it writes first: the forms and `gen` of each
-    /// cylinder, `elim` of each used generation, the values in the back-substitution.)
+    /// Generation `g` (`lambda_g = T_g`) opens: used, not (yet) followed by another. `g < L`,
+    /// or the pivot is degenerate at cylinder `cyl`.
     #[inline(always)]
-    fn reset(&mut self, n: usize) {
-        let n = within::<L>(n);
-        self.n = n;
-        self.next[..n].fill(NONE);
-        self.used[..n].fill(false);
+    fn open_generation(&mut self, g: usize, cyl: usize) -> Result<(), Degenerate> {
+        *self.used.get_mut(g).ok_or(Degenerate(cyl))? = true;
+        *self.next.get_mut(g).ok_or(Degenerate(cyl))? = NONE;
+        Ok(())
     }
 
     /// A stuck ground (plane or right wall) of cylinder `cyl` (1-based) whose velocity
@@ -285,7 +284,7 @@ impl<F: Float, const L: usize> Sweep<F, L> {
                         // indexing leaves no panic path in the image
                         *self.elim.get_mut(g).ok_or(Degenerate(j + 1))? = e;
                         *self.next.get_mut(g).ok_or(Degenerate(j + 1))? = j + 1;
-                        *self.used.get_mut(j + 1).ok_or(Degenerate(j + 1))? = true;
+                        self.open_generation(j + 1, j + 1)?;
                         k.lam = Some(j + 1);
                         k.tl = subst(k.tl, e);
                         k.nl = subst(k.nl, e);
@@ -341,7 +340,7 @@ impl<F: Float, const L: usize> Sweep<F, L> {
             return Err(Degenerate(j + 1));
         }
         k.lam = Some(j + 1);
-        *self.used.get_mut(j + 1).ok_or(Degenerate(j + 1))? = true;
+        self.open_generation(j + 1, j + 1)?;
         Ok([F::ZERO, F::ZERO, F::ONE])
     }
 
@@ -432,7 +431,8 @@ pub(super) fn solve_states<F: Float, W: Walls<F>, N: Length, const L: usize>(
     let muw = p.mu_wall();
     let z = F::ZERO;
     let n = iv.ctx.n::<L>();
-    sw.reset(n);
+    sw.n = n;
+    sw.used[0] = false;
     let mut carry = Carry::new();
 
     // Left wall: N_0 = nu; a stuck left wall opens the first generation.
@@ -444,7 +444,7 @@ pub(super) fn solve_states<F: Float, W: Walls<F>, N: Length, const L: usize>(
     } else {
         carry.tl = [z, z, F::ONE];
         carry.lam = Some(0);
-        sw.used[0] = true;
+        sw.open_generation(0, 1)?;
         pend = Some(cst(-omega[0] * inv_dt));
         grounded = true;
     }
@@ -452,6 +452,10 @@ pub(super) fn solve_states<F: Float, W: Walls<F>, N: Length, const L: usize>(
 
     let mut start = 0usize;
     for j in 0..n {
+        // generation j + 1 is not used until cylinder j opens it
+        if let Some(used) = sw.used.get_mut(j + 1) {
+            *used = false;
+        }
         if pend.is_none() {
             start = j;
         }
