@@ -164,6 +164,10 @@ impl<
     pub fn stepper(&self) -> &M {
         self.state.stepper()
     }
+    /// The stepper's work space ([`Stepper::Work`]; e.g. [`crate::ImplicitWork::solves`]).
+    pub fn work(&self) -> &M::Work {
+        self.state.work()
+    }
 
     /// Sets the reduced angular velocities (index `i - 1`); each must be finite. On error the
     /// chain is unchanged.

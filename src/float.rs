@@ -49,6 +49,9 @@ pub trait Float:
     fn to_f64(self) -> f64;
     /// Conversion of a step count (exact below 2^24 for f32, 2^53 for f64).
     fn from_u64(n: u64) -> Self;
+    /// Whether `self` and `other` have the same representation (`to_bits`: `-0` is not `+0`,
+    /// a NaN is itself): the same input to an exact computation gives the same output.
+    fn same(self, other: Self) -> bool;
     /// The low bits of the representation (`to_bits`, at most the pointer's width): for
     /// `KEY_BASE + k` with a small integer `k >= 0`, `k` and the base's last bit.
     fn low_bits(self) -> usize;
@@ -118,6 +121,10 @@ macro_rules! impl_float {
             #[inline(always)]
             fn from_u64(n: u64) -> Self {
                 n as $t
+            }
+            #[inline(always)]
+            fn same(self, other: Self) -> bool {
+                self.to_bits() == other.to_bits()
             }
             #[inline(always)]
             fn low_bits(self) -> usize {

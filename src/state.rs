@@ -326,4 +326,8 @@ impl<F: Float, const L: usize, A: Rotation<F, L>, M: Stepper<F, L>, N: Length>
     pub fn stepper(&self) -> &M {
         &self.stepper
     }
+    /// The stepper's work space ([`Stepper::Work`]; e.g. [`crate::ImplicitWork::solves`]).
+    pub fn work(&self) -> &M::Work {
+        &self.scratch.stepper
+    }
 }

@@ -278,7 +278,7 @@ impl<F: Float, const L: usize> ImplicitWork<F, L> {
     fn new() -> Self {
         let z = [F::ZERO; L];
         ImplicitWork {
-            x: Solution::zero(),
+            x: Solution::zero(0),
             ends: Ends::new(),
             sv: Solver::new(),
             backup: Implicit::new(1),
@@ -293,6 +293,15 @@ impl<F: Float, const L: usize> ImplicitWork<F, L> {
             full: z,
             inc: z,
         }
+    }
+}
+
+impl<F, const L: usize> ImplicitWork<F, L> {
+    /// The linear solves so far, and how many of them reused the forms of the solve before
+    /// (same contact states, coefficients and stick targets: only the closure with the
+    /// compression and the back-substitution ran).
+    pub fn solves(&self) -> (u64, u64) {
+        (self.sv.sweep.solves, self.sv.sweep.reused)
     }
 }
 
@@ -488,13 +497,14 @@ impl<const L: usize> Implicit<L> {
         } else {
             angles.advance_by(inc, n);
         }
-        // The record reports the step's mean acceleration and the last sub-step's compression.
-        let inv_dt = F::ONE / ctx.dt;
+        // The record reports the last solve's forces with the step's mean acceleration and the
+        // last sub-step's compression (`x` keeps the solve's own, which the next step may reuse).
+        let (f, inv_dt) = (&x.f, F::ONE / ctx.dt);
+        sink.left_wall(f.n_left, f.t_left, c);
         for j in 0..n {
-            x.f.accel[j] = (w[j] - old[j]) * inv_dt;
+            let (normal, t, r, s) = (f.normal[j], f.tangential[j], f.reaction[j], f.plane[j]);
+            sink.cylinder(j, normal, t, r, s, (w[j] - old[j]) * inv_dt);
         }
-        x.f.compression = c;
-        x.f.report(sink, n);
         new[..n].copy_from_slice(&w[..n]);
         Ok(())
     }

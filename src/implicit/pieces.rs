@@ -30,9 +30,9 @@ pub(super) struct Ends<F, const L: usize> {
 impl<F: Float, const L: usize> Ends<F, L> {
     pub(super) fn new() -> Self {
         Ends {
-            start: Solution::zero(),
-            end: Solution::zero(),
-            first: Solution::zero(),
+            start: Solution::zero(1),
+            end: Solution::zero(2),
+            first: Solution::zero(3),
         }
     }
 }

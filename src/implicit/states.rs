@@ -5,6 +5,7 @@
 
 use super::sweep::Sweep;
 use super::*;
+use crate::forces::finite_omega;
 
 /// What one solve says about each contact (whose states for the next solve [`classify`] and
 /// [`resolve`] write in place): whether they changed, and the stuck contacts whose force
@@ -149,9 +150,18 @@ fn force_tol<F: Float>(nk: F, tk: F, c: F) -> F {
 }
 
 /// Every force, acceleration and new `omega'` of a solve finite, or the first that is not
-/// ([`Forces::finite`]).
-fn finite<F: Float, const L: usize>(x: &Solution<F, L>, t: F, n: usize) -> Result<(), StepError> {
-    x.f.finite(&x.omega, t, n)
+/// ([`Forces::finite`]; the forces checked once per evaluation).
+fn finite<F: Float, const L: usize>(
+    x: &mut Solution<F, L>,
+    t: F,
+    n: usize,
+) -> Result<(), StepError> {
+    if !x.forces_finite {
+        x.f.finite(&x.omega, t, n)?;
+        x.forces_finite = true;
+        return Ok(());
+    }
+    finite_omega(&x.omega, t, n)
 }
 
 /// Classifies every contact of the solve `x` of the states `m`, and changes `m` in place to
@@ -185,16 +195,16 @@ fn classify<F: Float, W: Walls<F>, N: Length, const L: usize>(
         let (w, a) = (omega.get(k).copied(), x.f.accel.get(k).copied());
         eps * (F::ONE + w.unwrap_or(F::ZERO).abs() + (dt * a.unwrap_or(F::ZERO)).abs())
     };
-    // Plane contacts.
+    // Plane contacts (a sliding one frozen by its motion has nothing to decide).
     for j in 0..n {
-        if mup == z {
+        if mup == z || (m.plane[j] != STUCK && frozen.is_some_and(|f| f.plane[j])) {
             continue;
         }
         let w = F::ONE - x.omega[j];
         let tu = tol_u(j);
         if m.plane[j] != STUCK {
             let s = F::from_f64(m.plane[j] as f64);
-            if s * w < -tu && !frozen.is_some_and(|f| f.plane[j]) {
+            if s * w < -tu {
                 // (the saturation sign first: it is the sign before the contact sticks)
                 m.plane_q[j] = m.plane[j];
                 m.plane[j] = STUCK;
@@ -224,7 +234,15 @@ fn classify<F: Float, W: Walls<F>, N: Length, const L: usize>(
             let mode = m.contact.get(k).copied().unwrap_or(STUCK);
             (mode, mu, x.f.normal[k - 1], x.f.tangential[k - 1])
         };
-        if muk == z {
+        let is_frozen = frozen.is_some_and(|f| {
+            if k == n {
+                f.right
+            } else {
+                f.contact.get(k) == Some(&true)
+            }
+        });
+        // (a sliding contact frozen by its motion has nothing to decide)
+        if muk == z || (mode != STUCK && is_frozen) {
             continue;
         }
         let u = u_at(&x.omega, k, n);
@@ -235,16 +253,9 @@ fn classify<F: Float, W: Walls<F>, N: Length, const L: usize>(
         } else {
             tol_u(k - 1) + tol_u(k)
         };
-        let is_frozen = frozen.is_some_and(|f| {
-            if k == n {
-                f.right
-            } else {
-                f.contact.get(k) == Some(&true)
-            }
-        });
         if mode != STUCK {
             let sgn = F::from_f64(mode as f64);
-            if sgn * u < -tu && !is_frozen {
+            if sgn * u < -tu {
                 if k == n {
                     m.right = STUCK;
                     m.right_q = mode;

@@ -79,6 +79,24 @@ pub(super) struct Solution<F, const L: usize> {
     pub(super) sat_plane: [bool; L],
     /// The right wall is a redundant ground (saturated).
     pub(super) sat_right: bool,
+    /// Which of the work space's solutions this is ([`Sweep`] keeps what it last evaluated into
+    /// each, below [`SOLUTIONS`]).
+    tag: usize,
+    /// The forces (as evaluated last) were found finite, and admissible.
+    pub(super) forces_finite: bool,
+    forces_admissible: bool,
+}
+
+/// The solutions of a work space: the step's, the two ends of a linear piece of the drive, and
+/// an iteration's first at a point of the piece.
+pub(super) const SOLUTIONS: usize = 4;
+
+/// What a solution's forces were last evaluated from, besides the forms: the compression and
+/// the control (the forces do not depend on the velocities or the step length).
+#[derive(Clone, Copy)]
+struct Evaluated<F> {
+    c: F,
+    control: Control,
 }
 
 /// One quantity's affine forms along the chain, by component (`c[0]` the constants, `c[1]` the
@@ -146,6 +164,96 @@ pub(super) struct Sweep<F, const L: usize> {
     lam: [F; L],
     /// The number of cylinders, `1 <= n <= L`.
     n: usize,
+    /// The left wall's `T_0` form, each cylinder's cluster and saturated plane ground, the
+    /// saturated right wall: what the forward pass gives besides the forms.
+    t0_form: Aff<F>,
+    cluster: [usize; L],
+    sat_plane: [bool; L],
+    sat_right: bool,
+    /// What the forms were built from.
+    key: Key<F, L>,
+    /// What each solution's forces were evaluated from with the current forms, if they were.
+    evaluated: [Option<Evaluated<F>>; SOLUTIONS],
+    /// Solves, and those that reused the forms.
+    pub(super) solves: u64,
+    pub(super) reused: u64,
+}
+
+/// What the forward pass reads: the chain's length, the coefficients, the contact states and
+/// the stick targets, the only way the velocities enter the forms (units of `g / R`: a
+/// velocity over the step). The forms of the last complete pass (`built`) serve every solve
+/// of the same key, whatever its compression and however its sliding cylinders move: only the
+/// closure and the back-substitution depend on those.
+#[derive(Clone)]
+struct Key<F, const L: usize> {
+    built: bool,
+    n: usize,
+    /// `mu`, `mu'`, `mu''`.
+    coefficients: [F; 3],
+    /// The states (plane, saturation, contacts, right wall and its saturation).
+    states: Implicit<L>,
+    /// Stick targets, zero where the contact is not a frictional stuck one: plane contact `j`,
+    /// `(1 - omega'_j) / h`; contact `k`, `-u_k / h` (`k = 0`, the left wall: `-omega'_1 / h`);
+    /// the right wall, `-omega'_n / h`.
+    plane: [F; L],
+    contact: [F; L],
+    right: F,
+}
+
+impl<F: Float, const L: usize> Key<F, L> {
+    /// Sets the key of a solve of the states `m` at velocities `omega` over a step of
+    /// `1 / inv_dt`; `true` if it is that of the forms built last.
+    #[inline(always)]
+    fn refresh<W: Walls<F>>(
+        &mut self,
+        p: &Params<F, W>,
+        m: &Implicit<L>,
+        omega: &[F; L],
+        inv_dt: F,
+        n: usize,
+    ) -> bool {
+        let n = within::<L>(n);
+        let (z, mu, mup, muw) = (F::ZERO, p.mu(), p.mu_plane(), p.mu_wall());
+        let coefficients = [mu, mup, muw];
+        let mut same = self.built && self.n == n;
+        for (a, b) in self.coefficients.iter_mut().zip(coefficients) {
+            same &= a.same(b);
+            *a = b;
+        }
+        let k = &mut self.states;
+        for j in 0..n {
+            let plane = if mup != z && m.plane[j] == STUCK {
+                (F::ONE - omega[j]) * inv_dt
+            } else {
+                z
+            };
+            let (mu_k, u) = if j == 0 {
+                (muw, omega[0])
+            } else {
+                (mu, u_at(omega, j, n))
+            };
+            let contact = if mu_k != z && m.contact[j] == STUCK {
+                -u * inv_dt
+            } else {
+                z
+            };
+            same &= plane.same(self.plane[j]) & contact.same(self.contact[j]);
+            same &= (m.plane[j] == k.plane[j])
+                & (m.plane_q[j] == k.plane_q[j])
+                & (m.contact[j] == k.contact[j]);
+            (self.plane[j], self.contact[j]) = (plane, contact);
+            (k.plane[j], k.plane_q[j], k.contact[j]) = (m.plane[j], m.plane_q[j], m.contact[j]);
+        }
+        let right = if muw != z && m.right == STUCK {
+            -omega[n - 1] * inv_dt
+        } else {
+            z
+        };
+        same &= right.same(self.right) & (m.right == k.right) & (m.right_q == k.right_q);
+        (self.right, k.right, k.right_q) = (right, m.right, m.right_q);
+        self.n = n;
+        same
+    }
 }
 
 /// What the sweep carries from one cylinder to the next: the current generation and the forms
@@ -188,6 +296,22 @@ impl<F: Float, const L: usize> Sweep<F, L> {
             used: [false; L],
             lam_val: [z; L],
             lam: [z; L],
+            t0_form: [z; 3],
+            cluster: [0; L],
+            sat_plane: [false; L],
+            sat_right: false,
+            key: Key {
+                built: false,
+                n: 1,
+                coefficients: [z; 3],
+                states: Implicit::new(1),
+                plane: [z; L],
+                contact: [z; L],
+                right: z,
+            },
+            evaluated: [None; SOLUTIONS],
+            solves: 0,
+            reused: 0,
         }
     }
 
@@ -392,6 +516,7 @@ impl<F: Float, const L: usize> Sweep<F, L> {
         for j in 0..n {
             lam[j] = lam_val.get(self.gen[j]).copied().unwrap_or(F::ZERO);
         }
+        (x.forces_finite, x.forces_admissible) = (false, false);
         x.f.compression = c;
         x.f.n_left = nu;
         let l0 = if t0_form[2] == F::ZERO {
@@ -416,7 +541,11 @@ impl<F: Float, const L: usize> Sweep<F, L> {
     }
 }
 
-/// Solves the linear problem for the states in `m`, with the sweep's work space `sw`.
+/// Solves the linear problem for the states in `m`, with the sweep's work space `sw`: the
+/// forward pass builds the forms unless those of the last pass have the same key ([`Key`]);
+/// the closure with the compression and the back-substitution give the forces unless `x`
+/// holds those of the same forms, compression and control already; then the new velocities
+/// and the locked clusters. Either way the same arithmetic gives the same bits.
 pub(super) fn solve_states<F: Float, W: Walls<F>, N: Length, const L: usize>(
     iv: Interval<'_, F, W, N>,
     omega: &[F; L],
@@ -426,11 +555,48 @@ pub(super) fn solve_states<F: Float, W: Walls<F>, N: Length, const L: usize>(
 ) -> Result<(), Degenerate> {
     let (p, control, c, dt) = (iv.ctx.params, iv.ctx.control, iv.c, iv.h);
     let inv_dt = F::ONE / dt;
+    let n = within::<L>(iv.ctx.n::<L>());
+    sw.solves += 1;
+    if sw.key.refresh(p, m, omega, inv_dt, n) {
+        sw.reused += 1;
+    } else {
+        sw.key.built = false;
+        sw.evaluated = [None; SOLUTIONS];
+        forward(p, m, n, sw)?;
+        sw.key.built = true;
+    }
+    x.cluster[..n].copy_from_slice(&sw.cluster[..n]);
+    x.sat_plane[..n].copy_from_slice(&sw.sat_plane[..n]);
+    x.sat_right = sw.sat_right;
+    let slot = x.tag.min(SOLUTIONS - 1);
+    if matches!(sw.evaluated[slot], Some(e) if e.c.same(c) && e.control == control) {
+        // the forces of these forms at this compression: only the velocities are new
+        for j in 0..n {
+            x.omega[j] = omega[j] + dt * x.f.accel[j];
+        }
+    } else {
+        sw.evaluated[slot] = None;
+        let t0_form = sw.t0_form;
+        sw.evaluate(control, c, dt, t0_form, omega, x)?;
+        sw.evaluated[slot] = Some(Evaluated { c, control });
+    }
+    lock_clusters(p, m, x, n);
+    Ok(())
+}
+
+/// The forward pass: every cylinder's forms for the states `m`, from the stick targets of
+/// `sw.key` (which [`Key::refresh`] set from the velocities).
+fn forward<F: Float, W: Walls<F>, const L: usize>(
+    p: &Params<F, W>,
+    m: &Implicit<L>,
+    n: usize,
+    sw: &mut Sweep<F, L>,
+) -> Result<(), Degenerate> {
     let mu = p.mu();
     let mup = p.mu_plane();
     let muw = p.mu_wall();
     let z = F::ZERO;
-    let n = iv.ctx.n::<L>();
+    let n = within::<L>(n);
     sw.n = n;
     sw.used[0] = false;
     let mut carry = Carry::new();
@@ -445,10 +611,10 @@ pub(super) fn solve_states<F: Float, W: Walls<F>, N: Length, const L: usize>(
         carry.tl = [z, z, F::ONE];
         carry.lam = Some(0);
         sw.open_generation(0, 1)?;
-        pend = Some(cst(-omega[0] * inv_dt));
+        pend = Some(cst(sw.key.contact[0]));
         grounded = true;
     }
-    let t0_form: Aff<F> = carry.tl;
+    sw.t0_form = carry.tl;
 
     let mut start = 0usize;
     for j in 0..n {
@@ -459,8 +625,8 @@ pub(super) fn solve_states<F: Float, W: Walls<F>, N: Length, const L: usize>(
         if pend.is_none() {
             start = j;
         }
-        x.cluster[j] = start;
-        x.sat_plane[j] = false;
+        sw.cluster[j] = start;
+        sw.sat_plane[j] = false;
         let last = j == n - 1;
         let mu_r = if last { muw } else { mu };
         // j + 1 < n when not the last (`get`: the compiler does not see it)
@@ -479,9 +645,9 @@ pub(super) fn solve_states<F: Float, W: Walls<F>, N: Length, const L: usize>(
         } else if m.plane[j] != STUCK {
             pl = Some(mup * F::from_f64(m.plane[j] as f64));
         } else {
-            let target = cst((F::ONE - omega[j]) * inv_dt);
+            let target = cst(sw.key.plane[j]);
             if sw.ground(&mut carry, target, &mut a_known, &mut grounded_now, j + 1)? {
-                x.sat_plane[j] = true;
+                sw.sat_plane[j] = true;
                 pl = Some(mup * F::from_f64(m.plane_q[j] as f64));
             }
         }
@@ -494,13 +660,13 @@ pub(super) fn solve_states<F: Float, W: Walls<F>, N: Length, const L: usize>(
             None
         };
         if last {
-            x.sat_right = false;
+            sw.sat_right = false;
         }
         if last && cl.is_none() {
             // Right wall stuck: omega'^+_L = 0.
-            let target = cst(-omega[j] * inv_dt);
+            let target = cst(sw.key.right);
             if sw.ground(&mut carry, target, &mut a_known, &mut grounded_now, j + 1)? {
-                x.sat_right = true;
+                sw.sat_right = true;
                 cl = Some(muw * F::from_f64(m.right_q as f64));
             }
         }
@@ -514,8 +680,9 @@ pub(super) fn solve_states<F: Float, W: Walls<F>, N: Length, const L: usize>(
         carry.nl = nj;
         carry.tl = t;
         if cl.is_none() && !last {
-            let u = u_at(omega, j + 1, n);
-            pend = Some(sub(cst(-u * inv_dt), a));
+            // contact j + 1 < n (`get`: the compiler does not see it)
+            let target = sw.key.contact.get(j + 1).copied().unwrap_or(z);
+            pend = Some(sub(cst(target), a));
             grounded = grounded_now;
         } else {
             pend = None;
@@ -525,8 +692,6 @@ pub(super) fn solve_states<F: Float, W: Walls<F>, N: Length, const L: usize>(
             }
         }
     }
-    sw.evaluate(control, c, dt, t0_form, omega, x)?;
-    lock_clusters(p, m, x, n);
     Ok(())
 }
 
@@ -576,18 +741,26 @@ fn lock_clusters<F: Float, W: Walls<F>, const L: usize>(
 
 impl<F: Float, const L: usize> Solution<F, L> {
     /// Admissibility of an accepted solve: every normal force and plane reaction `>= 0` (to
-    /// round-off).
-    pub(super) fn admissible(&self, t: F, n: usize) -> Result<(), StepError> {
-        self.f.admissible(ulps::<F>(SWEEP_ULPS), t, n)
+    /// round-off; checked once per evaluation of the forces).
+    pub(super) fn admissible(&mut self, t: F, n: usize) -> Result<(), StepError> {
+        if !self.forces_admissible {
+            self.f.admissible(ulps::<F>(SWEEP_ULPS), t, n)?;
+            self.forces_admissible = true;
+        }
+        Ok(())
     }
 
-    pub(super) fn zero() -> Self {
+    /// Zeros, as the work space's solution `tag` (below [`SOLUTIONS`]; each its own).
+    pub(super) fn zero(tag: usize) -> Self {
         Solution {
             f: Forces::default(),
             omega: [F::ZERO; L],
             cluster: [0; L],
             sat_plane: [false; L],
             sat_right: false,
+            tag,
+            forces_finite: false,
+            forces_admissible: false,
         }
     }
 
