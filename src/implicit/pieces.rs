@@ -20,19 +20,40 @@ use super::*;
 /// The solves at the two ends of a linear piece of the drive, for the same contact states:
 /// forces and new velocities at `C_0` and at `C_1` (and the first solve of an iteration run at
 /// a point of the piece). Kept in the stepper's work space.
+///
+/// The two ends' solutions trade places from one piece to the next (`start` says which is
+/// the start's): the end of a piece is the start of the next one, whose forces are then those
+/// the end's solution holds.
 #[derive(Clone)]
 pub(super) struct Ends<F, const L: usize> {
-    pub(super) start: Solution<F, L>,
-    pub(super) end: Solution<F, L>,
+    ends: [Solution<F, L>; 2],
+    start: usize,
     first: Solution<F, L>,
 }
 
 impl<F: Float, const L: usize> Ends<F, L> {
     pub(super) fn new() -> Self {
         Ends {
-            start: Solution::zero(1),
-            end: Solution::zero(2),
+            ends: [Solution::zero(1), Solution::zero(2)],
+            start: 0,
             first: Solution::zero(3),
+        }
+    }
+    /// The solve at the start of the piece.
+    pub(super) fn start(&self) -> &Solution<F, L> {
+        &self.ends[self.start & 1]
+    }
+    /// The solve at the end of the piece.
+    pub(super) fn end(&self) -> &Solution<F, L> {
+        &self.ends[(self.start + 1) & 1]
+    }
+    /// Both, to solve or check.
+    fn both(&mut self) -> (&mut Solution<F, L>, &mut Solution<F, L>) {
+        let [a, b] = &mut self.ends;
+        if self.start & 1 == 0 {
+            (a, b)
+        } else {
+            (b, a)
         }
     }
 }
@@ -58,8 +79,14 @@ impl<F: Float, W: Walls<F>, N: Length> Ramp<'_, F, W, N> {
     ) -> Result<(), StepError> {
         let t = self.iv.ctx.time;
         let at = |c: F| Interval { c, ..self.iv };
-        solve_states(at(self.c0), w, m, &mut ends.start, sw).map_err(|d| d.at(t))?;
-        solve_states(at(self.c1), w, m, &mut ends.end, sw).map_err(|d| d.at(t))?;
+        // the last end's forces are the start's if it was solved at `c0` with the forms that
+        // this solve will use (the same bits either way; only what is evaluated differs)
+        if sw.holds(ends.end(), self.c0, self.iv.ctx.control) {
+            ends.start ^= 1;
+        }
+        let (start, end) = ends.both();
+        solve_states(at(self.c0), w, m, start, sw).map_err(|d| d.at(t))?;
+        solve_states(at(self.c1), w, m, end, sw).map_err(|d| d.at(t))?;
         Ok(())
     }
 
@@ -82,14 +109,18 @@ impl<F: Float, W: Walls<F>, N: Length> Ramp<'_, F, W, N> {
         sv: &mut Solver<F, L>,
     ) -> Result<Option<Found<F>>, StepError> {
         let (p, n) = (self.iv.ctx.params, self.iv.ctx.n::<L>());
-        self.ends(w, trial, ends, &mut sv.sweep)?;
-        if !hold_at_start(p, trial, w, ends, n) {
-            self.iterate_at(F::ZERO, w, m, (trial, x, frozen), ends, sv)?;
-        }
-        let mut found = first_event(p, trial, w, ends, n);
         // The shortest fraction of the piece that moves the time `t` on (4 ulps of it).
         let res = F::from_f64(4.0) * F::EPSILON * (F::ONE + self.t.abs()) / self.iv.h;
-        if let Some(hair) = edge_release(p, trial, ends, res, n) {
+        self.ends(w, trial, ends, &mut sv.sweep)?;
+        // whether the states hold at the start, the first event and the edge release, in one
+        // pass over the contacts (each a function of the states and the ends' solves)
+        let mut scan = Scan::of(p, trial, w, ends, res, n);
+        if !scan.hold {
+            self.iterate_at(F::ZERO, w, m, (trial, x, frozen), ends, sv)?;
+            scan = Scan::of(p, trial, w, ends, res, n);
+        }
+        let mut found = scan.found;
+        if let Some(hair) = scan.hair {
             // A stuck force on the edge of its cone at the start, leaving it: the states just
             // after the start, from the drive a hair later (where its margin is `4 EDGE` round-offs
             // below zero; an event inside the hair would be taken at its end).
@@ -99,8 +130,9 @@ impl<F: Float, W: Walls<F>, N: Length> Ramp<'_, F, W, N> {
         }
         let t = self.iv.ctx.time;
         if found.is_none() {
-            ends.start.admissible(t, n)?;
-            ends.end.admissible(t, n)?;
+            let (start, end) = ends.both();
+            start.admissible(t, n)?;
+            end.admissible(t, n)?;
         }
         Ok(found)
     }
@@ -153,8 +185,8 @@ pub(super) fn integral<F: Float, const L: usize>(
     for j in 0..n {
         inc[j] += match ends {
             Some(e) => {
-                let d0 = e.start.omega[j] - w[j];
-                let d1 = e.end.omega[j] - w[j];
+                let d0 = e.start().omega[j] - w[j];
+                let d1 = e.end().omega[j] - w[j];
                 h * theta * (w[j] + theta * (F::HALF * d0 + theta * sixth * (d1 - d0)))
             }
             None => F::HALF * (h * theta) * (w[j] + w1[j]),
@@ -190,7 +222,7 @@ impl<F: Float> Quadratic<F> {
     fn of<const L: usize>(which: Rest, w: &[F; L], ends: &Ends<F, L>, n: usize) -> Self {
         let n = within::<L>(n);
         let eps = ulps::<F>(SWEEP_ULPS);
-        let (w0, w1) = (&ends.start.omega, &ends.end.omega);
+        let (w0, w1) = (&ends.start().omega, &ends.end().omega);
         // `lin` of the increments `d = v - w` (plane contact: `-d_j`; contact `k`: [`u_at`] of
         // `d`, the walls' `d_0` and `d_{n-1}`)
         // (`j < n` by every caller; clamped so that the compiler sees it within the array)
@@ -238,6 +270,10 @@ impl<F: Float> Quadratic<F> {
         let sg = F::from_f64(sigma as f64);
         let (a, b, c) = (sg * self.u0, sg * self.b, sg * self.c);
         let z = F::ZERO;
+        if a > self.tol && b >= z && c >= z {
+            // moving away from rest: no root in (0, 1) (nor does `smallest_root` find one)
+            return None;
+        }
         let root = if a > self.tol {
             smallest_root(a, b, c)?
         } else if a.abs() <= self.tol && b > self.tol && c < z {
@@ -345,34 +381,6 @@ fn contacts<F: Float, W: Walls<F>, const L: usize>(
     }
 }
 
-/// Whether the states `m` (found with the mean drive over the piece) hold at its start: every
-/// stuck contact inside its cone at `C_0`, and every contact at rest that slides accelerating
-/// in its sliding direction.
-pub(super) fn hold_at_start<F: Float, W: Walls<F>, const L: usize>(
-    p: &Params<F, W>,
-    m: &Implicit<L>,
-    w: &[F; L],
-    ends: &Ends<F, L>,
-    n: usize,
-) -> bool {
-    let mut ok = true;
-    contacts(p, m, &ends.start, n, |which, state, sat| {
-        if state == STUCK {
-            let (lo, hi, tol) = margins(p, which, &ends.start, n);
-            ok &= sat || (lo >= -tol && hi >= -tol);
-        } else {
-            // At rest and sliding: it must move the sliding way, by its first-order term, or
-            // by its second where the first vanishes (a contact released at the start: its
-            // relative acceleration starts from zero, to round-off of the piece's increments).
-            let q = Quadratic::of(which, w, ends, n);
-            let s = F::from_f64(state as f64);
-            let flat = F::from_f64(64.0) * q.tol;
-            ok &= q.u0.abs() > q.tol || s * q.b > flat || (q.b.abs() <= flat && s * q.c >= F::ZERO);
-        }
-    });
-    ok
-}
-
 /// The earliest event inside the piece, as the fraction `s` in `(0, 1)`: a sliding contact
 /// coming to rest or a stuck one leaving its cone.
 pub(super) fn first_event<F: Float, W: Walls<F>, const L: usize>(
@@ -388,14 +396,14 @@ pub(super) fn first_event<F: Float, W: Walls<F>, const L: usize>(
             best = Some((s, what));
         }
     };
-    contacts(p, m, &ends.start, n, |which, state, sat| {
+    contacts(p, m, ends.start(), n, |which, state, sat| {
         if state != STUCK {
             if let Some(s) = Quadratic::of(which, w, ends, n).rest(state) {
                 take(s, Hit::Rest(which));
             }
         } else if !sat {
-            let (lo0, hi0, tol) = margins(p, which, &ends.start, n);
-            let (lo1, hi1, _) = margins(p, which, &ends.end, n);
+            let (lo0, hi0, tol) = margins(p, which, ends.start(), n);
+            let (lo1, hi1, _) = margins(p, which, ends.end(), n);
             for (g0, g1) in [(lo0, lo1), (hi0, hi1)] {
                 // On the edge at the start (within round-off, either side), and leaving it:
                 // released at once.
@@ -409,42 +417,93 @@ pub(super) fn first_event<F: Float, W: Walls<F>, const L: usize>(
     best
 }
 
+/// What one pass over the contacts says of a piece, with every margin and quadratic computed
+/// once:
+///
+/// * `hold`: whether the states `m` (found with the mean drive over the piece) hold at its
+///   start: every stuck contact inside its cone at `C_0`, and every contact at rest that slides
+///   accelerating in its sliding direction (by its first-order term, or by its second where the
+///   first vanishes: a contact released at the start, whose relative acceleration starts from
+///   zero to round-off of the piece's increments);
+/// * `found`: the first event, as [`first_event`] gives it;
+/// * `hair`: where a stuck contact is on the edge of its cone at the start of the piece and
+///   leaves it (below `-tol` at the end): its margin within `EDGE` round-offs `tol` of zero,
+///   either side, or reaching zero within the time's own resolution (the fraction `res` of the
+///   piece); the hair of the piece after which every such margin is `4 EDGE tol` below zero (at
+///   least `res`, at most the whole piece): set by the drive's rate, not as a fraction of the
+///   piece, so that the states chosen do not depend on where the step ends.
+struct Scan<F> {
+    hold: bool,
+    found: Option<Found<F>>,
+    hair: Option<F>,
+}
+
+impl<F: Float> Scan<F> {
+    fn of<W: Walls<F>, const L: usize>(
+        p: &Params<F, W>,
+        m: &Implicit<L>,
+        w: &[F; L],
+        ends: &Ends<F, L>,
+        res: F,
+        n: usize,
+    ) -> Self {
+        let mut scan = Scan {
+            hold: true,
+            found: None,
+            hair: None,
+        };
+        let edge = |tol: F| F::from_f64(EDGE) * tol;
+        contacts(p, m, ends.start(), n, |which, state, sat| {
+            if state == STUCK {
+                let (lo0, hi0, tol) = margins(p, which, ends.start(), n);
+                scan.hold &= sat || (lo0 >= -tol && hi0 >= -tol);
+                if sat {
+                    return;
+                }
+                let (lo1, hi1, _) = margins(p, which, ends.end(), n);
+                for (g0, g1) in [(lo0, lo1), (hi0, hi1)] {
+                    if g0 >= -edge(tol) && g1 < -tol {
+                        let g = if g0 > F::ZERO { g0 } else { F::ZERO };
+                        scan.take(g / (g - g1), Hit::Release);
+                        if g0 <= edge(tol) || g0 <= (g0 - g1) * res {
+                            scan.edge((g0 + F::from_f64(4.0) * edge(tol)) / (g0 - g1), res);
+                        }
+                    }
+                }
+            } else {
+                let q = Quadratic::of(which, w, ends, n);
+                let s = F::from_f64(state as f64);
+                let flat = F::from_f64(64.0) * q.tol;
+                scan.hold &= q.u0.abs() > q.tol
+                    || s * q.b > flat
+                    || (q.b.abs() <= flat && s * q.c >= F::ZERO);
+                if let Some(s) = q.rest(state) {
+                    scan.take(s, Hit::Rest(which));
+                }
+            }
+        });
+        scan
+    }
+
+    /// [`first_event`]'s choice: the earliest, the first found of equals.
+    fn take(&mut self, s: F, what: Hit) {
+        if self.found.map_or(true, |(b, _)| s < b) {
+            self.found = Some((s, what));
+        }
+    }
+
+    /// The edge release's hair: the latest, within `[res, 1]`.
+    fn edge(&mut self, s: F, res: F) {
+        let s = if s > res { s } else { res };
+        let s = if s < F::ONE { s } else { F::ONE };
+        self.hair = Some(self.hair.map_or(s, |h| if s > h { s } else { h }));
+    }
+}
+
 /// A cone margin within `EDGE` round-offs of zero is on the edge of its cone: the split at a
 /// release leaves the margin at the next piece's start within a few round-offs of zero (of
 /// either sign: measured up to 1.0008 of them on the experiment `fig16`).
 const EDGE: f64 = 16.0;
-
-/// Where a stuck contact is on the edge of its cone at the start of the piece and leaves it
-/// (below `-tol` at the end): its margin within `EDGE` round-offs `tol` of zero, either side,
-/// or reaching zero within the time's own resolution (the fraction `res` of the piece).
-/// Returns the hair of the piece after which every such margin is `4 EDGE tol` below zero (at
-/// least `res`, at most the whole piece): set by the drive's rate, not as a fraction of the
-/// piece, so that the states chosen do not depend on where the step ends.
-fn edge_release<F: Float, W: Walls<F>, const L: usize>(
-    p: &Params<F, W>,
-    m: &Implicit<L>,
-    ends: &Ends<F, L>,
-    res: F,
-    n: usize,
-) -> Option<F> {
-    let mut hair: Option<F> = None;
-    contacts(p, m, &ends.start, n, |which, state, sat| {
-        if state == STUCK && !sat {
-            let (lo0, hi0, tol) = margins(p, which, &ends.start, n);
-            let (lo1, hi1, _) = margins(p, which, &ends.end, n);
-            for (g0, g1) in [(lo0, lo1), (hi0, hi1)] {
-                let edge = F::from_f64(EDGE) * tol;
-                if g0 >= -edge && g1 < -tol && (g0 <= edge || g0 <= (g0 - g1) * res) {
-                    let s = (g0 + F::from_f64(4.0) * edge) / (g0 - g1);
-                    let s = if s > res { s } else { res };
-                    let s = if s < F::ONE { s } else { F::ONE };
-                    hair = Some(hair.map_or(s, |h| if s > h { s } else { h }));
-                }
-            }
-        }
-    });
-    hair
-}
 
 /// The sliding contacts that come to rest at `s` too: their velocity there within its
 /// round-off (a tolerance on the velocity, not on the instant, so it does not grow with the
@@ -458,7 +517,7 @@ pub(super) fn rests_at<F: Float, W: Walls<F>, const L: usize>(
     n: usize,
     mut f: impl FnMut(Rest),
 ) {
-    contacts(p, m, &ends.start, n, |which, state, _| {
+    contacts(p, m, ends.start(), n, |which, state, _| {
         if state != STUCK {
             let q = Quadratic::of(which, w, ends, n);
             let sg = F::from_f64(state as f64);

@@ -170,6 +170,9 @@ pub(super) struct Sweep<F, const L: usize> {
     cluster: [usize; L],
     sat_plane: [bool; L],
     sat_right: bool,
+    /// The locked clusters of the forms (the first `nlocks`).
+    locks: [Lock<F>; L],
+    nlocks: usize,
     /// What the forms were built from.
     key: Key<F, L>,
     /// What each solution's forces were evaluated from with the current forms, if they were.
@@ -281,6 +284,12 @@ impl<F: Float> Carry<F> {
 }
 
 impl<F: Float, const L: usize> Sweep<F, L> {
+    /// Whether `x` holds the forces of the current forms at compression `c` under `control`.
+    pub(super) fn holds(&self, x: &Solution<F, L>, c: F, control: Control) -> bool {
+        let slot = x.tag.min(SOLUTIONS - 1);
+        matches!(self.evaluated[slot], Some(e) if e.c.same(c) && e.control == control)
+    }
+
     /// Empty forms.
     pub(super) fn new() -> Self {
         let z = F::ZERO;
@@ -309,6 +318,12 @@ impl<F: Float, const L: usize> Sweep<F, L> {
                 contact: [z; L],
                 right: z,
             },
+            locks: [Lock {
+                first: 0,
+                last: 0,
+                v0: None,
+            }; L],
+            nlocks: 0,
             evaluated: [None; SOLUTIONS],
             solves: 0,
             reused: 0,
@@ -563,13 +578,14 @@ pub(super) fn solve_states<F: Float, W: Walls<F>, N: Length, const L: usize>(
         sw.key.built = false;
         sw.evaluated = [None; SOLUTIONS];
         forward(p, m, n, sw)?;
+        find_locks(p, m, sw, n);
         sw.key.built = true;
     }
     x.cluster[..n].copy_from_slice(&sw.cluster[..n]);
     x.sat_plane[..n].copy_from_slice(&sw.sat_plane[..n]);
     x.sat_right = sw.sat_right;
     let slot = x.tag.min(SOLUTIONS - 1);
-    if matches!(sw.evaluated[slot], Some(e) if e.c.same(c) && e.control == control) {
+    if sw.holds(x, c, control) {
         // the forces of these forms at this compression: only the velocities are new
         for j in 0..n {
             x.omega[j] = omega[j] + dt * x.f.accel[j];
@@ -580,7 +596,7 @@ pub(super) fn solve_states<F: Float, W: Walls<F>, N: Length, const L: usize>(
         sw.evaluate(control, c, dt, t0_form, omega, x)?;
         sw.evaluated[slot] = Some(Evaluated { c, control });
     }
-    lock_clusters(p, m, x, n);
+    lock_clusters(&sw.locks[..sw.nlocks.min(L)], x);
     Ok(())
 }
 
@@ -695,21 +711,33 @@ fn forward<F: Float, W: Walls<F>, const L: usize>(
     Ok(())
 }
 
-/// Locked clusters take their exact velocities: `+-1` from a stuck plane contact, 0 from a
-/// stuck wall, alternating signs along the cluster.
-fn lock_clusters<F: Float, W: Walls<F>, const L: usize>(
+/// A locked cluster, cylinders `first..=last` (of more than one cylinder, or held by a stuck
+/// ground): its velocities alternate in sign from `v0`, `+-1` from a stuck plane contact, 0
+/// from a stuck wall, or the first cylinder's own where no ground holds it.
+#[derive(Clone, Copy)]
+struct Lock<F> {
+    first: usize,
+    last: usize,
+    v0: Option<F>,
+}
+
+/// The locked clusters of the forms just built (the states `m`, each cylinder's cluster and
+/// saturated grounds in `sw`), into `sw.locks`: a cluster of one cylinder that no ground
+/// holds keeps its velocity and is left out.
+fn find_locks<F: Float, W: Walls<F>, const L: usize>(
     p: &Params<F, W>,
     m: &Implicit<L>,
-    x: &mut Solution<F, L>,
+    sw: &mut Sweep<F, L>,
     n: usize,
 ) {
     let (mup, muw, z) = (p.mu_plane(), p.mu_wall(), F::ZERO);
     let n = within::<L>(n);
+    sw.nlocks = 0;
     let mut j = 0;
     while j < n {
         let a0 = j;
         let mut b = j;
-        while b + 1 < n && x.cluster[b + 1] == a0 {
+        while b + 1 < n && sw.cluster[b + 1] == a0 {
             b += 1;
         }
         let b = b.min(n - 1); // b < n already; the compiler then drops the bounds checks
@@ -718,7 +746,7 @@ fn lock_clusters<F: Float, W: Walls<F>, const L: usize>(
             v0 = Some(F::ZERO);
         }
         if v0.is_none() {
-            let planes = m.plane.iter().zip(&x.sat_plane).enumerate();
+            let planes = m.plane.iter().zip(&sw.sat_plane).enumerate();
             for (k, (&state, &sat)) in planes.take(b + 1).skip(a0) {
                 if mup != z && state == STUCK && !sat {
                     let sign = if (k - a0) % 2 == 0 { F::ONE } else { -F::ONE };
@@ -727,15 +755,31 @@ fn lock_clusters<F: Float, W: Walls<F>, const L: usize>(
                 }
             }
         }
-        if v0.is_none() && b == n - 1 && muw != z && m.right == STUCK && !x.sat_right {
+        if v0.is_none() && b == n - 1 && muw != z && m.right == STUCK && !sw.sat_right {
             v0 = Some(F::ZERO);
         }
-        let mut v = v0.unwrap_or(x.omega[a0]);
-        for w in x.omega.iter_mut().take(b + 1).skip(a0) {
+        if b > a0 || v0.is_some() {
+            if let Some(lock) = sw.locks.get_mut(sw.nlocks) {
+                *lock = Lock {
+                    first: a0,
+                    last: b,
+                    v0,
+                };
+                sw.nlocks += 1;
+            }
+        }
+        j = b + 1;
+    }
+}
+
+/// Locked clusters take their exact velocities ([`Lock`]).
+fn lock_clusters<F: Float, const L: usize>(locks: &[Lock<F>], x: &mut Solution<F, L>) {
+    for lock in locks {
+        let mut v = lock.v0.unwrap_or(x.omega[lock.first.min(L - 1)]);
+        for w in x.omega.iter_mut().take(lock.last + 1).skip(lock.first) {
             *w = v;
             v = -v;
         }
-        j = b + 1;
     }
 }
 
