@@ -42,12 +42,19 @@ pub struct Row {
     /// ns per step of an [`Ensemble`] of [`LANES`] chains (lane `k`'s compression raised by
     /// `0.01 k`).
     pub ensemble_ns: f64,
-    /// The sign and stick-capturing steps of the same chain in the storage of 256.
+    /// The sign step of the same chain in the storage of 256.
     pub sign_runtime_ns: f64,
+    /// The stick-capturing step of the same chain in the storage of 256.
     pub implicit_runtime_ns: f64,
-    /// The sign and stick-capturing steps under the random drive.
+    /// The sign step under the random drive.
     pub sign_random_ns: f64,
+    /// The stick-capturing step under the random drive.
     pub implicit_random_ns: f64,
+    /// The fraction of the stick-capturing step's linear solves that reused the forms of the
+    /// solve before (`rollchain::ImplicitWork::solves`), at constant compression and under the
+    /// random drive.
+    pub implicit_reused: f64,
+    pub implicit_random_reused: f64,
 }
 
 impl Row {
@@ -153,6 +160,18 @@ fn step_ns<M: Stepper<f64, L>, S: Compression<f64>, const L: usize>(
     steady_ns(repeats, || black_box(&mut chain).step())
 }
 
+/// ns per step of the stick-capturing stepper on the bench scene of `L` cylinders under
+/// `drive`, and the fraction of its solves that reused the forms of the solve before.
+fn implicit_step_ns<S: Compression<f64>, const L: usize>(drive: S, repeats: usize) -> (f64, f64) {
+    let (p, _) = scene(L);
+    let mut chain = Chain::<f64, L, S>::new(p, Control::Total, drive, 0.01)
+        .expect("fixed scene")
+        .with_stepper(Implicit::<L>::default());
+    let ns = steady_ns(repeats, || black_box(&mut chain).step());
+    let (solves, reused) = chain.work().solves();
+    (ns, reused as f64 / solves.max(1) as f64)
+}
+
 /// ns per step of stepper `m` on the bench scene of `l` cylinders in the storage of 256.
 fn runtime_ns<M: Stepper<f64, 256>>(m: M, l: usize, repeats: usize) -> f64 {
     let (p, c) = scene(l);
@@ -213,17 +232,21 @@ fn row<const L: usize>(repeats: usize) -> Row {
     let constant = Constant::new(c).expect("fixed compression");
     // the default budget of length L, 8 + 4 L, in the storage of 256 too
     let budget = Implicit::<256>::new(8 + 4 * L as u16);
+    let (implicit_ns, implicit_reused) = implicit_step_ns::<_, L>(constant, repeats);
+    let (implicit_random_ns, implicit_random_reused) = implicit_step_ns::<_, L>(random(c), repeats);
     Row {
         cylinders: L,
         sign_ns: step_ns::<_, _, L>(Sign, constant, repeats),
-        implicit_ns: step_ns::<_, _, L>(Implicit::<L>::default(), constant, repeats),
+        implicit_ns,
         floor_serial_ns,
         floor_critical_ns,
         ensemble_ns: ensemble_ns::<L>(repeats),
         sign_runtime_ns: runtime_ns(Sign, L, repeats),
         implicit_runtime_ns: runtime_ns(budget, L, repeats),
         sign_random_ns: step_ns::<_, _, L>(Sign, random(c), repeats),
-        implicit_random_ns: step_ns::<_, _, L>(Implicit::<L>::default(), random(c), repeats),
+        implicit_random_ns,
+        implicit_reused,
+        implicit_random_reused,
     }
 }
 
@@ -269,6 +292,8 @@ pub fn json(rows: &[Row], repeats: usize) -> serde_json::Value {
         "sign_random_ns": by_l(&|r| r.sign_random_ns),
         "implicit_random_ns": by_l(&|r| r.implicit_random_ns),
         "implicit_over_sign_random": by_l(&|r| r.implicit_over_sign_random()),
+        "implicit_reused": by_l(&|r| r.implicit_reused),
+        "implicit_random_reused": by_l(&|r| r.implicit_random_reused),
     })
 }
 
@@ -292,11 +317,11 @@ pub fn table(rows: &[Row]) -> String {
             r.ensemble_over_chain()
         );
     }
-    s += "\n| L | sign, storage 256 (ns) | / fixed | implicit, storage 256 (ns) | / fixed | sign, random drive (ns) | implicit, random drive (ns) | implicit / sign, random |\n\
-          |---:|---:|---:|---:|---:|---:|---:|---:|\n";
+    s += "\n| L | sign, storage 256 (ns) | / fixed | implicit, storage 256 (ns) | / fixed | sign, random drive (ns) | implicit, random drive (ns) | implicit / sign, random | solves reused: constant, random |\n\
+          |---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
     for r in rows {
         s += &format!(
-            "| {} | {:.1} | {:.2} | {:.1} | {:.2} | {:.1} | {:.1} | {:.2} |\n",
+            "| {} | {:.1} | {:.2} | {:.1} | {:.2} | {:.1} | {:.1} | {:.2} | {:.3}, {:.3} |\n",
             r.cylinders,
             r.sign_runtime_ns,
             r.sign_runtime_over_fixed(),
@@ -304,7 +329,9 @@ pub fn table(rows: &[Row]) -> String {
             r.implicit_runtime_over_fixed(),
             r.sign_random_ns,
             r.implicit_random_ns,
-            r.implicit_over_sign_random()
+            r.implicit_over_sign_random(),
+            r.implicit_reused,
+            r.implicit_random_reused
         );
     }
     s

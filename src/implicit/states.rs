@@ -196,8 +196,9 @@ fn classify<F: Float, W: Walls<F>, N: Length, const L: usize>(
         eps * (F::ONE + w.unwrap_or(F::ZERO).abs() + (dt * a.unwrap_or(F::ZERO)).abs())
     };
     // Plane contacts (a sliding one frozen by its motion has nothing to decide).
-    for j in 0..n {
-        if mup == z || (m.plane[j] != STUCK && frozen.is_some_and(|f| f.plane[j])) {
+    let planes = if mup == z { 0 } else { n };
+    for j in 0..planes {
+        if m.plane[j] != STUCK && frozen.is_some_and(|f| f.plane[j]) {
             continue;
         }
         let w = F::ONE - x.omega[j];
@@ -223,27 +224,13 @@ fn classify<F: Float, W: Walls<F>, N: Length, const L: usize>(
             v.released = true;
         }
     }
-    // Contacts between cylinders and the walls.
-    for k in 0..=n {
-        let (mode, muk, nk, tk) = if k == 0 {
-            (m.contact[0], muw, x.f.n_left, x.f.t_left)
-        } else if k == n {
-            (m.right, muw, x.f.normal[n - 1], x.f.tangential[n - 1])
-        } else {
-            // 0 < k < n (`get`: the compiler does not see k < L)
-            let mode = m.contact.get(k).copied().unwrap_or(STUCK);
-            (mode, mu, x.f.normal[k - 1], x.f.tangential[k - 1])
-        };
-        let is_frozen = frozen.is_some_and(|f| {
-            if k == n {
-                f.right
-            } else {
-                f.contact.get(k) == Some(&true)
-            }
-        });
+    // Contacts between cylinders and the walls: the left wall, the contacts between
+    // cylinders, the right wall (in this order; the walls apart, so that the loop between
+    // them has no branch on its ends).
+    let judge = |(mode, muk): (i8, F), (nk, tk): (F, F), k: usize, frozen: bool, sat: bool| {
         // (a sliding contact frozen by its motion has nothing to decide)
-        if muk == z || (mode != STUCK && is_frozen) {
-            continue;
+        if muk == z || (mode != STUCK && frozen) {
+            return Outcome::Holds;
         }
         let u = u_at(&x.omega, k, n);
         let tu = if k == 0 {
@@ -254,31 +241,60 @@ fn classify<F: Float, W: Walls<F>, N: Length, const L: usize>(
             tol_u(k - 1) + tol_u(k)
         };
         if mode != STUCK {
-            let sgn = F::from_f64(mode as f64);
-            if sgn * u < -tu {
-                if k == n {
-                    m.right = STUCK;
-                    m.right_q = mode;
-                } else if let Some(state) = m.contact.get_mut(k) {
-                    *state = STUCK; // k < n <= L
-                }
-                v.changed = true;
-                v.sticking = true;
+            if F::from_f64(mode as f64) * u < -tu {
+                return Outcome::Sticks;
             }
-        } else if k == n && x.sat_right {
+        } else if sat {
             if u.abs() > tu {
-                m.right = u.sgn();
-                v.changed = true;
+                return Outcome::Slides(u.sgn());
             }
         } else if tk.abs() > muk * nk + force_tol(nk, tk, c) {
-            if k == n {
-                v.release_r = true;
-            } else if let Some(release) = v.release_c.get_mut(k) {
-                *release = true; // k < n <= L
-                v.released = true;
-            }
+            return Outcome::Releases;
         }
+        Outcome::Holds
+    };
+    let frozen_at = |k: usize| frozen.is_some_and(|f| f.contact.get(k) == Some(&true));
+    // contact k's outcome: sticks, or marked for release
+    let mut apply = |outcome: Outcome, state: &mut i8, release: &mut bool| match outcome {
+        Outcome::Sticks => {
+            *state = STUCK;
+            (v.changed, v.sticking) = (true, true);
+        }
+        Outcome::Releases => (*release, v.released) = (true, true),
+        _ => {}
+    };
+    let left = (m.contact[0], muw);
+    let outcome = judge(left, (x.f.n_left, x.f.t_left), 0, frozen_at(0), false);
+    apply(outcome, &mut m.contact[0], &mut v.release_c[0]);
+    for k in 1..n {
+        let forces = (x.f.normal[k - 1], x.f.tangential[k - 1]);
+        let outcome = judge((m.contact[k], mu), forces, k, frozen_at(k), false);
+        apply(outcome, &mut m.contact[k], &mut v.release_c[k]);
     }
+    let right = (m.right, muw);
+    let forces = (x.f.normal[n - 1], x.f.tangential[n - 1]);
+    let right_frozen = frozen.is_some_and(|f| f.right);
+    match judge(right, forces, n, right_frozen, x.sat_right) {
+        Outcome::Sticks => {
+            (m.right, m.right_q) = (STUCK, right.0);
+            (v.changed, v.sticking) = (true, true);
+        }
+        Outcome::Slides(s) => (m.right, v.changed) = (s, true),
+        Outcome::Releases => v.release_r = true,
+        Outcome::Holds => {}
+    }
+}
+
+/// What [`classify`] decides for one contact between cylinders or at a wall.
+enum Outcome {
+    /// Its state holds.
+    Holds,
+    /// A sliding contact whose relative velocity changed sign: it sticks.
+    Sticks,
+    /// A redundant ground (the right wall) that moves: it slides with this sign.
+    Slides(i8),
+    /// A stuck contact outside its cone: released by [`resolve`] unless a flip settles it.
+    Releases,
 }
 
 /// Violations in a hyperstatic cluster (a stuck force outside its cone, a negative reaction)
