@@ -22,11 +22,12 @@ use rollchain_ffi_api::*;
 use rollchain_firmware::{clock::Clock, exit, print, print_u64, stack};
 
 /// The chain's storage, as C firmware keeps it: static and aligned (`rollchain_chain_size()`
-/// is checked against it at start).
+/// is checked against it at start: 35832 B at capacity 64, the steppers' work spaces
+/// included, so that a step's stack is a few KB whatever the length).
 #[repr(C, align(16))]
-struct Storage([u8; 8192]);
+struct Storage([u8; 36864]);
 
-static mut STORAGE: Storage = Storage([0; 8192]);
+static mut STORAGE: Storage = Storage([0; 36864]);
 
 fn chain() -> *mut RollchainChain {
     // only the address is taken; the interface checks alignment and initialisation

@@ -127,24 +127,28 @@ pub unsafe fn init(p: *mut RollchainChain, built: Result<Stepped, (i32, Record)>
         Ok(s) => s.cast_mut(),
         Err(code) => return code,
     };
-    let (tag, last, state, code) = match built {
+    // Written field by field in place: the chain is large (its steppers' work spaces), and a
+    // `Slot` assembled first would be one more copy of it on the stack.
+    let (tag, last, code) = match built {
         Ok(chain) => {
-            let state = State {
-                chain,
-                last: Record::NONE,
-            };
-            (LIVE, Record::NONE, MaybeUninit::new(state), ROLLCHAIN_OK)
+            // SAFETY: `s` is aligned and points to SIZE writable bytes (checked, and the
+            // caller's contract); nothing there is read or dropped.
+            unsafe {
+                let state = core::ptr::addr_of_mut!((*s).state).cast::<State>();
+                state.write(State {
+                    chain,
+                    last: Record::NONE,
+                });
+            }
+            (LIVE, Record::NONE, ROLLCHAIN_OK)
         }
-        Err((code, record)) => (
-            FAILED,
-            Record { code, ..record },
-            MaybeUninit::uninit(),
-            code,
-        ),
+        Err((code, record)) => (FAILED, Record { code, ..record }, code),
     };
-    // SAFETY: `s` is aligned and points to SIZE writable bytes (checked, and the caller's
-    // contract); nothing there is read or dropped.
-    unsafe { s.write(Slot { tag, last, state }) };
+    // SAFETY: as above.
+    unsafe {
+        core::ptr::addr_of_mut!((*s).last).write(last);
+        core::ptr::addr_of_mut!((*s).tag).write(tag);
+    }
     code
 }
 
