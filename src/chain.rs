@@ -168,6 +168,10 @@ impl<
     pub fn work(&self) -> &M::Work {
         self.state.work()
     }
+    /// [`State::reset_work`]: the next step computes everything anew, to the same bits.
+    pub fn reset_work(&mut self) {
+        self.state.reset_work();
+    }
 
     /// Sets the reduced angular velocities (index `i - 1`); each must be finite. On error the
     /// chain is unchanged.

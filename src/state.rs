@@ -330,4 +330,10 @@ impl<F: Float, const L: usize, A: Rotation<F, L>, M: Stepper<F, L>, N: Length>
     pub fn work(&self) -> &M::Work {
         &self.scratch.stepper
     }
+    /// Discards what the work space keeps from one step to the next (the stick-capturing
+    /// step's sweep, reused while the contact states hold): the next step computes everything
+    /// anew, to the same bits.
+    pub fn reset_work(&mut self) {
+        self.scratch.stepper = M::work();
+    }
 }

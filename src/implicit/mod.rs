@@ -69,6 +69,18 @@
 //! the choice does not depend on where a step ends. The step is then exact to round-off at
 //! any `dt` under these drives too. Under any other drive (the cosine) releases are taken at
 //! the start of the step whose mean force leaves the cone: second order in `dt`.
+//!
+//! # What a step reuses
+//!
+//! For fixed contact states the sweep's forms depend on the states, the coefficients and the
+//! stick targets only (`(1 - omega'_j) / h` of a stuck plane contact, `-u_k / h` of a stuck
+//! contact, `-omega' / h` of a stuck wall: zero on a locked cluster); the compression enters
+//! the closure, the other velocities the new velocities alone. The work space
+//! ([`ImplicitWork`], kept in the state) holds the forms of the last forward pass with their
+//! key, and each solution the compression its forces were evaluated at: a solve of the same
+//! key skips the forward pass, and of the same compression the evaluation too. Nothing is
+//! approximated: the same operations run on the same inputs, so the bits are those of solving
+//! anew (`host-tests/tests/reuse.rs`).
 
 // Index loops over the chain read like the equations (i-1, i, i+1); NaN-catching
 // negated comparisons are deliberate.
@@ -486,26 +498,51 @@ impl<const L: usize> Implicit<L> {
             }
             break;
         }
-        if whole {
-            trapezoid(angles, old, w, ctx.dt, start, n)?;
-        } else if let Some(cylinder) = angles.first_non_finite_by(inc, n) {
-            return Err(StepError::NotFinite {
-                quantity: Quantity::Theta,
-                index: cylinder,
-                time: start.to_f64(),
-            });
-        } else {
-            angles.advance_by(inc, n);
-        }
-        // The record reports the last solve's forces with the step's mean acceleration and the
-        // last sub-step's compression (`x` keeps the solve's own, which the next step may reuse).
-        let (f, inv_dt) = (&x.f, F::ONE / ctx.dt);
-        sink.left_wall(f.n_left, f.t_left, c);
-        for j in 0..n {
-            let (normal, t, r, s) = (f.normal[j], f.tangential[j], f.reaction[j], f.plane[j]);
-            sink.cylinder(j, normal, t, r, s, (w[j] - old[j]) * inv_dt);
-        }
-        new[..n].copy_from_slice(&w[..n]);
-        Ok(())
+        finish(
+            x,
+            (old, w, new),
+            (whole, inc),
+            angles,
+            sink,
+            (ctx.dt, start, c),
+            n,
+        )
     }
+}
+
+/// The end of a step from `old` to `w` (over `dt` from `start`, the last sub-step's compression
+/// `c`, the last solve `x`): the angles (the trapezoid for a step of one piece of constant
+/// acceleration, `whole`, else the pieces' integrals `inc`), the record (the last solve's
+/// forces with the step's mean acceleration and `c`; `x` keeps the solve's own, which the next
+/// step may reuse), and the new velocities into `new`.
+#[allow(clippy::type_complexity)] // the step's velocities, angles and record, each named
+fn finish<F: Float, A: Rotation<F, L>, K: ForceSink<F, L>, const L: usize>(
+    x: &Solution<F, L>,
+    (old, w, new): (&[F; L], &[F; L], &mut [F; L]),
+    (whole, inc): (bool, &[F; L]),
+    angles: &mut A,
+    sink: &mut K,
+    (dt, start, c): (F, F, F),
+    n: usize,
+) -> Result<(), StepError> {
+    let n = within::<L>(n);
+    if whole {
+        trapezoid(angles, old, w, dt, start, n)?;
+    } else if let Some(cylinder) = angles.first_non_finite_by(inc, n) {
+        return Err(StepError::NotFinite {
+            quantity: Quantity::Theta,
+            index: cylinder,
+            time: start.to_f64(),
+        });
+    } else {
+        angles.advance_by(inc, n);
+    }
+    let (f, inv_dt) = (&x.f, F::ONE / dt);
+    sink.left_wall(f.n_left, f.t_left, c);
+    for j in 0..n {
+        let (normal, t, r, s) = (f.normal[j], f.tangential[j], f.reaction[j], f.plane[j]);
+        sink.cylinder(j, normal, t, r, s, (w[j] - old[j]) * inv_dt);
+    }
+    new[..n].copy_from_slice(&w[..n]);
+    Ok(())
 }

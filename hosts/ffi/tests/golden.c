@@ -14,7 +14,7 @@
 #include "rollchain.h"
 
 /* Storage the way firmware keeps it: static, aligned. */
-static _Alignas(64) unsigned char storage[1 << 16];
+static _Alignas(64) unsigned char storage[1 << 18];
 static rollchain_chain *const chain = (rollchain_chain *)storage;
 
 static int failures = 0;
