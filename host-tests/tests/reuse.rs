@@ -74,12 +74,28 @@ fn chain<S: Compression<f64>>(
         .with_stepper(Implicit::new(8 + 4 * n as u16))
         .with_angles();
     let mut w = [0.0; CAP];
-    for (j, x) in omega0.iter().take(n).enumerate() {
-        // a third of the cylinders at rest, the others within +-1.2
-        w[j] = if j % 3 == 0 { 0.0 } else { *x };
-    }
+    w[..n].copy_from_slice(&omega0[..n]);
     c.set_omega(w).unwrap();
     c
+}
+
+/// The start: `0` from rest; `1` random within +-1.2, a third of the cylinders at rest; `2`
+/// the alternating rolling pattern `+-1` off by a few ulps (`r` scaled to +-20 EPSILON), so
+/// that contacts are at rest within round-off, not exactly: their stick targets are not zero,
+/// and change from the first step to the next with the same states.
+fn start(kind: u8, r: &[f64]) -> Vec<f64> {
+    r.iter()
+        .enumerate()
+        .map(|(j, x)| match kind {
+            0 => 0.0,
+            1 if j % 3 == 0 => 0.0,
+            1 => *x,
+            _ => {
+                let sign = if j % 2 == 0 { 1.0 } else { -1.0 };
+                sign * (1.0 + (x * 16.0).round() * f64::EPSILON)
+            }
+        })
+        .collect()
 }
 
 /// The confinement for `n` cylinders: above what the plane's drag needs (`mu' n`).
@@ -96,15 +112,14 @@ proptest! {
         mu in 0.0f64..0.5, mu_plane in 0.05f64..0.4, mu_wall in prop_oneof![Just(0.0), 0.0f64..0.4],
         left in any::<bool>(), extra in 0.0f64..2.0,
         dt in prop_oneof![Just(0.01), Just(0.1), Just(0.3)],
-        at_rest in any::<bool>(),
-        omega0 in prop::collection::vec(-1.2f64..1.2, CAP),
+        kind in 0u8..3,
+        r in prop::collection::vec(-1.2f64..1.2, CAP),
     ) {
         let c = Constant::new(confinement(n, mu_plane, extra)).unwrap();
-        let omega0 = if at_rest { vec![0.0; CAP] } else { omega0 };
-        let (taken, fraction) = pair(chain((n, mu, mu_plane, mu_wall), left, c, dt, &omega0), 300)?;
-        // a run that goes on keeps its states most of the time (measured: 0.92-0.997 of the
-        // solves reuse the forms), so the reuse path is what was compared
-        prop_assert!(taken < 300 || fraction > 0.5, "reused {}", fraction);
+        let omega0 = start(kind, &r);
+        // (how often a run reuses depends on its events: 0.015 to 0.997 of the solves in these
+        // scenes; the planted bugs of docs/testing.md show that the comparison sees the reuse)
+        pair(chain((n, mu, mu_plane, mu_wall), left, c, dt, &omega0), 300)?;
     }
 
     #[test]
@@ -115,10 +130,10 @@ proptest! {
         sigma in 0.0f64..0.2, t in prop_oneof![Just(0.5), Just(5.0), Just(50.0)],
         seed in any::<u64>(),
         dt in prop_oneof![Just(0.01), Just(0.1), Just(0.3)],
-        at_rest in any::<bool>(),
-        omega0 in prop::collection::vec(-1.2f64..1.2, CAP),
+        kind in 0u8..3,
+        r in prop::collection::vec(-1.2f64..1.2, CAP),
     ) {
-        let omega0 = if at_rest { vec![0.0; CAP] } else { omega0 };
+        let omega0 = start(kind, &r);
         let mean = confinement(n, mu_plane, extra);
         let drive = Fluctuating::new(mean, sigma * mean, t, seed).unwrap();
         pair(chain((n, mu, mu_plane, mu_wall), left, drive, dt, &omega0), 300)?;
@@ -140,4 +155,66 @@ fn the_common_step_reuses_the_sweep() {
         constant > 0.99 && random > 0.99,
         "reused {constant}, {random}"
     );
+}
+
+/// One state stepped by two models in turn (the bench scene of 16 cylinders, whose first
+/// contact slides with `T = -mu N` beside a locked cluster; `mu` 0.05 and 0.06): the states
+/// and targets are the same from step to step, the forms are not, and no solve may reuse them.
+#[test]
+fn models_that_share_a_state_do_not_share_forms() {
+    let model = |mu| {
+        let p = Params::with_wall_friction(mu, 0.02, 0.0).unwrap();
+        rollchain::Model::new(p, Control::Total, Constant::new(0.82).unwrap(), 0.01).unwrap()
+    };
+    let (m1, m2) = (model(0.05), model(0.06));
+    let mut a = rollchain::State::<f64, 24>::new()
+        .with_length(16)
+        .unwrap()
+        .with_stepper(Implicit::new(72))
+        .with_angles();
+    m1.run(&mut a, 2000).unwrap();
+    let mut b = a.clone();
+    let reused = a.work().solves().1;
+    for k in 0..400 {
+        let m = if k % 2 == 0 { &m2 } else { &m1 };
+        b.reset_work();
+        let (ra, rb) = (m.step(&mut a), m.step(&mut b));
+        assert_eq!(ra, rb, "step {k}");
+        let bits = |s: &rollchain::State<f64, 24, Angles<f64, 24>, Implicit<24>, Runtime>| {
+            let theta = s.angles();
+            let w = s.omega().iter().chain(theta.iter());
+            w.map(|x| x.to_bits()).collect::<Vec<_>>()
+        };
+        assert_eq!(bits(&a), bits(&b), "step {k}");
+    }
+    assert_eq!(
+        a.work().solves().1,
+        reused,
+        "a solve reused the other model's forms"
+    );
+}
+
+/// Fig. 7's hyperstatic chain (`L = 4`, `mu = 0.4`, `mu' = 0.3`, total 1.6; its steady state
+/// `+-+-` has redundant grounds whose saturation signs the iteration flips), wall friction,
+/// both controls, several steps: the saturation signs are part of the forms' key.
+#[test]
+fn hyperstatic_clusters_reuse_to_the_same_bits() {
+    for (mu_wall, left, dt) in [
+        (0.0, false, 0.01),
+        (0.2, false, 0.1),
+        (0.2, true, 0.3),
+        (0.1, false, 0.05),
+    ] {
+        let compression = if left { 0.9 } else { 1.6 };
+        let c = Constant::new(compression).unwrap();
+        let (taken, _) = pair(
+            chain((4, 0.4, 0.3, mu_wall), left, c, dt, &[0.0; CAP]),
+            3000,
+        )
+        .unwrap();
+        assert!(
+            taken > 0,
+            "mu'' = {mu_wall}, left {left}, dt = {dt}: refused at once"
+        );
+    }
 }
