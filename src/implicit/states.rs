@@ -304,15 +304,21 @@ enum Outcome {
 fn resolve<F: Float, const L: usize>(
     v: &Verdict<L>,
     m: &mut Implicit<L>,
-    x: &Solution<F, L>,
+    x: &mut Solution<F, L>,
     flips: &mut Flips<L>,
     c: F,
 ) -> bool {
     let n = within::<L>(flips.n);
-    for j in 0..n {
-        if x.f.reaction[j] < -force_tol(x.f.reaction[j], F::ZERO, c) {
-            flips.try_flip(j, x);
+    // (`c` is the compression `x` was evaluated at: its reactions' verdict is kept with it)
+    if !x.reactions_hold {
+        let mut negative = false;
+        for j in 0..n {
+            if x.f.reaction[j] < -force_tol(x.f.reaction[j], F::ZERO, c) {
+                negative = true;
+                flips.try_flip(j, x);
+            }
         }
+        x.reactions_hold = !negative;
     }
     let mut changed = v.changed;
     // (every `release` and `release_c` is false unless `released`)

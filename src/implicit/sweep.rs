@@ -82,9 +82,11 @@ pub(super) struct Solution<F, const L: usize> {
     /// Which of the work space's solutions this is ([`Sweep`] keeps what it last evaluated into
     /// each, below [`SOLUTIONS`]).
     tag: usize,
-    /// The forces (as evaluated last) were found finite, and admissible.
+    /// The forces (as evaluated last) were found finite, admissible, and with no plane
+    /// reaction below its round-off (at the compression they were evaluated at).
     pub(super) forces_finite: bool,
     forces_admissible: bool,
+    pub(super) reactions_hold: bool,
 }
 
 /// The solutions of a work space: the step's, the two ends of a linear piece of the drive, and
@@ -224,6 +226,18 @@ impl<F: Float, const L: usize> Key<F, L> {
             *a = b;
         }
         let k = &mut self.states;
+        // the states: compared as slices (`memcmp`), copied only where they differ
+        let states = [
+            (&mut k.plane, &m.plane),
+            (&mut k.plane_q, &m.plane_q),
+            (&mut k.contact, &m.contact),
+        ];
+        for (kept, now) in states {
+            if kept[..n] != now[..n] {
+                kept[..n].copy_from_slice(&now[..n]);
+                same = false;
+            }
+        }
         for j in 0..n {
             let plane = if mup != z && m.plane[j] == STUCK {
                 (F::ONE - omega[j]) * inv_dt
@@ -241,11 +255,7 @@ impl<F: Float, const L: usize> Key<F, L> {
                 z
             };
             same &= plane.same(self.plane[j]) & contact.same(self.contact[j]);
-            same &= (m.plane[j] == k.plane[j])
-                & (m.plane_q[j] == k.plane_q[j])
-                & (m.contact[j] == k.contact[j]);
             (self.plane[j], self.contact[j]) = (plane, contact);
-            (k.plane[j], k.plane_q[j], k.contact[j]) = (m.plane[j], m.plane_q[j], m.contact[j]);
         }
         let right = if muw != z && m.right == STUCK {
             -omega[n - 1] * inv_dt
@@ -531,7 +541,7 @@ impl<F: Float, const L: usize> Sweep<F, L> {
         for j in 0..n {
             lam[j] = lam_val.get(self.gen[j]).copied().unwrap_or(F::ZERO);
         }
-        (x.forces_finite, x.forces_admissible) = (false, false);
+        (x.forces_finite, x.forces_admissible, x.reactions_hold) = (false, false, false);
         x.f.compression = c;
         x.f.n_left = nu;
         let l0 = if t0_form[2] == F::ZERO {
@@ -805,6 +815,7 @@ impl<F: Float, const L: usize> Solution<F, L> {
             tag,
             forces_finite: false,
             forces_admissible: false,
+            reactions_hold: false,
         }
     }
 
