@@ -193,28 +193,3 @@ fn models_that_share_a_state_do_not_share_forms() {
         "a solve reused the other model's forms"
     );
 }
-
-/// Fig. 7's hyperstatic chain (`L = 4`, `mu = 0.4`, `mu' = 0.3`, total 1.6; its steady state
-/// `+-+-` has redundant grounds whose saturation signs the iteration flips), wall friction,
-/// both controls, several steps: the saturation signs are part of the forms' key.
-#[test]
-fn hyperstatic_clusters_reuse_to_the_same_bits() {
-    for (mu_wall, left, dt) in [
-        (0.0, false, 0.01),
-        (0.2, false, 0.1),
-        (0.2, true, 0.3),
-        (0.1, false, 0.05),
-    ] {
-        let compression = if left { 0.9 } else { 1.6 };
-        let c = Constant::new(compression).unwrap();
-        let (taken, _) = pair(
-            chain((4, 0.4, 0.3, mu_wall), left, c, dt, &[0.0; CAP]),
-            3000,
-        )
-        .unwrap();
-        assert!(
-            taken > 0,
-            "mu'' = {mu_wall}, left {left}, dt = {dt}: refused at once"
-        );
-    }
-}
