@@ -11,8 +11,10 @@ use crate::forces::Forces;
 use crate::length::{Fixed, Length, Runtime};
 use crate::model::Model;
 use crate::params::{Control, Frictionless, Params, Walls};
-use crate::state::{Angles, NoAngles, Rotation, State};
-use crate::steppers::{Sign, Stepper};
+use crate::rotation::{Angles, NoAngles, Rotation};
+use crate::sign::Sign;
+use crate::state::State;
+use crate::stepper::Stepper;
 
 /// A confined chain of `L >= 1` cylinders. `L = 0` does not compile:
 ///

@@ -17,13 +17,14 @@
 use crate::drives::{Compression, Constant};
 use crate::error::{ParamError, Quantity, StepError};
 use crate::float::Float;
-use crate::params::{finite, positive, Control, Frictionless, Params, Walls};
+use crate::params::{finite, positive, Control, Frictionless, Params, Update, Walls};
 use crate::recurrence::{
     advance_cylinder, close, contact, cylinder_signs, link, links, table_key, wall_tangentials,
-    Links, Table, Update,
+    Links, Table,
 };
-use crate::state::NoAngles;
-use crate::steppers::{Sign, StepContext, Stepper};
+use crate::rotation::NoAngles;
+use crate::sign::Sign;
+use crate::stepper::{StepContext, Stepper};
 
 /// An error of one lane: `lane` in `0..K` (the first lane that fails) and its error.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -16,10 +16,12 @@ use crate::error::{ParamError, Quantity, StepError};
 use crate::float::Float;
 use crate::forces::{ForceSink, Forces};
 use crate::length::Length;
+use crate::params::Update;
 use crate::params::{positive, Control, Frictionless, Params, Walls};
-use crate::recurrence::{solve_checked, SignWork, Update};
-use crate::state::{Rotation, State};
-use crate::steppers::{StepContext, Stepper};
+use crate::recurrence::{solve_checked, SignWork};
+use crate::rotation::Rotation;
+use crate::state::State;
+use crate::stepper::{StepContext, Stepper};
 
 /// Coefficients, control, schedule `S` and time step of a chain ([`crate::Chain`] holds one
 /// beside its [`State`]).

@@ -152,6 +152,26 @@ impl<F: Float> Recurrence<F> {
     }
 }
 
+/// The explicit update's coefficients, pre-multiplied by `dt`:
+/// `omega'_{n+1} = omega'_n + (2 dt (T_{i-1} + T_i) + 2 dt mu' s_i R_i)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Update<F> {
+    /// `2 dt`.
+    pub(crate) contacts: F,
+    /// `2 dt mu'`.
+    pub(crate) plane: F,
+}
+
+impl<F: Float> Update<F> {
+    pub(crate) fn new<W: Walls<F>>(p: &Params<F, W>, dt: F) -> Self {
+        let two_dt = F::TWO * dt;
+        Self {
+            contacts: two_dt,
+            plane: two_dt * p.mu_plane(),
+        }
+    }
+}
+
 /// Validated friction coefficients of the chain.
 ///
 /// * `mu`: cylinder-cylinder, `mu_plane` (`mu'`): cylinder-plane, `mu_wall` (`mu''`, via `W`):

@@ -28,28 +28,8 @@ use crate::error::{Quantity, StepError};
 use crate::float::Float;
 use crate::forces::{ForceSink, Forces};
 use crate::length::{within, Length};
-use crate::params::{sign_slot, Control, Params, Recurrence, Walls};
-use crate::steppers::StepContext;
-
-/// The explicit update's coefficients, pre-multiplied by `dt`:
-/// `omega'_{n+1} = omega'_n + (2 dt (T_{i-1} + T_i) + 2 dt mu' s_i R_i)`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct Update<F> {
-    /// `2 dt`.
-    contacts: F,
-    /// `2 dt mu'`.
-    plane: F,
-}
-
-impl<F: Float> Update<F> {
-    pub(crate) fn new<W: Walls<F>>(p: &Params<F, W>, dt: F) -> Self {
-        let two_dt = F::TWO * dt;
-        Self {
-            contacts: two_dt,
-            plane: two_dt * p.mu_plane(),
-        }
-    }
-}
+use crate::params::{sign_slot, Control, Params, Recurrence, Update, Walls};
+use crate::stepper::StepContext;
 
 /// Pass 1's results, by cylinder `j < n`: the table key `9 (s+1) + 3 (sigma_l+1) +
 /// (sigma_r+1)` of its plane sign `s = sgn(1 - omega'_j)` and its contacts' signs

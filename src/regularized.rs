@@ -30,8 +30,8 @@ use crate::float::Float;
 use crate::forces::{finite_omega, u_at, ForceSink, Forces};
 use crate::length::{within, Length};
 use crate::params::{Control, Params, Walls};
-use crate::state::Rotation;
-use crate::steppers::{trapezoid, StepContext, Stepper};
+use crate::rotation::Rotation;
+use crate::stepper::{trapezoid, StepContext, Stepper};
 use crate::tolerance::{ulps, NEWTON_ULPS};
 
 /// A regularisation `reg(x)` of `sgn(x)`: odd, increasing, `|reg| <= 1`, slope at most 1.

@@ -5,7 +5,7 @@
 //! analysis alone.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use rollchain_host::experiment::{analyse, simulate, transitions, Name, Setup};
+use rollchain_host::experiment::setups::{analyse, simulate, transitions, Name, Setup};
 use std::hint::black_box;
 
 fn experiment(c: &mut Criterion) {

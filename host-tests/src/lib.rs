@@ -1,107 +1,22 @@
-//! std host harness for the `rollchain` kernel: run-time sized chains, the analytic oracle,
-//! the paper's scenes and their plots.
+//! std host harness for the `rollchain` kernel, in the rooms of its architecture (each uses only
+//! those listed before it; `docs/architecture.md` draws who calls whom):
+//!
+//! * [`run`]: one run of a [`run::sim::Scene`] at a length chosen at run time, its sampled
+//!   output and atomic files;
+//! * [`reference`](mod@reference): the analytic oracle (Sec. III B's closed forms) and the exact event-driven
+//!   reference;
+//! * [`plot`]: the figures' SVG drawing;
+//! * [`figures`]: the paper's Figs. 5-11, simulated and checked against the oracle;
+//! * [`studies`]: the work-precision report, parameter sweeps and the speed bench;
+//! * [`experiment`]: the paper's experiments (Secs. II and IV), the analysis of angle series
+//!   and its files.
+//!
+//! The `rollchain` command-line program (`src/bin/rollchain/`) is one file per subcommand over
+//! these rooms.
 
-pub mod analysis;
-pub mod angle_files;
-pub mod dense_solve;
-pub mod event_driven;
 pub mod experiment;
-pub mod experiment_report;
-pub mod files;
-pub mod oracle;
+pub mod figures;
 pub mod plot;
-pub mod precision;
+pub mod reference;
 pub mod run;
-pub mod scenes;
-pub mod sim;
-pub mod speed;
-pub mod sweep;
-
-use oracle::Coefficients;
-use rollchain::Control;
-use serde_json::{json, Map, Value};
-
-fn put<T: serde::Serialize, E>(m: &mut Map<String, Value>, key: &str, r: Result<T, E>) {
-    if let Ok(v) = r {
-        m.insert(key.to_string(), json!(v));
-    }
-}
-
-/// The oracle's predictions that apply to these coefficients, for the control and constant
-/// compression `confinement` when there is one, and for `cylinders` when given. Quantities
-/// without a finite value for these parameters are left out.
-pub fn oracle_report(
-    c: &Coefficients,
-    confinement: Option<(Control, f64)>,
-    cylinders: Option<usize>,
-) -> Value {
-    let mut m = Map::new();
-    m.insert("t_star".into(), json!(oracle::t_star(c.mu, c.mu_plane)));
-    put(&mut m, "n_star", oracle::n_star(c.mu, c.mu_plane));
-    m.insert(
-        "t_star_star".into(),
-        json!(oracle::t_star_star(c.mu, c.mu_plane)),
-    );
-    put(&mut m, "alpha", oracle::alpha(c.mu_plane));
-    if c.mu_wall == 0.0 && matches!(cylinders, None | Some(2)) {
-        m.insert(
-            "two_cylinder_accel".into(),
-            json!(oracle::two_cylinder_accel(c.mu_plane)),
-        );
-    }
-    if let Some((control, value)) = confinement {
-        if control == Control::Left {
-            put(&mut m, "phase1_bound", oracle::phase1_bound(c, value));
-            if let Some(l) = cylinders {
-                put(&mut m, "phase1_length", oracle::phase1_length(c, value, l));
-            }
-        }
-        if let Some(l) = cylinders {
-            if l == 1 && control == Control::Total {
-                m.insert(
-                    "one_cylinder_accel_negative".into(),
-                    json!(oracle::one_cylinder_accel(
-                        c.mu_plane, c.mu_wall, value, -1.0
-                    )),
-                );
-                m.insert(
-                    "one_cylinder_accel_positive".into(),
-                    json!(oracle::one_cylinder_accel(
-                        c.mu_plane, c.mu_wall, value, 1.0
-                    )),
-                );
-            }
-            m.insert(
-                "start_accel".into(),
-                json!(oracle::all_sliding_accel(l, c, control, value)),
-            );
-            if let Ok(Some(p)) = oracle::rolling_pattern(l, c, control, value) {
-                m.insert("rolling_pattern".into(), json!(p.pattern));
-            }
-            if let Ok(Some(p)) = oracle::steady_pattern(l, c, control, value) {
-                m.insert("steady_pattern".into(), json!(p.pattern));
-                m.insert("transient_phase1_length".into(), json!(p.transient.l1));
-                // Eq. (17) needs an array beside phase I (none when phase I is the chain)
-                if p.transient.l1 < l {
-                    m.insert("counter_rotating_accel".into(), json!(p.transient.accel));
-                }
-                m.insert("transient_n_left".into(), json!(p.transient.normal[0]));
-                put(
-                    &mut m,
-                    "phase1_bound",
-                    oracle::phase1_bound(c, p.transient.normal[0]),
-                );
-            }
-        }
-    }
-    Value::Object(m)
-}
-
-/// The oracle's predictions for a simulated scene (constant-compression predictions only when
-/// the compression is constant).
-pub fn predictions(scene: &sim::Scene) -> Value {
-    let constant = scene
-        .constant_compression()
-        .then_some((scene.control, scene.compression));
-    oracle_report(&scene.coefficients(), constant, Some(scene.cylinders))
-}
+pub mod studies;

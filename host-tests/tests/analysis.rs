@@ -1,4 +1,4 @@
-//! The estimators of `rollchain_host::analysis` on synthetic series whose answers are known in
+//! The estimators of `rollchain_host::experiment::analysis` on synthetic series whose answers are known in
 //! closed form: exact steady patterns and a known mix of them (exact to round-off), independent
 //! and MA(1) increments (autocorrelation against Bartlett's band), a random telegraph velocity
 //! (`D = omega_p^2 tau_bar`), a Brownian angle (spectrum slope -2). Statistical checks use a
@@ -7,7 +7,7 @@
 use rand::{Rng, SeedableRng};
 use rand_distr::{Distribution, Exp, StandardNormal};
 use rand_xoshiro::Xoshiro256PlusPlus;
-use rollchain_host::analysis::{
+use rollchain_host::experiment::analysis::{
     analyze, autocorrelation, bartlett, AnalysisError, Options, Series,
 };
 

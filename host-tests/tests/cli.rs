@@ -67,7 +67,7 @@ fn simulate_json_matches_the_kernel_bitwise() {
     assert!(v.get("phase1_length").is_none());
     assert_eq!(v["oracle"]["steady_pattern"], "++-+");
     assert_eq!(v["t_end"], 60.0);
-    let mut chain = rollchain_host::sim::build(&rollchain_host::sim::Scene::new(
+    let mut chain = rollchain_host::run::sim::build(&rollchain_host::run::sim::Scene::new(
         4, 0.4, 0.3, 1.4, 0.01, 6000,
     ))
     .unwrap();
@@ -346,7 +346,7 @@ fn rejected_arguments_exit_2() {
     );
     let out_dir = d.to_str().unwrap();
     for (args, needle) in [
-        (vec!["scene", "fig12", "--out", out_dir], "'fig12'"),
+        (vec!["figure", "fig12", "--out", out_dir], "'fig12'"),
         (
             vec!["oracle", "--mu", "nan", "--mu-plane", "0.3"],
             "'nan' for '--mu",
@@ -477,13 +477,13 @@ fn oracle_refuses_what_simulate_refuses() {
     );
 }
 
-/// `--help` states the exit statuses, `scene --help` lists every scene name.
+/// `--help` states the exit statuses, `figure --help` lists every figure name.
 #[test]
 fn help_states_exit_codes_and_scene_names() {
     for args in [
         vec!["--help"],
         vec!["simulate", "--help"],
-        vec!["scene", "--help"],
+        vec!["figure", "--help"],
     ] {
         let out = rollchain(&args);
         assert!(out.status.success());
@@ -493,9 +493,9 @@ fn help_states_exit_codes_and_scene_names() {
             "{text}"
         );
     }
-    let text = String::from_utf8_lossy(&rollchain(&["scene", "--help"]).stdout).to_string();
+    let text = String::from_utf8_lossy(&rollchain(&["figure", "--help"]).stdout).to_string();
     for name in ["fig5", "fig9", "fig11", "checks", "all"] {
-        assert!(text.contains(name), "{name} missing from scene --help");
+        assert!(text.contains(name), "{name} missing from figure --help");
     }
 }
 
@@ -588,14 +588,55 @@ fn zero_steps_report_the_initial_state() {
     let out = rollchain(&fig7(&["--steps", "0", "--omega0", "0.5,0,0,0", "--json"]));
     let v = json_of(&out);
     assert_eq!(v["omega_mean"], serde_json::json!([0.5, 0.0, 0.0, 0.0]));
-    let mut scene = rollchain_host::sim::Scene::new(4, 0.4, 0.3, 1.4, 0.01, 0);
+    let mut scene = rollchain_host::run::sim::Scene::new(4, 0.4, 0.3, 1.4, 0.01, 0);
     scene.omega0 = vec![0.5, 0.0, 0.0, 0.0];
-    let n0 = rollchain_host::sim::build(&scene)
+    let n0 = rollchain_host::run::sim::build(&scene)
         .unwrap()
         .forces()
         .unwrap()
         .normal[0];
     assert_eq!(v["n_left_mean"].as_f64().unwrap().to_bits(), n0.to_bits());
+}
+
+/// Values that start with a minus sign are values, with or without `=`: `--omega0
+/// -0.37,-0.24,0.1,0.2` starts the chain there (the zero-step report is the start itself, bit
+/// for bit) and a negative `--total` reaches the physics' refusal (exit 1), not the parser's.
+#[test]
+fn negative_values_with_or_without_equals() {
+    let split: &[&str] = &["--omega0", "-0.37,-0.24,0.1,0.2"];
+    for args in [split, &["--omega0=-0.37,-0.24,0.1,0.2"]] {
+        let mut tail = vec!["--steps", "0", "--json"];
+        tail.extend_from_slice(args);
+        let out = rollchain(&fig7(&tail));
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v = json_of(&out);
+        assert_eq!(v["omega_mean"], serde_json::json!([-0.37, -0.24, 0.1, 0.2]));
+    }
+    let out = rollchain(&[
+        "simulate",
+        "--cylinders",
+        "1",
+        "--mu",
+        "0.4",
+        "--mu-plane",
+        "0.3",
+        "--total",
+        "-0.5",
+        "--dt",
+        "0.01",
+        "--steps",
+        "1",
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 }
 
 /// Plain-text output is `name = value` lines, not JSON; `oracle --json` is JSON; stderr stays
@@ -643,7 +684,7 @@ fn oracle_json() {
     let v = json_of(&out);
     assert_eq!(v["steady_pattern"], "+-+-");
     let ts = v["t_star"].as_f64().unwrap();
-    assert_eq!(ts, rollchain_host::oracle::t_star(0.4, 0.3));
+    assert_eq!(ts, rollchain_host::reference::oracle::t_star(0.4, 0.3));
     let out = rollchain(&[
         "oracle",
         "--mu",
@@ -677,12 +718,12 @@ fn oracle_json() {
     assert_eq!(v["one_cylinder_accel_positive"], 2.0 * 0.3);
 }
 
-/// `scene checks` writes only its table (and says so, on stderr); the table on stdout is the
+/// `figure checks` writes only its table (and says so, on stderr); the table on stdout is the
 /// whole of stdout.
 #[test]
 fn scene_checks_writes_only_the_table() {
     let d = tmpdir("checks");
-    let out = rollchain(&["scene", "checks", "--out", d.to_str().unwrap()]);
+    let out = rollchain(&["figure", "checks", "--out", d.to_str().unwrap()]);
     assert!(out.status.success());
     let files: Vec<_> = std::fs::read_dir(&d)
         .unwrap()
@@ -698,6 +739,8 @@ fn scene_checks_writes_only_the_table() {
     );
 }
 
+/// `figure fig7`, called by its other name `scene`, writes both compressions' CSV and SVG and
+/// the table with both final patterns.
 #[test]
 fn scene_writes_csv_svg_and_table() {
     let d = tmpdir("scene");
@@ -788,12 +831,12 @@ fn simulate_with_each_stepper() {
     assert_eq!(out.status.code(), Some(2));
 }
 
-/// The scene names the program prints are the ones it parses.
+/// The figure names the program prints are the ones it parses.
 #[test]
 fn scene_names_round_trip() {
     use clap::ValueEnum;
-    for name in rollchain_host::scenes::SceneName::value_variants() {
-        let parsed = rollchain_host::scenes::SceneName::from_str(name.as_str(), false).unwrap();
+    for name in rollchain_host::figures::Figure::value_variants() {
+        let parsed = rollchain_host::figures::Figure::from_str(name.as_str(), false).unwrap();
         assert_eq!(&parsed, name);
     }
 }

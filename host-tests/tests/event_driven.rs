@@ -3,9 +3,9 @@
 //! ulps of the largest force: tolerance `64 eps (1 + C)`. Event times are roots of linear
 //! functions at constant compression: `64 eps (1 + t)`.
 
-use rollchain_host::event_driven::{integrate, ContactId};
-use rollchain_host::oracle;
-use rollchain_host::sim::Scene;
+use rollchain_host::reference::event_driven::{integrate, ContactId};
+use rollchain_host::reference::oracle;
+use rollchain_host::run::sim::Scene;
 
 mod common;
 
@@ -13,7 +13,7 @@ fn tol(c: f64) -> f64 {
     common::tolerance::force_solve(c)
 }
 
-fn lock(t: &rollchain_host::event_driven::Trajectory, id: ContactId) -> f64 {
+fn lock(t: &rollchain_host::reference::event_driven::Trajectory, id: ContactId) -> f64 {
     t.locks.iter().find(|(c, _)| *c == id).expect("locks").1
 }
 

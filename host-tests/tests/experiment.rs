@@ -4,7 +4,7 @@
 //! against the true time fractions.
 
 use rollchain::Compression;
-use rollchain_host::experiment::{
+use rollchain_host::experiment::setups::{
     phase1_length, simulate, transitions, LogNormalPush, Name, Setup,
 };
 
@@ -97,7 +97,7 @@ fn the_whole_run_is_exact_at_any_step() {
 fn inferred_phase_fractions_match_the_true_ones() {
     let s = Setup::of(Name::Fig2);
     let out = simulate(&s).unwrap();
-    let report = rollchain_host::experiment::analyse(&s, &out).unwrap();
+    let report = rollchain_host::experiment::setups::analyse(&s, &out).unwrap();
     let l = s.cylinders;
     let theta_max = report.phase.theta_max;
     let allowance = out.fractions[l + 1] + 2.0 * 0.5 * s.resolution / theta_max;

@@ -3,9 +3,9 @@
 //! every curve, the drive under every driven figure, the polar plots' scale notes, no ASCII
 //! Greek, no negative-zero tick, and curves decimated to the output resolution.
 
-use rollchain_host::precision;
-use rollchain_host::scenes::{self, fig10_scene, fig5_scene, fig6_scene, fig7_scene, fig8_scene};
-use rollchain_host::sim::Scene;
+use rollchain_host::figures::{self, fig10_scene, fig5_scene, fig6_scene, fig7_scene, fig8_scene};
+use rollchain_host::run::sim::Scene;
+use rollchain_host::studies::precision;
 use std::path::Path;
 
 /// The text of every `<text>` element (subscript `tspan`s joined in), in document order.
@@ -100,7 +100,7 @@ fn longest_polyline(svg: &str) -> usize {
 #[test]
 fn scene_figures_carry_their_labels() {
     let dir = std::env::temp_dir().join(format!("rollchain-figures-{}", std::process::id()));
-    scenes::run_named(scenes::SceneName::All, &dir, |_| {}).unwrap();
+    figures::run_named(figures::Figure::All, &dir, |_| {}).unwrap();
     let omega_legend = |t: &[String], name: &str, l: usize| {
         for i in 1..=l {
             let sub: String = i
@@ -185,8 +185,8 @@ fn scene_figures_carry_their_labels() {
 fn precision_figure_carries_its_labels() {
     let eps = 1e-3;
     let mut ms = Vec::new();
-    for ps in precision::scenes().into_iter().take(2) {
-        let exact = rollchain_host::event_driven::integrate(&ps.scene, ps.t_end + 0.1);
+    for ps in precision::problems().into_iter().take(2) {
+        let exact = rollchain_host::reference::event_driven::integrate(&ps.scene, ps.t_end + 0.1);
         for st in precision::steppers(eps) {
             for dt in [0.1, 0.01] {
                 ms.push(precision::measure(&ps, &exact, st, dt, 0.0));

@@ -201,7 +201,7 @@ fn fluctuating_parameters_are_checked() {
 /// `t' = 4`, held above a tenth of that).
 #[test]
 fn one_cylinder_under_the_random_drive_is_exact_between_events() {
-    use rollchain_host::sim::{build, Noise, Scene, StepperChoice};
+    use rollchain_host::run::sim::{build, Noise, Scene, StepperChoice};
     let (mu_plane, mu_wall, omega0) = (0.3, 0.2, -5.0);
     let mut s = Scene::new(1, 0.4, mu_plane, 1.0, 0.1, 40);
     s.mu_wall = mu_wall;
@@ -213,10 +213,11 @@ fn one_cylinder_under_the_random_drive_is_exact_between_events() {
     };
     s.noise = Some(noise);
     let drive = Fluctuating::<f64>::new(1.0, noise.sigma, noise.correlation_time, 5).unwrap();
-    let a = |c: f64| rollchain_host::oracle::one_cylinder_accel(mu_plane, mu_wall, c, -1.0);
+    let a =
+        |c: f64| rollchain_host::reference::oracle::one_cylinder_accel(mu_plane, mu_wall, c, -1.0);
     let exact =
         |t: f64| omega0 + a(0.0) * t + (a(1.0) - a(0.0)) * integral_from_knots(&drive, 0.0, t).0;
-    let reference = rollchain_host::event_driven::integrate(&s, 4.0);
+    let reference = rollchain_host::reference::event_driven::integrate(&s, 4.0);
     assert!(reference.outcome.is_ok());
     let mut implicit = build(&s.clone().with_stepper(StepperChoice::Implicit)).unwrap();
     let mut sign = build(&s).unwrap();

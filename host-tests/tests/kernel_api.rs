@@ -270,7 +270,7 @@ fn f32_reproduces_fig7() {
                 }
             }
         }
-        assert_eq!(rollchain_host::run::pattern_of(&mean), pattern);
+        assert_eq!(rollchain_host::run::record::pattern_of(&mean), pattern);
     }
 }
 
@@ -294,8 +294,8 @@ fn si_scales_of_the_experiment() {
 /// other side of zero in one of them would break this; it does not happen on these scenes).
 #[test]
 fn trajectory_matches_the_dense_reference() {
-    use rollchain_host::dense_solve;
-    use rollchain_host::scenes::{fig5_scene, fig6_scene, fig7_scene, fig8_scene};
+    use rollchain_host::figures::{fig5_scene, fig6_scene, fig7_scene, fig8_scene};
+    use rollchain_host::reference::dense_solve;
     let mut scenes = vec![
         fig5_scene(),
         fig6_scene(),
@@ -303,12 +303,12 @@ fn trajectory_matches_the_dense_reference() {
         fig7_scene(1.6),
         fig8_scene(1.58, 0.2),
     ];
-    let mut long = rollchain_host::sim::Scene::new(16, 0.1, 0.2, 3.6, 0.01, 0);
+    let mut long = rollchain_host::run::sim::Scene::new(16, 0.1, 0.2, 3.6, 0.01, 0);
     long.mu_wall = 0.1;
     scenes.push(long);
     for mut s in scenes {
         s.steps = 1500;
-        let mut chain = rollchain_host::sim::build(&s).unwrap();
+        let mut chain = rollchain_host::run::sim::build(&s).unwrap();
         let mut w: Vec<f64> = if s.omega0.is_empty() {
             vec![0.0; s.cylinders]
         } else {

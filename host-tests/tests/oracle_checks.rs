@@ -5,8 +5,8 @@ mod common;
 use common::*;
 use proptest::prelude::*;
 use rollchain::Control;
-use rollchain_host::oracle::{self, Coefficients};
-use rollchain_host::sim::{build, Scene};
+use rollchain_host::reference::oracle::{self, Coefficients};
+use rollchain_host::run::sim::{build, Scene};
 
 proptest! {
     #![proptest_config(config(256))]
@@ -25,7 +25,7 @@ proptest! {
         let mut s = Scene::new(l, mu, mu_plane, c, 0.01, 0);
         s.omega0 = vec![0.5; l];
         let f = build(&s).unwrap().forces();
-        let dense = rollchain_host::dense_solve::solve(mu, mu_plane, 0.0, Control::Total, c, &s.omega0).unwrap();
+        let dense = rollchain_host::reference::dense_solve::solve(mu, mu_plane, 0.0, Control::Total, c, &s.omega0).unwrap();
         // Where the kernel refuses the state, the dense solve has a negative force: a chain
         // that opens or a cylinder that lifts off (beyond round-off of the forces' size).
         let slack = 1e-9 * (1.0 + c);

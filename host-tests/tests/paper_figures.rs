@@ -5,8 +5,8 @@
 mod common;
 use common::*;
 use rollchain::Control;
-use rollchain_host::oracle;
-use rollchain_host::scenes::{fig5_scene, fig6_scene, fig7_scene, fig8_scene};
+use rollchain_host::figures::{fig5_scene, fig6_scene, fig7_scene, fig8_scene};
+use rollchain_host::reference::oracle;
 
 /// Fig. 5: from omega' = -1 the cylinder spins up at exactly 2 mu' (constant acceleration:
 /// the Euler step is exact, error is round-off, n eps per step), then stays within one step
@@ -117,11 +117,11 @@ fn fig8_low_and_high_frequency() {
         // low frequency: period 314 against transition times of ~ 20-40
         let s = fig8_scene(mean, 0.02);
         let mut samples = Vec::new();
-        rollchain_host::run::run(&s, 10, false, |x| samples.push(x.clone())).unwrap();
+        rollchain_host::run::record::run(&s, 10, false, |x| samples.push(x.clone())).unwrap();
         let t_from = std::f64::consts::TAU / 0.02;
         let tail: Vec<_> = samples.iter().filter(|x| x.t >= t_from).collect();
         let frac = tail.iter().filter(|x| x.omega[1] > 0.0).count() as f64 / tail.len() as f64;
-        let qs = (rollchain_host::scenes::quasi_static_mean(&s, t_from)[1] + 1.0) / 2.0;
+        let qs = (rollchain_host::figures::quasi_static_mean(&s, t_from)[1] + 1.0) / 2.0;
         // Each switch lags by at most one transition time (< 40 here) per half period (157).
         assert!(
             (frac - qs).abs() <= 2.0 * 40.0 / 314.0,
@@ -130,7 +130,7 @@ fn fig8_low_and_high_frequency() {
         // high frequency
         let s = fig8_scene(mean, 2.0);
         let mut samples = Vec::new();
-        rollchain_host::run::run(&s, 10, false, |x| samples.push(x.clone())).unwrap();
+        rollchain_host::run::record::run(&s, 10, false, |x| samples.push(x.clone())).unwrap();
         let tail: Vec<_> = samples.iter().filter(|x| x.t >= 100.0).collect();
         let frac = tail.iter().filter(|x| x.omega[1] > 0.0).count() as f64 / tail.len() as f64;
         let expected = if dominant_positive { 1.0 } else { 0.0 };
@@ -154,7 +154,7 @@ fn fig8_low_and_high_frequency() {
 /// the period.
 #[test]
 fn fig10_11_follow_the_quasi_static_patterns_only_when_the_switch_fits() {
-    use rollchain_host::scenes::{fig10_scene, pattern_fractions, record, switch_time};
+    use rollchain_host::figures::{fig10_scene, pattern_fractions, record, switch_time};
     let slow = record(fig10_scene(1e-3), 5000).unwrap();
     for (p, m, q) in pattern_fractions(&slow) {
         assert!((m - q).abs() <= 0.05, "fig11 {p}: {m} vs quasi-static {q}");

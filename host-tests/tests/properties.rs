@@ -5,9 +5,9 @@ mod common;
 use common::*;
 use proptest::prelude::*;
 use rollchain::{Control, StepError};
-use rollchain_host::dense_solve;
-use rollchain_host::oracle;
-use rollchain_host::sim::{build, Scene, StepperChoice};
+use rollchain_host::reference::dense_solve;
+use rollchain_host::reference::oracle;
+use rollchain_host::run::sim::{build, Scene, StepperChoice};
 
 /// Round-off of `n` steps of an L-cylinder chain ([`tolerance::steps`]).
 fn roundoff(n: u64, l: usize) -> f64 {
@@ -182,7 +182,7 @@ fn steady_states_are_plus_minus_one_and_match_the_oracle_case(
         );
     }
     prop_assert_eq!(
-        rollchain_host::run::pattern_of(&steady.omega_mean),
+        rollchain_host::run::record::pattern_of(&steady.omega_mean),
         pred.pattern.clone()
     );
     if tr.l1 >= 1 && tr.l1 < l {
@@ -336,7 +336,7 @@ fn wall_friction_adds_the_jammed_state_case(
         );
     }
     // which state: the exact reference's, run to the same time
-    let reference = rollchain_host::event_driven::integrate(&s, steady.t_end);
+    let reference = rollchain_host::reference::event_driven::integrate(&s, steady.t_end);
     // Rough walls can leave the exact reference without a consistent set of contact states
     // (2 of the 48 draws, at a contact with zero relative velocity against a wall): those
     // draws say nothing about which state is reached.

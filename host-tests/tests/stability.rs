@@ -12,10 +12,10 @@ use rollchain::{
     ParamError, ParamProblem, Params, Quantity, Ramp, Regularized, StepError, Stepper, Tanh,
     WallFriction,
 };
-use rollchain_host::event_driven;
-use rollchain_host::oracle;
-use rollchain_host::precision;
-use rollchain_host::sim::{build, LawChoice, Scene, StepperChoice};
+use rollchain_host::reference::event_driven;
+use rollchain_host::reference::oracle;
+use rollchain_host::run::sim::{build, LawChoice, Scene, StepperChoice};
+use rollchain_host::studies::precision;
 
 fn roundoff(n: u64, l: usize, eps: f64) -> f64 {
     tolerance::steps(n, l, eps)
@@ -583,7 +583,7 @@ macro_rules! f32_vs_f64 {
     };
 }
 
-fn compare<const L: usize>(ps: &precision::PrecisionScene) {
+fn compare<const L: usize>(ps: &precision::Problem) {
     let s = &ps.scene;
     let dt = 0.1;
     let steps = (ps.t_end / dt).round() as u64;
@@ -692,7 +692,7 @@ impl<F: Float> Compression<F> for TestDrive<F> {
 
 #[test]
 fn f32_against_f64_on_the_precision_scenes() {
-    for ps in precision::scenes() {
+    for ps in precision::problems() {
         f32_vs_f64!(ps, 1, 2, 4, 8, 64);
     }
 }

@@ -12,9 +12,9 @@ use proptest::prelude::*;
 use rollchain::{
     Chain, Constant, Control, Forces, Implicit, Params, Ramp, Regularized, StepError, Tanh,
 };
-use rollchain_host::event_driven::{self, EventError};
-use rollchain_host::oracle;
-use rollchain_host::sim::{build, DynForces, LawChoice, Scene, StepperChoice};
+use rollchain_host::reference::event_driven::{self, EventError};
+use rollchain_host::reference::oracle;
+use rollchain_host::run::sim::{build, DynForces, LawChoice, Scene, StepperChoice};
 
 fn roundoff(n: u64, l: usize) -> f64 {
     tolerance::steps(n, l, f64::EPSILON)
@@ -388,7 +388,7 @@ proptest! {
         if let Some(w) = spin {
             scene.omega0 = w[..l].to_vec();
         }
-        scene.noise = Some(rollchain_host::sim::Noise { sigma, correlation_time, seed });
+        scene.noise = Some(rollchain_host::run::sim::Noise { sigma, correlation_time, seed });
         let scene = scene.with_stepper(StepperChoice::Implicit);
         let reference = event_driven::integrate(&scene, t_end + dt);
         prop_assume!(reference.outcome.is_ok());

@@ -2,7 +2,7 @@
 //! cylinders, Eq. (17)), the oracle's steady pattern and its boundaries; resume, shards and
 //! merge give the table of one uninterrupted run, byte for byte; bad sweeps are refused.
 
-use rollchain_host::sweep::{self, boundaries, point, table, Param, Shard, Spec, Values};
+use rollchain_host::studies::sweep::{self, boundaries, point, table, Param, Shard, Spec, Values};
 use std::collections::BTreeMap;
 use std::process::Command;
 

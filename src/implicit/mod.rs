@@ -89,179 +89,25 @@
 use crate::drives::Compression;
 use crate::error::{Quantity, StepError};
 use crate::float::Float;
-use crate::forces::{u_at, ForceSink, Forces};
+use crate::forces::ForceSink;
 use crate::length::{within, Length};
-use crate::params::{Control, Params, Walls};
-use crate::state::Rotation;
-use crate::steppers::{trapezoid, StepContext, Stepper};
-use crate::tolerance::{ulps, PIVOT_ULPS, SWEEP_ULPS};
+use crate::params::Walls;
+use crate::rotation::Rotation;
+use crate::stepper::{trapezoid, StepContext, Stepper};
 
-/// One linear solve's model and interval: the step's context, the compression `c` over the
-/// (sub-)step and its length `h` (reduced time).
-pub(super) struct Interval<'a, F: Float, W: Walls<F>, N: Length> {
-    pub(super) ctx: &'a StepContext<'a, F, W, N>,
-    pub(super) c: F,
-    pub(super) h: F,
-}
-
-impl<F: Float, W: Walls<F>, N: Length> Clone for Interval<'_, F, W, N> {
-    fn clone(&self) -> Self {
-        *self
-    }
-}
-impl<F: Float, W: Walls<F>, N: Length> Copy for Interval<'_, F, W, N> {}
-
-/// Contact state code: stuck (sliding contacts store the sign of their relative velocity).
-const STUCK: i8 = 0;
-
+mod contacts;
 mod events;
 mod pieces;
+mod rest;
 mod states;
 mod sweep;
 
+use contacts::Frozen;
+pub use contacts::Implicit;
 use events::{first_crossing, Event};
 use pieces::{Ends, Ramp};
 use states::{implicit_solve, Solver};
-use sweep::{solve_states, Solution};
-
-/// Stick-capturing implicit stepper (Moreau-Jean), holding the contact states of the last step
-/// for the warm start. Create with [`Implicit::new`] (or `Default`, 8 + 4 L iterations at most).
-/// `L = 0` does not compile:
-///
-/// ```compile_fail
-/// let _ = rollchain::Implicit::<0>::new(8);
-/// ```
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Implicit<const L: usize> {
-    /// Plane contacts: sign of `1 - omega'_i` when sliding, 0 when stuck.
-    plane: [i8; L],
-    /// Saturation sign of each plane contact (sign of its force when it is a redundant ground).
-    plane_q: [i8; L],
-    /// Contacts `k = 0..L-1` (0 = left wall): sign of the relative velocity, 0 when stuck.
-    contact: [i8; L],
-    /// Right wall contact `k = L`.
-    right: i8,
-    /// Saturation sign of the right wall.
-    right_q: i8,
-    /// States have been guessed from the velocities once.
-    started: bool,
-    max_iterations: u16,
-}
-
-impl<const L: usize> Default for Implicit<L> {
-    fn default() -> Self {
-        Self::new(8 + 4 * L.min(4000) as u16)
-    }
-}
-
-impl<const L: usize> Implicit<L> {
-    const NONEMPTY: () = assert!(L > 0, "a chain needs at least one cylinder (L >= 1)");
-
-    /// An implicit stepper that gives up after `max_iterations` solves per step (at least 1).
-    pub fn new(max_iterations: u16) -> Self {
-        #[allow(clippy::let_unit_value)]
-        let () = Self::NONEMPTY;
-        Self {
-            plane: [1; L],
-            plane_q: [1; L],
-            contact: [1; L],
-            right: 1,
-            right_q: 1,
-            started: false,
-            max_iterations: max_iterations.max(1),
-        }
-    }
-
-    /// Contact states of the last step: `(plane, contacts 0..L-1, right wall)`, each the sign
-    /// of the sliding velocity or 0 when stuck.
-    pub fn states(&self) -> ([i8; L], [i8; L], i8) {
-        (self.plane, self.contact, self.right)
-    }
-
-    /// Saturation signs `(plane, right wall)`: the sign a stuck contact's force takes when it is
-    /// a redundant ground of a hyperstatic cluster (see the module docs).
-    pub fn saturation(&self) -> ([i8; L], i8) {
-        (self.plane_q, self.right_q)
-    }
-
-    /// Copies the states of the first `n` cylinders' contacts, the right wall's and the
-    /// settings from `src` (what a whole copy gives for the steps of a chain of `n`).
-    #[inline(always)]
-    fn assign(&mut self, src: &Self, n: usize) {
-        let n = within::<L>(n);
-        self.plane[..n].copy_from_slice(&src.plane[..n]);
-        self.plane_q[..n].copy_from_slice(&src.plane_q[..n]);
-        self.contact[..n].copy_from_slice(&src.contact[..n]);
-        self.right = src.right;
-        self.right_q = src.right_q;
-        self.started = src.started;
-        self.max_iterations = src.max_iterations;
-    }
-
-    /// Guesses the states from the velocities: sliding with the sign of the relative velocity,
-    /// stuck where it is zero.
-    fn guess<F: Float>(&mut self, omega: &[F; L], n: usize) {
-        let n = within::<L>(n);
-        for j in 0..n {
-            self.plane[j] = (F::ONE - omega[j]).sgn();
-            self.plane_q[j] = 1;
-            self.contact[j] = u_at(omega, j, n).sgn();
-        }
-        self.right = omega[n - 1].sgn();
-        self.right_q = if self.right == 0 { 1 } else { self.right };
-    }
-}
-
-/// Contacts whose state is fixed by their velocity at the start of a (sub-)step.
-#[derive(Clone)]
-struct Frozen<const L: usize> {
-    plane: [bool; L],
-    contact: [bool; L],
-    right: bool,
-}
-
-impl<const L: usize> Implicit<L> {
-    /// Sets every contact that moves at `w` (beyond round-off) to slide with the sign of its
-    /// velocity, and marks which ones these are in `f` (its first `n` slots).
-    fn freeze<F: Float>(&mut self, w: &[F; L], n: usize, f: &mut Frozen<L>) {
-        let n = within::<L>(n);
-        let eps = ulps::<F>(SWEEP_ULPS);
-        f.right = false;
-        let moving = |u: F, scale: F| u.abs() > eps * scale;
-        for j in 0..n {
-            let u = F::ONE - w[j];
-            let moves = moving(u, F::ONE + w[j].abs());
-            if moves {
-                if self.plane[j] == STUCK {
-                    self.plane_q[j] = u.sgn();
-                }
-                self.plane[j] = u.sgn();
-            }
-            f.plane[j] = moves;
-        }
-        for k in 0..n {
-            let scale = if k == 0 {
-                F::ONE + w[0].abs()
-            } else {
-                F::ONE + w[k - 1].abs() + w[k].abs()
-            };
-            let u = u_at(w, k, n);
-            let moves = moving(u, scale);
-            if moves {
-                self.contact[k] = u.sgn();
-            }
-            f.contact[k] = moves;
-        }
-        let u = w[n - 1];
-        if moving(u, F::ONE + u.abs()) {
-            if self.right == STUCK {
-                self.right_q = u.sgn();
-            }
-            self.right = u.sgn();
-            f.right = true;
-        }
-    }
-}
+use sweep::{solve_states, Interval, Solution};
 
 /// The stick-capturing stepper's work space ([`Stepper::Work`]): the solves (the step's, and
 /// those at the ends of a linear piece of the drive), the sweep's forms, the iteration's

@@ -11,11 +11,16 @@
 //!
 //! Both instants are solved in closed form, and the earliest one splits the step.
 
-use super::events::Rest;
-use super::states::implicit_solve;
-use super::states::Solver;
-use super::sweep::{solve_states, Sweep};
-use super::*;
+use super::contacts::{Frozen, Implicit, STUCK};
+use super::rest::Rest;
+use super::states::{implicit_solve, Solver};
+use super::sweep::{solve_states, Interval, Solution, Sweep};
+use crate::error::StepError;
+use crate::float::Float;
+use crate::forces::u_at;
+use crate::length::{within, Length};
+use crate::params::{Params, Walls};
+use crate::tolerance::{ulps, SWEEP_ULPS};
 
 /// The solves at the two ends of a linear piece of the drive, for the same contact states:
 /// forces and new velocities at `C_0` and at `C_1` (and the first solve of an iteration run at

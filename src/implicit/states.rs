@@ -3,9 +3,14 @@
 //! cone), settle the sticking ones first, then flip a redundant ground's saturation sign or
 //! release the violating contact.
 
-use super::sweep::Sweep;
-use super::*;
-use crate::forces::finite_omega;
+use super::contacts::{Frozen, Implicit, STUCK};
+use super::sweep::{solve_states, Interval, Solution, Sweep};
+use crate::error::StepError;
+use crate::float::Float;
+use crate::forces::{finite_omega, u_at};
+use crate::length::{within, Length};
+use crate::params::{Params, Walls};
+use crate::tolerance::{ulps, SWEEP_ULPS};
 
 /// What one solve says about each contact (whose states for the next solve [`classify`] and
 /// [`resolve`] write in place): whether they changed, and the stuck contacts whose force

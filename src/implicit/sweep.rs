@@ -2,7 +2,28 @@
 //! current cluster's `lambda` (`Aff`, `subst`, `eliminate`), one pass along the chain and one
 //! back-substitution.
 
-use super::*;
+use super::contacts::{Implicit, STUCK};
+use crate::error::StepError;
+use crate::float::Float;
+use crate::forces::{u_at, Forces};
+use crate::length::{within, Length};
+use crate::params::{Control, Params, Walls};
+use crate::stepper::StepContext;
+use crate::tolerance::{ulps, PIVOT_ULPS, SWEEP_ULPS};
+/// One linear solve's model and interval: the step's context, the compression `c` over the
+/// (sub-)step and its length `h` (reduced time).
+pub(super) struct Interval<'a, F: Float, W: Walls<F>, N: Length> {
+    pub(super) ctx: &'a StepContext<'a, F, W, N>,
+    pub(super) c: F,
+    pub(super) h: F,
+}
+
+impl<F: Float, W: Walls<F>, N: Length> Clone for Interval<'_, F, W, N> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<F: Float, W: Walls<F>, N: Length> Copy for Interval<'_, F, W, N> {}
 
 /// Affine form `c0 + c1 N_0 + c2 lambda`.
 pub(super) type Aff<F> = [F; 3];

@@ -3,12 +3,12 @@
 
 pub mod tolerance;
 
-use rollchain_host::sim::Scene;
+use rollchain_host::run::sim::Scene;
 
 #[allow(unused_imports)]
 pub use tolerance::{accel_bound, chatter, release_allowance};
 
-pub use rollchain_host::scenes::Recorded;
+pub use rollchain_host::figures::Recorded;
 
 /// Runs with forces recorded at every step; panics on a step error.
 pub fn record(scene: &Scene) -> Recorded {
@@ -16,8 +16,8 @@ pub fn record(scene: &Scene) -> Recorded {
 }
 
 /// Runs with forces recorded at every step.
-pub fn try_record(scene: &Scene) -> Result<Recorded, rollchain_host::run::RunError> {
-    rollchain_host::scenes::record_every(scene.clone(), 1, true)
+pub fn try_record(scene: &Scene) -> Result<Recorded, rollchain_host::run::record::RunError> {
+    rollchain_host::figures::record_every(scene.clone(), 1, true)
 }
 
 /// Endpoint slope over the first and last points of `window`, with its chatter error bound
@@ -53,9 +53,9 @@ pub fn run_to_steady(
     window_steps: u64,
     max_time: f64,
 ) -> Result<Option<Steady>, rollchain::StepError> {
-    let mut chain = rollchain_host::sim::build(scene).expect("valid scene");
+    let mut chain = rollchain_host::run::sim::build(scene).expect("valid scene");
     let l = scene.cylinders;
-    let mut f = rollchain_host::sim::DynForces::default();
+    let mut f = rollchain_host::run::sim::DynForces::default();
     loop {
         let start = chain.omega().to_vec();
         let (mut w, mut n, mut t) = (vec![0.0; l], vec![0.0; l + 1], vec![0.0; l + 1]);

@@ -5,7 +5,7 @@
 //! tests measure well inside (their docs give the measured value where it was looked at); none
 //! has been widened to make a test pass.
 
-use rollchain_host::sim::Scene;
+use rollchain_host::run::sim::Scene;
 
 const EPS: f64 = f64::EPSILON;
 
@@ -83,7 +83,7 @@ pub fn rounded_increments(steps: f64, t: f64) -> f64 {
 /// each of `L` cylinders may carry that offset, and an offset in a velocity that sets a force
 /// grows at most at the largest acceleration `a_max` over `t_end`: `REST L (1 + t_end a_max)`.
 pub fn rest_snap(l: usize, t_end: f64, a_max: f64) -> f64 {
-    rollchain_host::event_driven::REST * l as f64 * (1.0 + t_end * a_max)
+    rollchain_host::reference::event_driven::REST * l as f64 * (1.0 + t_end * a_max)
 }
 
 // Allowances beyond round-off: the sign ansatz's chatter and the implicit stepper's
@@ -120,7 +120,7 @@ pub fn chatter(scene: &Scene, n_max: f64) -> f64 {
 /// step mean) costs as much at every step instead, `t / dt` times as much.
 pub fn release_allowance(
     scene: &Scene,
-    reference: &rollchain_host::event_driven::Trajectory,
+    reference: &rollchain_host::reference::event_driven::Trajectory,
 ) -> f64 {
     let (amp, w, dt) = (scene.amplitude, scene.angular_frequency, scene.dt);
     reference
