@@ -10,7 +10,7 @@ size="$(rustc --print sysroot)/lib/rustlib/$(rustc -vV | sed -n 's/^host: //p')/
 dir=target/thumbv7em-none-eabihf/release
 echo "| image | flash (B) | static RAM (B) | runs |"
 echo "|---|---:|---:|---|"
-for img in "$dir"/fp_* "$dir/rollchain-firmware"; do
+for img in "$dir"/fp_* "$dir/c_interface" "$dir/rollchain-firmware"; do
   [ -x "$img" ] || continue
   read -r flash ram < <("$size" -A "$img" | awk '
     $1 == ".vector_table" || $1 == ".text" || $1 == ".rodata" || $1 == ".data" { f += $2 }

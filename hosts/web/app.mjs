@@ -8,7 +8,7 @@ const rc = await load("rollchain.wasm");
 if (new URLSearchParams(location.search).has("selftest")) {
   const pre = document.getElementById("selftest");
   pre.hidden = false;
-  await selftest(rc, "rollchain_digest.wasm", (line) => { pre.textContent += line + "\n"; });
+  await selftest(rc, "rollchain_golden.wasm", (line) => { pre.textContent += line + "\n"; });
 } else {
   start();
 }

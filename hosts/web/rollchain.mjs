@@ -131,7 +131,7 @@ export class Chain {
   }
 }
 
-/** FNV-1a over the bytes of f64 values (little-endian), the digest of host-tests/wasm-digest:
+/** FNV-1a over the bytes of f64 values (little-endian), the digest of rollchain-golden:
  * the 64-bit state in two 32-bit halves (prime 2^40 + 0x1b3), `value` as a BigInt. */
 export class Fnv {
   constructor() {

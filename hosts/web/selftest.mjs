@@ -1,8 +1,8 @@
 // The page's self-test (index.html?selftest): the same bits as the native build, and the
 // browser's speed. Each result is one line:
-//   digest <case> <value>    the golden scenes through the C interface (cases 0, 1, 3, 4 of
-//                            host-tests/wasm-digest, as hosts/ffi/tests/golden.c runs them)
-//   fixed <case> <value>     every fixed scene, from the digest module (rollchain_digest.wasm)
+//   digest <case> <value>    the golden cases through the C interface (Case::C_INTERFACE of
+//                            rollchain-golden, as hosts/ffi/tests/golden.c runs them)
+//   fixed <case> <value>     every golden case (Case::ALL), from rollchain_golden.wasm
 //   steps_per_second <stepper> <L> <value>
 //   selftest done
 // .ci/run compares the digests with the native ones.

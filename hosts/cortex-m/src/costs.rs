@@ -81,7 +81,7 @@ fn size<F: Float, const L: usize>(clock: &Clock, ty: &str) -> bool {
 
 /// Steady instructions per step and peak stack of the benches' scene for a fixed-length f64
 /// chain that keeps its angles, as the C interface's chains do: the reference of the
-/// `ffi cost` lines of the `fp_ffi` image (the same scene in the storage of 64).
+/// `ffi cost` lines of the `c_interface` image (the same scene in the storage of 64).
 #[inline(never)]
 fn with_angles<const L: usize, M: Stepper<f64, L>>(clock: &Clock, m: M) -> bool {
     let (stack, r) = stack::peak(|| {

@@ -58,12 +58,27 @@ fn panic(_: &core::panic::PanicInfo) -> ! {
     exit(false)
 }
 
-/// The body of a footprint image: one chain of `$f` with `$l` cylinders and stepper `$m` on
-/// the cost table's scene, 1000 steps from rest, the digest of its last state printed. The
-/// image holds nothing else, so its size is what that configuration costs in flash and RAM.
+/// The body of a footprint image: one chain of `$f` with `$l` cylinders and the stepper named
+/// `$m` (`sign`, `implicit`, `regularized`, `regularized_implicit`: the ramp law with
+/// `eps = 0.01` for the regularised ones) on the cost table's scene, 1000 steps from rest, the
+/// digest of its last state printed. The image holds nothing else, so its size is what that
+/// configuration costs in flash and RAM. The images, one per float type, stepper and length,
+/// are written from one list by `images.py`, which `.ci/run` runs with `--check`.
 #[macro_export]
 macro_rules! footprint {
-    ($f:ty, $l:literal, $m:expr) => {
+    ($f:ty, $l:literal, sign) => {
+        $crate::footprint!(@image $f, $l, rollchain::Sign);
+    };
+    ($f:ty, $l:literal, implicit) => {
+        $crate::footprint!(@image $f, $l, rollchain::Implicit::<$l>::default());
+    };
+    ($f:ty, $l:literal, regularized) => {
+        $crate::footprint!(@image $f, $l, rollchain::Regularized::<$f, rollchain::Ramp>::explicit(0.01).ok()?);
+    };
+    ($f:ty, $l:literal, regularized_implicit) => {
+        $crate::footprint!(@image $f, $l, rollchain::Regularized::<$f, rollchain::Ramp>::implicit(0.01).ok()?);
+    };
+    (@image $f:ty, $l:literal, $m:expr) => {
         #[cortex_m_rt::entry]
         fn main() -> ! {
             let run = || {
@@ -71,8 +86,8 @@ macro_rules! footprint {
                     .with_stepper($m)
                     .with_angles();
                 chain.run(1000).ok()?;
-                Some(rollchain_digest::fold(
-                    rollchain_digest::BASIS,
+                Some(rollchain_golden::fold(
+                    rollchain_golden::BASIS,
                     chain.omega(),
                     &chain.angles(),
                 ))

@@ -1,5 +1,5 @@
 //! Live input through a `heapless::spsc::Queue`: the SysTick exception is the producer (as a
-//! load cell's ADC interrupt would be), enqueuing the samples `rollchain_digest::sample(k)`
+//! load cell's ADC interrupt would be), enqueuing the samples `rollchain_golden::sample(k)`
 //! every [`PERIOD_TICKS`] ticks; the stepping loop is the consumer and holds each sample for
 //! `LIVE_HOLD` steps. A full queue makes the producer keep its sample for the next interrupt
 //! and an empty one makes the consumer wait (`wfi`), so no sample is lost or reordered and
@@ -12,7 +12,7 @@ use cortex_m::interrupt::Mutex;
 use cortex_m::peripheral::syst::SystClkSource;
 use cortex_m::peripheral::SYST;
 use heapless::spsc::{Producer, Queue};
-use rollchain_digest::{sample, Live, LIVE_SAMPLES};
+use rollchain_golden::{sample, Live, LIVE_SAMPLES};
 
 /// Ticks between interrupts (40 instructions each): 3000 instructions, shorter than the
 /// consumer's ten steps, so that the queue fills and the producer has to wait too.

@@ -5,11 +5,11 @@
 //! * `calibration R`: instructions counted per instruction executed (1 when SysTick's 40
 //!   instructions per tick hold);
 //! * `digest CASE NAME D instr_per_step N stack B`: the digest of every state of each fixed
-//!   scene, ensembles included (`rollchain-digest`, compared by `.ci/run` with the native and
+//!   golden case ([`Case::ALL`], ensembles included, `rollchain-golden`; compared by `.ci/run` with the native and
 //!   wasm32 ones), the mean instructions per step, and the peak stack of the run in bytes;
 //! * `cost ...`: instructions per step and stack per stepper, float type and L
 //!   ([`costs`]); `cost f64+angles ...`: the same with the angles kept, for sign and implicit
-//!   (the reference of the `fp_ffi` image's `ffi cost` lines);
+//!   (the reference of the `c_interface` image's `ffi cost` lines);
 //! * `micromath ...`: the f32 cosine drive with `micromath` against `libm` ([`micro`]);
 //! * `live ...`: the live-input run fed from an interrupt through a `heapless` queue
 //!   ([`live`]).
@@ -23,10 +23,10 @@ use core::sync::atomic::{AtomicBool, Ordering};
 use cortex_m_rt::{entry, exception};
 use cortex_m_semihosting::hprintln;
 use rollchain::{Compression, Float, Stepper};
-use rollchain_digest::{
-    ensemble_scene, scene, Digest, SceneChain, Visit, VisitEnsemble, CASES, ENSEMBLES, LIVE, NAMES,
-};
 use rollchain_firmware::{clock, costs, exit, live, micro, stack};
+use rollchain_golden::{
+    ensemble_scene, scene, Case, Digest, Kind, SceneChain, Visit, VisitEnsemble,
+};
 
 /// SysTick's role: counting wraps for [`clock::Clock`] (false) or producing live samples.
 static LIVE_ON: AtomicBool = AtomicBool::new(false);
@@ -77,23 +77,24 @@ impl VisitEnsemble for Meter<'_> {
 
 fn scenes(clock: &clock::Clock) -> bool {
     let mut ok = true;
-    for case in 0..CASES {
-        if case == LIVE {
-            continue;
-        }
-        let (stack, d, cost) = if ENSEMBLES.contains(&case) {
-            let (stack, d) = stack::peak(|| ensemble_scene(case, &mut Digest));
-            (stack, d, ensemble_scene(case, &mut Meter(clock)).flatten())
-        } else {
-            let (stack, d) = stack::peak(|| scene(case, &mut Digest));
-            (stack, d, scene(case, &mut Meter(clock)).flatten())
+    for case in Case::ALL {
+        let (stack, d, cost) = match case.kind() {
+            Kind::Live => continue, // fed from an interrupt: `live_input`
+            Kind::Ensemble => {
+                let (stack, d) = stack::peak(|| ensemble_scene(case, &mut Digest));
+                (stack, d, ensemble_scene(case, &mut Meter(clock)).flatten())
+            }
+            Kind::Chain => {
+                let (stack, d) = stack::peak(|| scene(case, &mut Digest));
+                (stack, d, scene(case, &mut Meter(clock)).flatten())
+            }
         };
-        let name = NAMES[case as usize];
+        let (index, name) = (case.index(), case.name());
         match (d, cost) {
             (Some(d), Some(n)) if d != 0 => {
                 hprintln!(
                     "digest {} {} {} instr_per_step {} stack {}",
-                    case,
+                    index,
                     name,
                     d,
                     n,
@@ -101,7 +102,7 @@ fn scenes(clock: &clock::Clock) -> bool {
                 )
             }
             _ => {
-                hprintln!("digest {} {} failed", case, name);
+                hprintln!("digest {} {} failed", index, name);
                 ok = false;
             }
         }
@@ -135,8 +136,8 @@ fn live_input(syst: cortex_m::peripheral::SYST) -> bool {
     LIVE_ON.store(false, Ordering::Relaxed);
     hprintln!(
         "digest {} {} {} waits {} full {} direct {}",
-        LIVE,
-        NAMES[LIVE as usize],
+        Case::LiveQueueF32Sign.index(),
+        Case::LiveQueueF32Sign.name(),
         r.digest,
         r.waits,
         r.full,

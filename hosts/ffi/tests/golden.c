@@ -1,5 +1,5 @@
 /* The C test of rollchain-ffi: links the static library, runs the golden scenes (the fixed
- * scenes of host-tests/wasm-digest that the C interface can express) and prints the digest of
+ * scenes of rollchain-golden that the C interface can express) and prints the digest of
  * each run, FNV-1a over the bits of omega' and theta' of every state; .ci/run compares them
  * with the native digests of the same cases. Then checks that bad arguments give their codes
  * and that a failing step leaves the chain as it was. Exits 1 on any failure.
@@ -36,7 +36,7 @@ static uint64_t fnv(uint64_t h, double x) {
 
 /* One golden scene: digest of every state, 0 if a call fails. */
 struct scene {
-    int id; /* the case of host-tests/wasm-digest */
+    int id; /* the case of rollchain-golden */
     uint32_t cylinders;
     double mu, mu_plane, mu_wall;
     int control;

@@ -1,8 +1,6 @@
-//! Footprint image: regularized_implicit stepper, f32, L = 64 (see `rollchain_firmware::footprint`).
+//! Footprint image: regularized_implicit stepper, f32, L = 64 (written by `images.py`; see
+//! `rollchain_firmware::footprint`).
 #![no_std]
 #![no_main]
 
-#[allow(unused_imports)]
-use rollchain::{Implicit, Ramp, Regularized, Sign};
-
-rollchain_firmware::footprint!(f32, 64, Regularized::<f32, Ramp>::implicit(0.01).ok()?);
+rollchain_firmware::footprint!(f32, 64, regularized_implicit);

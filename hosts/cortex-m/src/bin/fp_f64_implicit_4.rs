@@ -1,8 +1,6 @@
-//! Footprint image: implicit stepper, f64, L = 4 (see `rollchain_firmware::footprint`).
+//! Footprint image: implicit stepper, f64, L = 4 (written by `images.py`; see
+//! `rollchain_firmware::footprint`).
 #![no_std]
 #![no_main]
 
-#[allow(unused_imports)]
-use rollchain::{Implicit, Ramp, Regularized, Sign};
-
-rollchain_firmware::footprint!(f64, 4, Implicit::<4>::default());
+rollchain_firmware::footprint!(f64, 4, implicit);

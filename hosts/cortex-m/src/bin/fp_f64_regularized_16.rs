@@ -1,8 +1,6 @@
-//! Footprint image: regularized stepper, f64, L = 16 (see `rollchain_firmware::footprint`).
+//! Footprint image: regularized stepper, f64, L = 16 (written by `images.py`; see
+//! `rollchain_firmware::footprint`).
 #![no_std]
 #![no_main]
 
-#[allow(unused_imports)]
-use rollchain::{Implicit, Ramp, Regularized, Sign};
-
-rollchain_firmware::footprint!(f64, 16, Regularized::<f64, Ramp>::explicit(0.01).ok()?);
+rollchain_firmware::footprint!(f64, 16, regularized);

@@ -5,7 +5,9 @@
 //! the ensemble computes a `Chain`'s bits on every target.
 
 use rollchain::{Chain, Compression, Float, Walls};
-use rollchain_digest::{cosine_lanes, digest, fold, walls_lanes, Lanes, BASIS, COSINE_LANES_L};
+use rollchain_golden::{
+    cosine_lanes, digest, fold, walls_lanes, Case, Lanes, BASIS, COSINE_LANES_L,
+};
 
 /// The digest of `K` chains with the lanes' inputs, or 0 if one fails.
 fn chains_digest<F, S, W, const L: usize, const K: usize>(lanes: &Lanes<F, S, W, K>) -> u64
@@ -32,14 +34,20 @@ where
 
 #[test]
 fn ensemble_digests_are_their_chains_digests() {
-    let walls = walls_lanes().expect("case 12's inputs");
-    let cosine = cosine_lanes().expect("case 13's inputs");
+    let walls = walls_lanes().expect("the walls ensemble's inputs");
+    let cosine = cosine_lanes().expect("the cosine ensemble's inputs");
     let expected = [
-        (12, chains_digest::<_, _, _, 16, 4>(&walls)),
-        (13, chains_digest::<_, _, _, COSINE_LANES_L, 8>(&cosine)),
+        (
+            Case::Ensemble4L16F64SignWallsLeft,
+            chains_digest::<_, _, _, 16, 4>(&walls),
+        ),
+        (
+            Case::Ensemble8L32F32SignCosine,
+            chains_digest::<_, _, _, COSINE_LANES_L, 8>(&cosine),
+        ),
     ];
     for (case, want) in expected {
-        assert_ne!(want, 0, "case {case}: a chain failed");
-        assert_eq!(digest(case), want, "case {case}");
+        assert_ne!(want, 0, "{}: a chain failed", case.name());
+        assert_eq!(digest(case), want, "{}", case.name());
     }
 }

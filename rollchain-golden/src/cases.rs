@@ -1,6 +1,7 @@
-//! The fixed scenes: parameters, drive, stepper and number of steps of each case. Forces in
+//! The golden cases' runs: parameters, drive, stepper and number of steps of each case. Forces in
 //! units of `m g`, time in reduced units `t' = t g / v_p`.
 
+use crate::case::Case;
 use rollchain::{
     Angles, Chain, Compression, Constant, Control, Ensemble, Float, Fluctuating, Implicit,
     Micromath, Oscillating, Params, Ramp, Regularized, Stepper, Tanh, WallFriction, Walls,
@@ -41,33 +42,6 @@ pub trait VisitEnsemble {
         W: Walls<F>;
 }
 
-/// Number of cases.
-pub const CASES: u32 = 14;
-
-/// The ensemble cases ([`ensemble_scene`]; [`scene`] gives `None` for them).
-pub const ENSEMBLES: core::ops::Range<u32> = 12..14;
-
-/// The case fed live ([`crate::Live`]); [`scene`] gives `None` for it.
-pub const LIVE: u32 = 10;
-
-/// Short names of the cases, for the hosts' output.
-pub const NAMES: [&str; CASES as usize] = [
-    "fig7_f64_sign",
-    "fig8_cosine_f64_sign",
-    "fig8_cosine_f32_sign",
-    "l16_wall_left_f64_sign",
-    "fig8_cosine_f64_implicit",
-    "fig8_cosine_f32_implicit",
-    "fig6_f64_regularized_implicit_tanh",
-    "fig7_random_f64_sign",
-    "fig7_random_left_f32_implicit",
-    "fig6_f32_regularized_explicit_ramp",
-    "live_queue_f32_sign",
-    "fig8_cosine_f32_sign_micromath",
-    "ensemble4_l16_f64_sign_walls_left",
-    "ensemble8_l32_f32_sign_cosine",
-];
-
 fn chain<F: Float, const L: usize, S: Compression<F>>(
     mu: f64,
     mu_plane: f64,
@@ -88,31 +62,25 @@ fn cosine<F: Float>() -> Result<Oscillating<F>, rollchain::ParamError> {
     Oscillating::new(F::from_f64(1.58), F::from_f64(0.2), F::from_f64(0.2))
 }
 
-/// Visit case `case`: `None` for an unknown case, the live case, or parameters the kernel
-/// refuses.
-///
-/// 0: Fig. 7 at 1.4 (f64); 1: Fig. 8, 1.58 + 0.2 cos(0.2 t') (f64, libm cos); 2: the same in
-/// f32; 3: L = 16 with wall friction and left control (f64); 4: case 1 with the implicit
-/// stepper (f64); 5: the same in f32; 6: Fig. 6's pair with the implicit regularised tanh law
-/// (f64, libm tanh); 7: Fig. 7's chain under the random drive 1.58 +- 0.05, T' = 5, seed 7
-/// (f64, libm log, sqrt, cos); 8: the same drive on the left force, implicit stepper, in f32;
-/// 9: Fig. 6's pair with the explicit regularised ramp law (f32); 10: live input; 11: case 2
-/// with micromath's cosine; 12 and 13: ensembles ([`ensemble_scene`]).
-pub fn scene<V: Visit>(case: u32, v: &mut V) -> Option<V::Out> {
+/// Visit case `case` ([`crate::Kind::Chain`], see [`Case`]): `None` for the live case, the
+/// ensembles, or parameters the kernel refuses.
+pub fn scene<V: Visit>(case: Case, v: &mut V) -> Option<V::Out> {
     // one function per case, none inlined: a host's stack holds one scene's chain, not all
     match case {
-        0 => fig7(v),
-        1 => cosine_sign::<f64, V>(v),
-        2 => cosine_sign::<f32, V>(v),
-        3 => wall_left(v),
-        4 => cosine_implicit::<f64, V>(v),
-        5 => cosine_implicit::<f32, V>(v),
-        6 => regularized_implicit(v),
-        7 => random_sign(v),
-        8 => random_left_implicit(v),
-        9 => regularized_explicit(v),
-        11 => cosine_micromath(v),
-        _ => None,
+        Case::Fig7F64Sign => fig7(v),
+        Case::Fig8CosineF64Sign => cosine_sign::<f64, V>(v),
+        Case::Fig8CosineF32Sign => cosine_sign::<f32, V>(v),
+        Case::L16WallLeftF64Sign => wall_left(v),
+        Case::Fig8CosineF64Implicit => cosine_implicit::<f64, V>(v),
+        Case::Fig8CosineF32Implicit => cosine_implicit::<f32, V>(v),
+        Case::Fig6F64RegularizedImplicitTanh => regularized_implicit(v),
+        Case::Fig7RandomF64Sign => random_sign(v),
+        Case::Fig7RandomLeftF32Implicit => random_left_implicit(v),
+        Case::Fig6F32RegularizedExplicitRamp => regularized_explicit(v),
+        Case::Fig8CosineF32SignMicromath => cosine_micromath(v),
+        Case::LiveQueueF32Sign
+        | Case::Ensemble4L16F64SignWallsLeft
+        | Case::Ensemble8L32F32SignCosine => None,
     }
 }
 
@@ -199,7 +167,7 @@ impl<F: Float, S: Compression<F>, W: Walls<F>, const K: usize> Lanes<F, S, W, K>
     }
 }
 
-/// Case 12: four lanes of L = 16 with wall friction and left control (f64): case 3's chain
+/// [`Case::Ensemble4L16F64SignWallsLeft`]: four lanes of L = 16 with wall friction and left control (f64): [`Case::L16WallLeftF64Sign`]'s chain
 /// and three other coefficient sets `(mu, mu', mu'')` and left forces `N_0`.
 pub fn walls_lanes() -> Option<Lanes<f64, Constant<f64>, WallFriction<f64>, 4>> {
     let lanes = [
@@ -222,10 +190,10 @@ pub fn walls_lanes() -> Option<Lanes<f64, Constant<f64>, WallFriction<f64>, 4>> 
     })
 }
 
-/// The cylinders of case 13.
+/// The cylinders of [`Case::Ensemble8L32F32SignCosine`].
 pub const COSINE_LANES_L: usize = 32;
 
-/// Case 13: eight lanes of L = 32 (f32) with the bench scene's coefficients, each under its
+/// [`Case::Ensemble8L32F32SignCosine`]: eight lanes of L = 32 (f32) with the bench scene's coefficients, each under its
 /// own cosine drive `0.02 L + 0.5 + 0.01 k + 0.05 cos(0.2 t')` on the total (libm cos).
 pub fn cosine_lanes() -> Option<Lanes<f32, Oscillating<f32>, rollchain::Frictionless, 8>> {
     let p = Params::new(0.05f32, 0.02).ok()?;
@@ -244,12 +212,12 @@ pub fn cosine_lanes() -> Option<Lanes<f32, Oscillating<f32>, rollchain::Friction
     })
 }
 
-/// Visit ensemble case `case` ([`ENSEMBLES`]: [`walls_lanes`], [`cosine_lanes`]): `None` for
-/// any other case or parameters the kernel refuses.
-pub fn ensemble_scene<V: VisitEnsemble>(case: u32, v: &mut V) -> Option<V::Out> {
+/// Visit ensemble case `case` ([`crate::Kind::Ensemble`]: [`walls_lanes`], [`cosine_lanes`]):
+/// `None` for any other case or parameters the kernel refuses.
+pub fn ensemble_scene<V: VisitEnsemble>(case: Case, v: &mut V) -> Option<V::Out> {
     match case {
-        12 => ensemble_walls(v),
-        13 => ensemble_cosine(v),
+        Case::Ensemble4L16F64SignWallsLeft => ensemble_walls(v),
+        Case::Ensemble8L32F32SignCosine => ensemble_cosine(v),
         _ => None,
     }
 }

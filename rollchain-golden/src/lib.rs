@@ -1,4 +1,4 @@
-//! The fixed scenes that every host runs, and the digest of each run: FNV-1a over the bits of
+//! The golden cases that every host runs ([`Case`]), and the digest of each run: FNV-1a over the bits of
 //! the angular velocities and angles of **every** state of the run, so that two hosts agree
 //! only if they agree at every step, not only at the end.
 //!
@@ -14,14 +14,16 @@
 #[cfg(feature = "std")]
 extern crate std;
 
+mod case;
+mod cases;
 mod live;
-mod scenes;
 
-pub use live::{sample, Live, LIVE_HOLD, LIVE_SAMPLES};
-pub use scenes::{
+pub use case::{Case, Kind};
+pub use cases::{
     cosine_lanes, ensemble_scene, scene, walls_lanes, Lanes, SceneChain, Visit, VisitEnsemble,
-    CASES, COSINE_LANES_L, ENSEMBLES, LIVE, NAMES,
+    COSINE_LANES_L,
 };
+pub use live::{sample, Live, LIVE_HOLD, LIVE_SAMPLES};
 
 /// One FNV-1a round over the eight bytes of `bits`.
 pub fn fnv(hash: u64, bits: u64) -> u64 {
@@ -98,28 +100,27 @@ impl VisitEnsemble for Digest {
     }
 }
 
-/// Digest of case `case` (`0..CASES`, see [`NAMES`]), or 0 for an unknown case or a failed
-/// run. The live-input case ([`Live`]) is fed its samples directly.
-pub fn digest(case: u32) -> u64 {
-    if case == LIVE {
-        return Live::fed_directly();
+/// Digest of case `case`, or 0 for a failed run. The live-input case ([`Live`]) is fed its
+/// samples directly.
+pub fn digest(case: Case) -> u64 {
+    match case.kind() {
+        Kind::Live => Live::fed_directly(),
+        Kind::Ensemble => ensemble_scene(case, &mut Digest).unwrap_or(0),
+        Kind::Chain => scene(case, &mut Digest).unwrap_or(0),
     }
-    if ENSEMBLES.contains(&case) {
-        return ensemble_scene(case, &mut Digest).unwrap_or(0);
-    }
-    scene(case, &mut Digest).unwrap_or(0)
 }
 
-/// Number of cases, for the Node.js driver.
+/// Number of cases ([`Case::ALL`]), for the Node.js driver and the browser's self-test.
 #[cfg(feature = "std")]
 #[no_mangle]
 pub extern "C" fn cases() -> u32 {
-    CASES
+    Case::ALL.len() as u32
 }
 
-/// [`digest`], for the Node.js driver.
+/// [`digest`] of the case of index `case`, 0 for an index beyond [`Case::ALL`]; for the
+/// Node.js driver and the browser's self-test.
 #[cfg(feature = "std")]
 #[no_mangle]
 pub extern "C" fn digest_case(case: u32) -> u64 {
-    digest(case)
+    Case::from_index(case).map_or(0, digest)
 }

@@ -1,9 +1,9 @@
 //! The C interface on the Cortex-M4F (`hosts/ffi`, capacity 64): what C firmware gets when it
 //! links `rollchain-ffi`. One chain in a static buffer, its length chosen at run time.
 //!
-//! * `ffi digest <case> <value>`: the golden scenes of `hosts/ffi/tests/golden.c` (the fixed
-//!   scenes 0, 1, 3, 4), through the interface; `.ci/run` compares them with the native
-//!   digests of those cases.
+//! * `ffi digest <case> <value>`: the golden cases that the C interface expresses
+//!   (`rollchain_golden::Case::C_INTERFACE`, as `hosts/ffi/tests/golden.c` runs them), through
+//!   the interface; `.ci/run` compares them with the native digests of those cases.
 //! * `ffi cost <stepper> <n> steady <instructions per step> per_cylinder <..> stack <bytes>
 //!   init_stack <bytes>`:
 //!   the benches' scene (`mu = 0.05`, `mu' = 0.02`, total `0.02 n + 0.5`, `dt' = 0.01`), mean
@@ -16,6 +16,7 @@
 #![no_main]
 
 use core::sync::atomic::Ordering;
+use rollchain_golden::Case;
 
 use cortex_m_rt::exception;
 use rollchain_ffi_api::*;
@@ -61,7 +62,7 @@ fn digest(
         {
             return 0;
         }
-        let mut h = rollchain_digest::BASIS;
+        let mut h = rollchain_golden::BASIS;
         for _ in 0..steps {
             if rollchain_chain_step(p, 1) != 0
                 || rollchain_chain_omega(p, omega.as_mut_ptr(), 64) != 0
@@ -73,7 +74,7 @@ fn digest(
                 .iter()
                 .take(n as usize)
                 .chain(theta.iter().take(n as usize));
-            h = used.fold(h, |h, x| rollchain_digest::fnv(h, x.to_bits()));
+            h = used.fold(h, |h, x| rollchain_golden::fnv(h, x.to_bits()));
         }
         h
     }
@@ -82,10 +83,11 @@ fn digest(
 fn golden() -> bool {
     let (fig7, fig8) = ([0.4, 0.3, 0.0], [0.4, 0.3, 0.0]);
     let cosine = [1.58, 0.2, 0.2];
-    let runs = [
-        (
-            0,
-            digest(
+    let mut ok = true;
+    // every case the C interface expresses, each through the interface (0: not expressed here)
+    for case in Case::C_INTERFACE {
+        let d = match case {
+            Case::Fig7F64Sign => digest(
                 4,
                 fig7,
                 ROLLCHAIN_TOTAL,
@@ -94,10 +96,7 @@ fn golden() -> bool {
                 ROLLCHAIN_SIGN,
                 6000,
             ),
-        ),
-        (
-            1,
-            digest(
+            Case::Fig8CosineF64Sign => digest(
                 4,
                 fig8,
                 ROLLCHAIN_TOTAL,
@@ -106,10 +105,7 @@ fn golden() -> bool {
                 ROLLCHAIN_SIGN,
                 20_000,
             ),
-        ),
-        (
-            3,
-            digest(
+            Case::L16WallLeftF64Sign => digest(
                 16,
                 [0.1, 0.2, 0.1],
                 ROLLCHAIN_LEFT,
@@ -118,10 +114,7 @@ fn golden() -> bool {
                 ROLLCHAIN_SIGN,
                 3000,
             ),
-        ),
-        (
-            4,
-            digest(
+            Case::Fig8CosineF64Implicit => digest(
                 4,
                 fig8,
                 ROLLCHAIN_TOTAL,
@@ -130,12 +123,10 @@ fn golden() -> bool {
                 ROLLCHAIN_IMPLICIT,
                 20_000,
             ),
-        ),
-    ];
-    let mut ok = true;
-    for (case, d) in runs {
+            _ => 0,
+        };
         print("ffi digest ");
-        print_u64(case);
+        print_u64(u64::from(case.index()));
         print(" ");
         print_u64(d);
         print("\n");
