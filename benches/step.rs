@@ -5,25 +5,27 @@
 //! Run: `cargo bench -p rollchain --bench step` (criterion; medians are the middle of the
 //! printed `time: [low median high]`).
 //!
-//! Scene: `mu = 0.05`, `mu' = 0.02`, frictionless walls, total compression `L mu' + 0.5`
-//! (admissible for every L here, so no step takes the error path), `dt' = 0.01`, from rest
-//! and then steady; oscillating adds `0.2 cos(0.1 t')`.
+//! Scene: `rollchain::floors::bench` (`mu = 0.05`, `mu' = 0.02`, frictionless walls, total
+//! compression `0.02 L + 0.5`, admissible for every L here, so no step takes the error path,
+//! `dt' = 0.01`), from rest and then steady; oscillating adds `0.2 cos(0.1 t')`.
 
 use core::hint::black_box;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use rollchain::floors::bench;
 use rollchain::{
     Chain, Compression, Constant, Control, Ensemble, Float, Fluctuating, Forces, Implicit,
     Oscillating, Params, Ramp, Regularized, Stepper, WallFriction,
 };
 use std::time::Duration;
 
+/// The benches' scene's compression (`rollchain::floors::bench`) in `F`.
 fn compression<F: Float>(l: usize) -> F {
-    F::from_f64(l as f64 * 0.02 + 0.5)
+    F::from_f64(bench::compression(l))
 }
 
 fn bench_size<F: Float, const L: usize>(cr: &mut Criterion, ty: &str) {
-    let p = Params::<F>::new(F::from_f64(0.05), F::from_f64(0.02)).unwrap();
-    let dt = F::from_f64(0.01);
+    let p = bench::params::<F>().unwrap();
+    let dt = F::from_f64(bench::DT);
     let c = compression::<F>(L);
     {
         let mut g = cr.benchmark_group(format!("step/{ty}/constant"));
@@ -93,24 +95,25 @@ fn bench_floor<F: Float, const L: usize>(
 /// value, compression evaluated through a cosine.
 fn bench_variants(cr: &mut Criterion) {
     const L: usize = 64;
-    let p = Params::<f64>::new(0.05, 0.02).unwrap();
-    let pw = Params::<f64, WallFriction<f64>>::with_wall_friction(0.05, 0.02, 0.0).unwrap();
+    let p = bench::params::<f64>().unwrap();
+    let pw = Params::<f64, WallFriction<f64>>::with_wall_friction(bench::MU, bench::MU_PLANE, 0.0)
+        .unwrap();
     let c = Constant::new(compression::<f64>(L)).unwrap();
     let mut g = cr.benchmark_group("variants/f64/64");
     g.throughput(Throughput::Elements(L as u64));
-    let mut plain = Chain::<f64, L>::new(p, Control::Total, c, 0.01).unwrap();
+    let mut plain = Chain::<f64, L>::new(p, Control::Total, c, bench::DT).unwrap();
     plain.run(2000).unwrap();
     g.bench_function("plain", |bn| {
         bn.iter(|| black_box(&mut plain).step().unwrap())
     });
-    let mut angles = Chain::<f64, L>::new(p, Control::Total, c, 0.01)
+    let mut angles = Chain::<f64, L>::new(p, Control::Total, c, bench::DT)
         .unwrap()
         .with_angles();
     angles.run(2000).unwrap();
     g.bench_function("angles", |bn| {
         bn.iter(|| black_box(&mut angles).step().unwrap())
     });
-    let mut observed = Chain::<f64, L>::new(p, Control::Total, c, 0.01).unwrap();
+    let mut observed = Chain::<f64, L>::new(p, Control::Total, c, bench::DT).unwrap();
     observed.run(2000).unwrap();
     let mut f = Forces::default();
     g.bench_function("forces", |bn| {
@@ -120,19 +123,20 @@ fn bench_variants(cr: &mut Criterion) {
                 .unwrap()
         })
     });
-    let mut wall = Chain::<f64, L, _, WallFriction<f64>>::new(pw, Control::Total, c, 0.01).unwrap();
+    let mut wall =
+        Chain::<f64, L, _, WallFriction<f64>>::new(pw, Control::Total, c, bench::DT).unwrap();
     wall.run(2000).unwrap();
     g.bench_function("wall_friction", |bn| {
         bn.iter(|| black_box(&mut wall).step().unwrap())
     });
     let osc = Oscillating::new(compression::<f64>(L), 0.0, 0.1).unwrap();
-    let mut cosine = Chain::<f64, L, _>::new(p, Control::Total, osc, 0.01).unwrap();
+    let mut cosine = Chain::<f64, L, _>::new(p, Control::Total, osc, bench::DT).unwrap();
     cosine.run(2000).unwrap();
     g.bench_function("cosine_drive", |bn| {
         bn.iter(|| black_box(&mut cosine).step().unwrap())
     });
     let random = Fluctuating::new(compression::<f64>(L), 0.01, 10.0, 1).unwrap();
-    let mut noisy = Chain::<f64, L, _>::new(p, Control::Total, random, 0.01).unwrap();
+    let mut noisy = Chain::<f64, L, _>::new(p, Control::Total, random, bench::DT).unwrap();
     noisy.run(2000).unwrap();
     g.bench_function("random_drive", |bn| {
         bn.iter(|| black_box(&mut noisy).step().unwrap())
@@ -215,16 +219,16 @@ fn bench_steppers(cr: &mut Criterion) {
         1000,
     );
     g.finish();
-    let p = Params::new(0.05, 0.02).unwrap();
+    let p = bench::params().unwrap();
     let c = compression::<f64>(64);
     let mut g = cr.benchmark_group("steppers/f64/64");
-    bench_stepper::<_, 64>(&mut g, p, c, 0.01, rollchain::Sign, 2000);
-    bench_stepper::<_, 64>(&mut g, p, c, 0.01, Implicit::<64>::default(), 2000);
+    bench_stepper::<_, 64>(&mut g, p, c, bench::DT, rollchain::Sign, 2000);
+    bench_stepper::<_, 64>(&mut g, p, c, bench::DT, Implicit::<64>::default(), 2000);
     bench_stepper::<_, 64>(
         &mut g,
         p,
         c,
-        0.01,
+        bench::DT,
         Regularized::<f64, Ramp>::implicit(1e-3).unwrap(),
         2000,
     );
@@ -250,9 +254,9 @@ fn length_group<const N: usize, M: Stepper<f64, N>, H: Stepper<f64, 256>>(
     m: M,
     held_m: H,
 ) {
-    let p = Params::new(0.05, 0.02).unwrap();
+    let p = bench::params().unwrap();
     let c = Constant::new(compression::<f64>(N)).unwrap();
-    let dt = 0.01;
+    let dt = bench::DT;
     let mut fixed = Chain::<f64, N>::new(p, Control::Total, c, dt)
         .unwrap()
         .with_stepper(m)
@@ -279,10 +283,10 @@ fn length_group<const N: usize, M: Stepper<f64, N>, H: Stepper<f64, 256>>(
 /// by `0.01 k`; throughput in cylinder-steps (`8 L` per iteration).
 fn bench_ensemble<const L: usize>(cr: &mut Criterion) {
     const K: usize = 8;
-    let p = [Params::<f64>::new(0.05, 0.02).unwrap(); K];
+    let p = [bench::params::<f64>().unwrap(); K];
     let c: [Constant<f64>; K] =
         core::array::from_fn(|k| Constant::new(compression::<f64>(L) + 0.01 * k as f64).unwrap());
-    let mut ensemble = Ensemble::<f64, L, K>::new(p, Control::Total, c, 0.01).unwrap();
+    let mut ensemble = Ensemble::<f64, L, K>::new(p, Control::Total, c, bench::DT).unwrap();
     ensemble.run(2000).unwrap();
     let mut chains: Vec<Chain<f64, L>> = (0..K)
         .map(|k| Chain::new(p[k], Control::Total, c[k], 0.01).unwrap())

@@ -9,6 +9,8 @@
 //!   the two-ended recurrence `N_i = f_i N_{i-1} + g_i` that the solve runs
 //!   (`crate::Sign`'s pass 2). Everything else in the step is independent across cylinders.
 //!
+//! * [`bench`]: the benches' scene, defined once for every bench that steps it.
+//!
 //! Written like the kernel (no fused multiply-add); the caller hides the inputs from the
 //! optimiser (`core::hint::black_box`).
 
@@ -52,4 +54,39 @@ pub fn critical<F: Float, const L: usize>(
 pub fn inputs<F: Float, const L: usize>() -> [[F; L]; 4] {
     let v = |k: f64| core::array::from_fn(|i| F::from_f64(k + 1e-3 * (i % 7) as f64));
     [v(0.5), v(0.25), v(0.75), v(0.125)]
+}
+
+/// The benches' scene, the one definition that `benches/step.rs`, `rollchain bench` and the
+/// firmware's cost table step: `mu = 0.05`, `mu' = 0.02`, frictionless walls, total
+/// compression `C = 0.02 L + 0.5` (units of m g: admissible for every `L`, so no step takes an
+/// error path), `dt' = 0.01`, from rest.
+pub mod bench {
+    use crate::chain::Chain;
+    use crate::drives::Constant;
+    use crate::error::ParamError;
+    use crate::float::Float;
+    use crate::params::{Control, Params};
+
+    /// Cylinder-cylinder friction `mu`.
+    pub const MU: f64 = 0.05;
+    /// Cylinder-plane friction `mu'`.
+    pub const MU_PLANE: f64 = 0.02;
+    /// Reduced time step `dt'`.
+    pub const DT: f64 = 0.01;
+
+    /// The total compression of a chain of `l` cylinders, `0.02 l + 0.5` (m g).
+    pub fn compression(l: usize) -> f64 {
+        0.02 * l as f64 + 0.5
+    }
+
+    /// The coefficients in `F`.
+    pub fn params<F: Float>() -> Result<Params<F>, ParamError> {
+        Params::new(F::from_f64(MU), F::from_f64(MU_PLANE))
+    }
+
+    /// The scene's chain of `L` cylinders in `F`, at rest.
+    pub fn chain<F: Float, const L: usize>() -> Result<Chain<F, L>, ParamError> {
+        let c = Constant::new(F::from_f64(compression(L)))?;
+        Chain::new(params()?, Control::Total, c, F::from_f64(DT))
+    }
 }

@@ -1,7 +1,7 @@
 //! std host harness for the `rollchain` kernel, in the rooms of its architecture (each uses only
 //! those listed before it; `docs/architecture.md` draws who calls whom):
 //!
-//! * [`run`]: one run of a [`run::sim::Scene`] at a length chosen at run time, its sampled
+//! * [`run`]: one run of a [`run::Scene`] at a length chosen at run time, its sampled
 //!   output and atomic files;
 //! * [`reference`](mod@reference): the analytic oracle (Sec. III B's closed forms) and the exact event-driven
 //!   reference;

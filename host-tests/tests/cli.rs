@@ -67,7 +67,7 @@ fn simulate_json_matches_the_kernel_bitwise() {
     assert!(v.get("phase1_length").is_none());
     assert_eq!(v["oracle"]["steady_pattern"], "++-+");
     assert_eq!(v["t_end"], 60.0);
-    let mut chain = rollchain_host::run::sim::build(&rollchain_host::run::sim::Scene::new(
+    let mut chain = rollchain_host::run::build(&rollchain_host::run::Scene::new(
         4, 0.4, 0.3, 1.4, 0.01, 6000,
     ))
     .unwrap();
@@ -588,9 +588,9 @@ fn zero_steps_report_the_initial_state() {
     let out = rollchain(&fig7(&["--steps", "0", "--omega0", "0.5,0,0,0", "--json"]));
     let v = json_of(&out);
     assert_eq!(v["omega_mean"], serde_json::json!([0.5, 0.0, 0.0, 0.0]));
-    let mut scene = rollchain_host::run::sim::Scene::new(4, 0.4, 0.3, 1.4, 0.01, 0);
+    let mut scene = rollchain_host::run::Scene::new(4, 0.4, 0.3, 1.4, 0.01, 0);
     scene.omega0 = vec![0.5, 0.0, 0.0, 0.0];
-    let n0 = rollchain_host::run::sim::build(&scene)
+    let n0 = rollchain_host::run::build(&scene)
         .unwrap()
         .forces()
         .unwrap()

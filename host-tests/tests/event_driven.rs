@@ -5,7 +5,7 @@
 
 use rollchain_host::reference::event_driven::{integrate, ContactId};
 use rollchain_host::reference::oracle;
-use rollchain_host::run::sim::Scene;
+use rollchain_host::run::Scene;
 
 mod common;
 

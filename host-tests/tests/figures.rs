@@ -4,7 +4,7 @@
 //! Greek, no negative-zero tick, and curves decimated to the output resolution.
 
 use rollchain_host::figures::{self, fig10_scene, fig5_scene, fig6_scene, fig7_scene, fig8_scene};
-use rollchain_host::run::sim::Scene;
+use rollchain_host::run::Scene;
 use rollchain_host::studies::precision;
 use std::path::Path;
 
@@ -128,7 +128,7 @@ fn scene_figures_carry_their_labels() {
         } else {
             omega_legend(&t, name, scene.cylinders);
         }
-        if scene.amplitude > 0.0 {
+        if matches!(scene.drive, rollchain_host::run::Drive::Cosine { .. }) {
             has(&t, name, "N0 + NL (m g)");
         }
         let n = samples(&dir, &name.replace(".svg", ".csv"));

@@ -201,18 +201,19 @@ fn fluctuating_parameters_are_checked() {
 /// `t' = 4`, held above a tenth of that).
 #[test]
 fn one_cylinder_under_the_random_drive_is_exact_between_events() {
-    use rollchain_host::run::sim::{build, Noise, Scene, StepperChoice};
+    use rollchain_host::run::{build, Drive, Scene, StepperChoice};
     let (mu_plane, mu_wall, omega0) = (0.3, 0.2, -5.0);
     let mut s = Scene::new(1, 0.4, mu_plane, 1.0, 0.1, 40);
     s.mu_wall = mu_wall;
     s.omega0 = vec![omega0];
-    let noise = Noise {
-        sigma: 0.1,
-        correlation_time: 0.5,
+    let (sigma, correlation_time) = (0.1, 0.5);
+    s.drive = Drive::Random {
+        mean: 1.0,
+        sigma,
+        correlation_time,
         seed: 5,
     };
-    s.noise = Some(noise);
-    let drive = Fluctuating::<f64>::new(1.0, noise.sigma, noise.correlation_time, 5).unwrap();
+    let drive = Fluctuating::<f64>::new(1.0, sigma, correlation_time, 5).unwrap();
     let a =
         |c: f64| rollchain_host::reference::oracle::one_cylinder_accel(mu_plane, mu_wall, c, -1.0);
     let exact =

@@ -303,18 +303,18 @@ fn trajectory_matches_the_dense_reference() {
         fig7_scene(1.6),
         fig8_scene(1.58, 0.2),
     ];
-    let mut long = rollchain_host::run::sim::Scene::new(16, 0.1, 0.2, 3.6, 0.01, 0);
+    let mut long = rollchain_host::run::Scene::new(16, 0.1, 0.2, 3.6, 0.01, 0);
     long.mu_wall = 0.1;
     scenes.push(long);
     for mut s in scenes {
         s.steps = 1500;
-        let mut chain = rollchain_host::run::sim::build(&s).unwrap();
+        let mut chain = rollchain_host::run::build(&s).unwrap();
         let mut w: Vec<f64> = if s.omega0.is_empty() {
             vec![0.0; s.cylinders]
         } else {
             s.omega0.clone()
         };
-        let drive = s.drive().unwrap();
+        let drive = s.drive.schedule().unwrap();
         for n in 1..=s.steps {
             let t = (n - 1) as f64 * s.dt;
             let c = rollchain::Compression::at(&drive, t);

@@ -6,7 +6,7 @@ use common::*;
 use proptest::prelude::*;
 use rollchain::Control;
 use rollchain_host::reference::oracle::{self, Coefficients};
-use rollchain_host::run::sim::{build, Scene};
+use rollchain_host::run::{build, Scene};
 
 proptest! {
     #![proptest_config(config(256))]
@@ -110,7 +110,9 @@ fn erratum_phase1_bound_on_fig7() {
     let smp = &r.samples[7_500];
     let band = chatter(&s, r.n_max());
     assert!((smp.omega[0] - 1.0).abs() <= band);
-    assert!(smp.omega[1..].iter().all(|w| w.abs() < 0.9));
+    assert!(smp.omega[1..]
+        .iter()
+        .all(|w| w.abs() < rollchain_host::run::record::ROLLING));
     assert!(
         (smp.omega[1] + smp.omega[2]).abs() <= band && (smp.omega[2] + smp.omega[3]).abs() <= band
     );

@@ -7,7 +7,7 @@ use proptest::prelude::*;
 use rollchain::{Control, StepError};
 use rollchain_host::reference::dense_solve;
 use rollchain_host::reference::oracle;
-use rollchain_host::run::sim::{build, Scene, StepperChoice};
+use rollchain_host::run::{build, Scene, StepperChoice};
 
 /// Round-off of `n` steps of an L-cylinder chain ([`tolerance::steps`]).
 fn roundoff(n: u64, l: usize) -> f64 {

@@ -14,7 +14,7 @@ use rollchain::{
 };
 use rollchain_host::reference::event_driven;
 use rollchain_host::reference::oracle;
-use rollchain_host::run::sim::{build, LawChoice, Scene, StepperChoice};
+use rollchain_host::run::{build, Drive, LawChoice, Scene, StepperChoice};
 use rollchain_host::studies::precision;
 
 fn roundoff(n: u64, l: usize, eps: f64) -> f64 {
@@ -279,7 +279,7 @@ fn admissibility_limit() {
         let s = Scene::new(1, 0.4, 0.3, 0.3, 0.01, 10).with_stepper(st);
         assert!(run(&s).is_ok(), "{st:?} at the limit");
         let mut past = s.clone();
-        past.compression = 0.3 - 1e-9;
+        past.drive = Drive::Constant { mean: 0.3 - 1e-9 };
         let mut chain = build(&past).unwrap();
         match chain.step(None) {
             Err(StepError::ChainOpens {
@@ -364,8 +364,7 @@ fn slow_and_transition_time_drives() {
         (1e-4, 0.1, 200_000),
     ] {
         let mut s = implicit(Scene::new(4, 0.4, 0.3, 1.5, dt, steps));
-        s.amplitude = 0.1;
-        s.angular_frequency = w;
+        s.drive = Drive::cosine(1.5, 0.1, w);
         let (e, reference) = error_vs_exact(&s);
         assert!(reference.outcome.is_ok());
         let tol = common::release_allowance(&s, &reference) + roundoff(steps, 4, f64::EPSILON);
@@ -593,25 +592,28 @@ fn compare<const L: usize>(ps: &precision::Problem) {
         m: M,
     ) -> Chain<F, L, TestDrive<F>, rollchain::Frictionless, rollchain::NoAngles, M> {
         let p = Params::new(F::from_f64(s.mu), F::from_f64(s.mu_plane)).unwrap();
-        let c = F::from_f64(s.compression);
-        let drive = match s.noise {
-            Some(n) => TestDrive::Random(
-                Fluctuating::new(
-                    c,
-                    F::from_f64(n.sigma),
-                    F::from_f64(n.correlation_time),
-                    n.seed,
-                )
-                .unwrap(),
+        let c = F::from_f64(s.drive.mean());
+        let drive = match s.drive {
+            Drive::Random {
+                sigma,
+                correlation_time,
+                seed,
+                ..
+            } => TestDrive::Random(
+                Fluctuating::new(c, F::from_f64(sigma), F::from_f64(correlation_time), seed)
+                    .unwrap(),
             ),
-            None => TestDrive::Cosine(
-                Oscillating::new(
-                    c,
-                    F::from_f64(s.amplitude),
-                    F::from_f64(s.angular_frequency),
-                )
-                .unwrap(),
+            Drive::Cosine {
+                amplitude,
+                angular_frequency,
+                ..
+            } => TestDrive::Cosine(
+                Oscillating::new(c, F::from_f64(amplitude), F::from_f64(angular_frequency))
+                    .unwrap(),
             ),
+            Drive::Constant { .. } => {
+                TestDrive::Cosine(Oscillating::new(c, F::ZERO, F::ZERO).unwrap())
+            }
         };
         let mut w = [F::ZERO; L];
         for (x, y) in w.iter_mut().zip(&s.omega0) {
@@ -643,8 +645,12 @@ fn compare<const L: usize>(ps: &precision::Problem) {
     let mut a = chain::<f32, _, L>(s, dt, rollchain::Sign);
     let mut b = chain::<f64, _, L>(s, dt, rollchain::Sign);
     // the drive's swing: the cosine's amplitude, or 4 standard deviations of the random drive
-    let swing = s.amplitude + s.noise.map_or(0.0, |n| 4.0 * n.sigma);
-    let band = L as f64 * dt * common::accel_bound(s, s.compression + swing + 1.0);
+    let swing = match s.drive {
+        Drive::Cosine { amplitude, .. } => amplitude,
+        Drive::Random { sigma, .. } => 4.0 * sigma,
+        Drive::Constant { .. } => 0.0,
+    };
+    let band = L as f64 * dt * common::accel_bound(s, s.drive.mean() + swing + 1.0);
     let mut worst = 0.0f64;
     for _ in 0..steps {
         if a.step().is_err() || b.step().is_err() {

@@ -14,7 +14,7 @@ use rollchain::{
 };
 use rollchain_host::reference::event_driven::{self, EventError};
 use rollchain_host::reference::oracle;
-use rollchain_host::run::sim::{build, DynForces, LawChoice, Scene, StepperChoice};
+use rollchain_host::run::{build, Drive, DynForces, LawChoice, Scene, StepperChoice};
 
 fn roundoff(n: u64, l: usize) -> f64 {
     tolerance::steps(n, l, f64::EPSILON)
@@ -290,7 +290,7 @@ proptest! {
         scene.mu_wall = mu_wall;
         if left {
             scene.control = Control::Left;
-            scene.compression = extra;
+            scene.drive = Drive::Constant { mean: extra };
         }
         if let Some(w) = spin {
             scene.omega0 = w[..l].to_vec();
@@ -332,8 +332,7 @@ proptest! {
         let c = l as f64 * mu_plane + extra;
         let t_end = 30.0;
         let mut scene = Scene::new(l, mu, mu_plane, c, dt, (t_end / dt) as u64);
-        scene.amplitude = amp;
-        scene.angular_frequency = w;
+        scene.drive = Drive::cosine(c, amp, w);
         let scene = scene.with_stepper(StepperChoice::Implicit);
         let reference = event_driven::integrate(&scene, t_end);
         prop_assume!(reference.outcome.is_ok());
@@ -383,12 +382,17 @@ proptest! {
         scene.mu_wall = mu_wall;
         if left {
             scene.control = Control::Left;
-            scene.compression = extra;
+            scene.drive = Drive::Constant { mean: extra };
         }
         if let Some(w) = spin {
             scene.omega0 = w[..l].to_vec();
         }
-        scene.noise = Some(rollchain_host::run::sim::Noise { sigma, correlation_time, seed });
+        scene.drive = Drive::Random {
+            mean: scene.drive.mean(),
+            sigma,
+            correlation_time,
+            seed,
+        };
         let scene = scene.with_stepper(StepperChoice::Implicit);
         let reference = event_driven::integrate(&scene, t_end + dt);
         prop_assume!(reference.outcome.is_ok());
@@ -450,7 +454,9 @@ fn the_search_completes_the_state_iteration() {
     // cylinder 7: the step names that force, as the exact reference does, where the iteration
     // alone reported `NoConvergence`.
     let mut scene = Scene::new(7, 0.2213917167801973, 0.39342353113016704, 0.0, 0.1, 10);
-    scene.compression = 7.0 * scene.mu_plane + 0.6468845418807726;
+    scene.drive = Drive::Constant {
+        mean: 7.0 * scene.mu_plane + 0.6468845418807726,
+    };
     scene.mu_wall = 0.3062722938550661;
     let scene = scene.with_stepper(StepperChoice::Implicit);
     let reference = event_driven::integrate(&scene, 1.0);
@@ -490,7 +496,7 @@ proptest! {
         scene.mu_wall = mu_wall;
         if left {
             scene.control = Control::Left;
-            scene.compression = extra;
+            scene.drive = Drive::Constant { mean: extra };
         }
         let scene = scene.with_stepper(StepperChoice::Implicit);
         let reference = event_driven::integrate(&scene, t_end + 0.1);
@@ -529,8 +535,7 @@ proptest! {
 #[test]
 fn implicit_follows_the_exact_reference_under_an_oscillating_drive() {
     let mut base = Scene::new(4, 0.4, 0.3, 1.58, 0.1, 600);
-    base.amplitude = 0.2;
-    base.angular_frequency = 0.2;
+    base.drive = Drive::cosine(1.58, 0.2, 0.2);
     let reference = event_driven::integrate(&base, 60.0 + 0.1);
     assert!(reference.outcome.is_ok());
     let errors: Vec<(f64, f64)> = [0.1, 0.05, 0.025, 0.0125, 0.00625, 0.003125]
@@ -673,8 +678,7 @@ fn regularized_scenes() -> Vec<(&'static str, Scene, f64)> {
     let mut left = Scene::new(4, 0.4, 0.3, 0.6, 0.1, 0);
     left.control = Control::Left;
     let mut driven = Scene::new(4, 0.4, 0.3, 1.58, 0.1, 0);
-    driven.amplitude = 0.2;
-    driven.angular_frequency = 0.2;
+    driven.drive = Drive::cosine(1.58, 0.2, 0.2);
     vec![
         ("walls", walls, 40.0),
         ("left", left, 40.0),

@@ -6,12 +6,12 @@ use super::record::record;
 use super::table::{num_row, text_row, FigureError, Row};
 use crate::reference::oracle;
 use crate::run::record::Sample;
-use crate::run::sim::Scene;
+use crate::run::Scene;
 
 /// Mean of each force over the samples (every sample must carry forces).
 pub(super) fn mean_forces(
     samples: &[Sample],
-    pick: impl Fn(&crate::run::sim::DynForces) -> &Vec<f64>,
+    pick: impl Fn(&crate::run::DynForces) -> &Vec<f64>,
 ) -> Vec<f64> {
     let n = samples.len() as f64;
     let mut acc: Vec<f64> = Vec::new();
@@ -48,7 +48,7 @@ pub(super) fn all(rows: &mut Vec<Row>) -> Result<(), FigureError> {
 pub(super) fn check_eq14(rows: &mut Vec<Row>) -> Result<(), FigureError> {
     let mut s = Scene::new(8, 0.2, 0.3, 2.6, 0.01, 0);
     s.omega0 = vec![0.5; 8];
-    let f = crate::run::sim::build(&s)?.forces()?;
+    let f = crate::run::build(&s)?.forces()?;
     rows.push(num_row(
         "checks",
         "Eq. (14): max abs(a_i - 4 (T_{i-1} - T*)), L = 8, mu = 0.2, mu' = 0.3, all sliding",
@@ -154,9 +154,9 @@ pub(super) fn check_phase1_growth(rows: &mut Vec<Row>) -> Result<(), FigureError
 /// Phase-I length: Fig. 7 at 1.4, the transient phase I measured at t' = 15 (stick-capturing
 /// stepper: a cylinder in phase I rolls with the plane exactly, omega' = 1).
 pub(super) fn check_phase1_length(rows: &mut Vec<Row>) -> Result<(), FigureError> {
-    let transient = Scene::new(4, 0.4, 0.3, 1.4, 0.01, 1500)
-        .with_stepper(crate::run::sim::StepperChoice::Implicit);
-    let mut chain = crate::run::sim::build(&transient)?;
+    let transient =
+        Scene::new(4, 0.4, 0.3, 1.4, 0.01, 1500).with_stepper(crate::run::StepperChoice::Implicit);
+    let mut chain = crate::run::build(&transient)?;
     for _ in 0..transient.steps {
         chain.step(None)?;
     }

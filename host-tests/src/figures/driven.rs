@@ -8,7 +8,7 @@ use super::table::{num_row, text_row, FigureError, Row};
 use crate::plot;
 use crate::reference::oracle;
 use crate::run::record::{csv_header, csv_row, write_csv_atomic, Sample};
-use crate::run::sim::Scene;
+use crate::run::{Drive, Scene};
 use std::path::Path;
 
 pub(super) fn fig8(out: &Path, rows: &mut Vec<Row>) -> Result<(), FigureError> {
@@ -91,7 +91,7 @@ pub fn pattern_fractions(r: &Recorded) -> Vec<(String, f64, f64)> {
     };
     for smp in &r.samples {
         add(sign_pattern(&smp.omega), 1.0 / n, 0.0);
-        let c = s.compression + s.amplitude * (s.angular_frequency * smp.t).cos();
+        let c = s.drive.deterministic_at(smp.t);
         if let Ok(Some(p)) = oracle::rolling_pattern(s.cylinders, &s.coefficients(), s.control, c) {
             add(p.pattern, 0.0, 1.0 / n);
         }
@@ -110,17 +110,15 @@ pub fn switch_time(
     t_max: f64,
 ) -> Result<Option<f64>, FigureError> {
     let mut q = s.clone();
-    q.amplitude = 0.0;
-    q.angular_frequency = 0.0;
-    q.compression = c;
+    q.drive = Drive::Constant { mean: c };
     q.dt = 0.1;
     q.steps = 0;
     q.omega0 = from
         .chars()
         .map(|ch| if ch == '+' { 1.0 } else { -1.0 })
         .collect();
-    q.stepper = crate::run::sim::StepperChoice::Implicit;
-    let mut chain = crate::run::sim::build(&q)?;
+    q.stepper = crate::run::StepperChoice::Implicit;
+    let mut chain = crate::run::build(&q)?;
     while chain.time() < t_max {
         chain.step(None)?;
         if sign_pattern(chain.omega()) == to {
@@ -181,14 +179,18 @@ pub(super) fn fig10_11(
     let s = &r.scene;
     for (p, _, q) in fractions.iter().filter(|e| e.2 > 0.0 && e.0 != dominant) {
         // the extreme of the drive at which `p` is predicted
-        let extreme = [s.compression + s.amplitude, s.compression - s.amplitude]
-            .into_iter()
-            .find(|&c| {
-                oracle::rolling_pattern(s.cylinders, &s.coefficients(), s.control, c)
-                    .ok()
-                    .flatten()
-                    .is_some_and(|x| &x.pattern == p)
-            });
+        let (mean, amplitude) = match s.drive {
+            Drive::Cosine {
+                mean, amplitude, ..
+            } => (mean, amplitude),
+            d => (d.mean(), 0.0),
+        };
+        let extreme = [mean + amplitude, mean - amplitude].into_iter().find(|&c| {
+            oracle::rolling_pattern(s.cylinders, &s.coefficients(), s.control, c)
+                .ok()
+                .flatten()
+                .is_some_and(|x| &x.pattern == p)
+        });
         if let Some(c) = extreme {
             let t = switch_time(s, &dominant, p, c, 10.0 * period)?;
             rows.push(text_row(

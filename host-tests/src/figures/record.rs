@@ -5,7 +5,7 @@
 use super::table::FigureError;
 use crate::plot;
 use crate::run::record::{csv_header, csv_row, run, write_csv_atomic, RunError, Sample, Summary};
-use crate::run::sim::Scene;
+use crate::run::{Drive, Scene};
 use rollchain::Compression;
 use std::path::Path;
 
@@ -83,10 +83,10 @@ impl Recorded {
     }
     /// The drive `C(t′)` as a panel (none for a constant compression).
     pub(super) fn drive_panel(&self) -> Result<Option<plot::Panel>, FigureError> {
-        if self.scene.amplitude == 0.0 {
+        if !matches!(self.scene.drive, Drive::Cosine { .. }) {
             return Ok(None);
         }
-        let drive = self.scene.drive()?;
+        let drive = self.scene.drive.schedule()?;
         let points = self.samples.iter().map(|s| (s.t, drive.at(s.t))).collect();
         Ok(Some(plot::Panel {
             y_label: format!("{} (m g)", self.scene.controlled_force()),

@@ -2,7 +2,7 @@
 //! and quasi-static mean at a given compression.
 
 use crate::reference::oracle;
-use crate::run::sim::Scene;
+use crate::run::{Drive, Scene};
 
 /// Fig. 5: one cylinder, `N_0 + N_1 = 4`, `mu' = 0.3`, from `omega' = -1`.
 pub fn fig5_scene() -> Scene {
@@ -26,8 +26,7 @@ pub fn fig7_scene(c: f64) -> Scene {
 pub fn fig8_scene(mean: f64, w: f64) -> Scene {
     let t_end = (5.0 * std::f64::consts::TAU / w).max(300.0);
     let mut s = Scene::new(4, 0.4, 0.3, mean, 0.015, (t_end / 0.015).round() as u64);
-    s.amplitude = 0.2;
-    s.angular_frequency = w;
+    s.drive = Drive::cosine(mean, 0.2, w);
     s
 }
 
@@ -35,8 +34,7 @@ pub fn fig8_scene(mean: f64, w: f64) -> Scene {
 /// `5e5` steps.
 pub fn fig10_scene(w: f64) -> Scene {
     let mut s = Scene::new(8, 0.2, 0.2, 1.8, 0.033, 500_000);
-    s.amplitude = 0.1;
-    s.angular_frequency = w;
+    s.drive = Drive::cosine(1.8, 0.1, w);
     s
 }
 
@@ -58,7 +56,7 @@ pub fn quasi_static_mean(s: &Scene, t_from: f64) -> Vec<f64> {
     let mut count = 0.0;
     for k in 0..n {
         let t = t_from + (t_end - t_from) * (k as f64 + 0.5) / n as f64;
-        let c = s.compression + s.amplitude * (s.angular_frequency * t).cos();
+        let c = s.drive.deterministic_at(t);
         if let Ok(Some(p)) = oracle::rolling_pattern(s.cylinders, &s.coefficients(), s.control, c) {
             let p = p.pattern;
             for (a, ch) in acc.iter_mut().zip(p.chars()) {

@@ -14,7 +14,7 @@ pub enum FigureError {
     Run(#[from] crate::run::record::RunError),
     /// A scene could not be built.
     #[error(transparent)]
-    Build(#[from] crate::run::sim::BuildError),
+    Build(#[from] crate::run::BuildError),
     /// A step was refused.
     #[error(transparent)]
     Step(#[from] rollchain::StepError),

@@ -3,7 +3,7 @@
 //! its run (times of `v_p / g`, forces of `m g`, accelerations of `g / R`).
 
 use super::oracle::{self, Coefficients};
-use crate::run::sim::Scene;
+use crate::run::Scene;
 use rollchain::Control;
 use serde_json::{json, Map, Value};
 
@@ -88,6 +88,6 @@ pub fn oracle_report(
 pub fn predictions(scene: &Scene) -> Value {
     let constant = scene
         .constant_compression()
-        .then_some((scene.control, scene.compression));
+        .then_some((scene.control, scene.drive.mean()));
     oracle_report(&scene.coefficients(), constant, Some(scene.cylinders))
 }

@@ -1,7 +1,7 @@
 //! Running a [`Scene`] with sampling, summary statistics and atomic CSV output.
 
 use crate::run::files::{follow_links, partial_files, partial_of};
-use crate::run::sim::{build, BuildError, DynForces, Scene};
+use crate::run::{build, BuildError, DynForces, Scene};
 use rollchain::StepError;
 use serde::Serialize;
 use std::io::Write;
@@ -33,7 +33,7 @@ pub struct Summary {
     pub omega_mean: Vec<f64>,
     /// Final `theta'`.
     pub theta: Vec<f64>,
-    /// `+` (mean above 0.9), `-` (below -0.9), `?` otherwise, per cylinder.
+    /// `+` (mean above [`ROLLING`]), `-` (below `-ROLLING`), `?` otherwise, per cylinder.
     pub pattern: String,
     /// Leading `+` of the pattern: how many cylinders, counted from the left wall, roll with
     /// the plane in the last 10 % of the run. Not the paper's phase-I length `L_1` (the
@@ -90,14 +90,19 @@ impl From<std::io::Error> for RunError {
     }
 }
 
-/// Classifies mean angular velocities into the pattern string.
+/// `|omega'|` (units of `v_p / R`) beyond which a cylinder rolls in a rotation pattern: with
+/// the plane (`+`, `omega' > ROLLING`) or against it (`-`, `omega' < -ROLLING`). Rolling is
+/// `omega' = +-1`; the margin holds the sign stepper's chatter and a slow drive's lag.
+pub const ROLLING: f64 = 0.9;
+
+/// Classifies mean angular velocities into the pattern string ([`ROLLING`]).
 pub fn pattern_of(omega_mean: &[f64]) -> String {
     omega_mean
         .iter()
         .map(|&w| {
-            if w > 0.9 {
+            if w > ROLLING {
                 '+'
-            } else if w < -0.9 {
+            } else if w < -ROLLING {
                 '-'
             } else {
                 '?'
@@ -133,7 +138,7 @@ pub fn run_with_progress(
     let mut sum = vec![0.0; l];
     let mut n_left_sum = 0.0;
     let mut f = DynForces::default();
-    let sample = |chain: &dyn crate::run::sim::DynChain, f: Option<DynForces>| Sample {
+    let sample = |chain: &dyn crate::run::DynChain, f: Option<DynForces>| Sample {
         t: chain.time(),
         omega: chain.omega().to_vec(),
         theta: chain.theta(),
@@ -149,7 +154,7 @@ pub fn run_with_progress(
     // The sign ansatz's forces at t' are a function of the state (its solve at t'); the other
     // steppers report the forces they imposed over the step that ended at t' (a stuck
     // contact's force is theirs, not the sign ansatz's `sgn(0) = 0`).
-    let own = forces && !matches!(scene.stepper, crate::run::sim::StepperChoice::Sign);
+    let own = forces && !matches!(scene.stepper, crate::run::StepperChoice::Sign);
     for n in 1..=scene.steps {
         let in_tail = n > scene.steps - tail.min(scene.steps);
         // the tail's N_0 comes from the step's own solve

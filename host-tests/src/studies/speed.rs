@@ -5,7 +5,7 @@
 //! The ensemble figure steps [`LANES`] chains together ([`Ensemble`]) and reports their
 //! cylinder-steps per second beside one chain's.
 //!
-//! Scene (the kernel's `benches/step.rs`): f64, `mu = 0.05`, `mu' = 0.02`, frictionless walls,
+//! Scene (`rollchain::floors::bench`, as the kernel's `benches/step.rs`): f64, `mu = 0.05`, `mu' = 0.02`, frictionless walls,
 //! total compression `0.02 L + 0.5` (m g), `dt' = 0.01`, steady (2000 steps from rest first),
 //! angles not kept. Each figure is the median over `repeats` timed batches of about
 //! [`BATCH_NS`] of ns per step (per call for the floors).
@@ -15,6 +15,7 @@
 //! of the experiments ([`Fluctuating`]: `sigma = 0.05` m g about the same mean, correlation
 //! time `T = 50`, seed 0).
 
+use rollchain::floors::bench;
 use rollchain::{
     floors, Chain, Compression, Constant, Control, Ensemble, Fluctuating, Implicit, Params, Sign,
     StepError, Stepper,
@@ -136,10 +137,11 @@ fn steady_ns(repeats: usize, mut step: impl FnMut() -> Result<(), StepError>) ->
     }
 }
 
-/// The bench scene's coefficients and mean compression for `l` cylinders.
+/// The bench scene's coefficients and mean compression for `l` cylinders
+/// (`rollchain::floors::bench`).
 fn scene(l: usize) -> (Params<f64>, f64) {
-    let p = Params::new(0.05, 0.02).expect("fixed coefficients");
-    (p, 0.02 * l as f64 + 0.5)
+    let p = bench::params().expect("fixed coefficients");
+    (p, bench::compression(l))
 }
 
 /// The random drive about `mean`.
@@ -154,7 +156,7 @@ fn step_ns<M: Stepper<f64, L>, S: Compression<f64>, const L: usize>(
     repeats: usize,
 ) -> f64 {
     let (p, _) = scene(L);
-    let mut chain = Chain::<f64, L, S>::new(p, Control::Total, drive, 0.01)
+    let mut chain = Chain::<f64, L, S>::new(p, Control::Total, drive, bench::DT)
         .expect("fixed scene")
         .with_stepper(m);
     steady_ns(repeats, || black_box(&mut chain).step())
@@ -164,7 +166,7 @@ fn step_ns<M: Stepper<f64, L>, S: Compression<f64>, const L: usize>(
 /// `drive`, and the fraction of its solves that reused the forms of the solve before.
 fn implicit_step_ns<S: Compression<f64>, const L: usize>(drive: S, repeats: usize) -> (f64, f64) {
     let (p, _) = scene(L);
-    let mut chain = Chain::<f64, L, S>::new(p, Control::Total, drive, 0.01)
+    let mut chain = Chain::<f64, L, S>::new(p, Control::Total, drive, bench::DT)
         .expect("fixed scene")
         .with_stepper(Implicit::<L>::default());
     let ns = steady_ns(repeats, || black_box(&mut chain).step());
@@ -176,7 +178,7 @@ fn implicit_step_ns<S: Compression<f64>, const L: usize>(drive: S, repeats: usiz
 fn runtime_ns<M: Stepper<f64, 256>>(m: M, l: usize, repeats: usize) -> f64 {
     let (p, c) = scene(l);
     let c = Constant::new(c).expect("fixed compression");
-    let mut chain = Chain::<f64, 256>::new(p, Control::Total, c, 0.01)
+    let mut chain = Chain::<f64, 256>::new(p, Control::Total, c, bench::DT)
         .and_then(|ch| ch.with_length(l))
         .expect("fixed scene")
         .with_stepper(m);
@@ -185,11 +187,12 @@ fn runtime_ns<M: Stepper<f64, 256>>(m: M, l: usize, repeats: usize) -> f64 {
 
 /// ns per step of an ensemble of [`LANES`] bench-scene chains of `L` cylinders.
 fn ensemble_ns<const L: usize>(repeats: usize) -> f64 {
-    let p = [Params::new(0.05, 0.02).expect("fixed coefficients"); LANES];
+    let p = [bench::params().expect("fixed coefficients"); LANES];
     let c: [Constant<f64>; LANES] = core::array::from_fn(|k| {
-        Constant::new(0.02 * L as f64 + 0.5 + 0.01 * k as f64).expect("fixed compression")
+        Constant::new(bench::compression(L) + 0.01 * k as f64).expect("fixed compression")
     });
-    let mut e = Ensemble::<f64, L, LANES>::new(p, Control::Total, c, 0.01).expect("fixed scene");
+    let mut e =
+        Ensemble::<f64, L, LANES>::new(p, Control::Total, c, bench::DT).expect("fixed scene");
     e.run(2000).expect("the bench scene is admissible");
     let mut failed = false;
     let ns = median_ns(repeats, || {

@@ -3,7 +3,7 @@
 
 pub mod tolerance;
 
-use rollchain_host::run::sim::Scene;
+use rollchain_host::run::Scene;
 
 #[allow(unused_imports)]
 pub use tolerance::{accel_bound, chatter, release_allowance};
@@ -53,9 +53,9 @@ pub fn run_to_steady(
     window_steps: u64,
     max_time: f64,
 ) -> Result<Option<Steady>, rollchain::StepError> {
-    let mut chain = rollchain_host::run::sim::build(scene).expect("valid scene");
+    let mut chain = rollchain_host::run::build(scene).expect("valid scene");
     let l = scene.cylinders;
-    let mut f = rollchain_host::run::sim::DynForces::default();
+    let mut f = rollchain_host::run::DynForces::default();
     loop {
         let start = chain.omega().to_vec();
         let (mut w, mut n, mut t) = (vec![0.0; l], vec![0.0; l + 1], vec![0.0; l + 1]);

@@ -5,7 +5,7 @@
 //! tests measure well inside (their docs give the measured value where it was looked at); none
 //! has been widened to make a test pass.
 
-use rollchain_host::run::sim::Scene;
+use rollchain_host::run::Scene;
 
 const EPS: f64 = f64::EPSILON;
 
@@ -122,7 +122,15 @@ pub fn release_allowance(
     scene: &Scene,
     reference: &rollchain_host::reference::event_driven::Trajectory,
 ) -> f64 {
-    let (amp, w, dt) = (scene.amplitude, scene.angular_frequency, scene.dt);
+    let (amp, w) = match scene.drive {
+        rollchain_host::run::Drive::Cosine {
+            amplitude,
+            angular_frequency,
+            ..
+        } => (amplitude, angular_frequency),
+        _ => (0.0, 0.0),
+    };
+    let dt = scene.dt;
     reference
         .transitions
         .iter()

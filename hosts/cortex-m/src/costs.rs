@@ -1,5 +1,5 @@
 //! Instructions per step and peak stack of each stepper, for L in {4, 16, 64}, in f32 and f64,
-//! on the benches' scene (`benches/step.rs`): `mu = 0.05`, `mu' = 0.02`, frictionless walls,
+//! on the benches' scene (`rollchain::floors::bench`): `mu = 0.05`, `mu' = 0.02`, frictionless walls,
 //! total compression `C = 0.02 L + 0.5` (units of m g), `dt' = 0.01`, from rest. Two figures
 //! per case: the mean over the first 2000 steps (the chain starts up, contacts change
 //! state) and over the 1000 steady steps after them.
@@ -7,9 +7,7 @@
 use crate::clock::Clock;
 use crate::stack;
 use cortex_m_semihosting::hprintln;
-use rollchain::{
-    Chain, Constant, Control, Float, Implicit, Params, Ramp, Regularized, Sign, Stepper,
-};
+use rollchain::{Chain, Float, Implicit, Ramp, Regularized, Sign, Stepper};
 
 const START: u64 = 2000;
 const STEADY: u64 = 1000;
@@ -20,9 +18,7 @@ const EPS: f64 = 0.01;
 /// The benches' scene from rest (`None` if the kernel refused it): also the footprint
 /// images' chain ([`crate::footprint`]).
 pub fn bench_chain<F: Float, const L: usize>() -> Option<Chain<F, L>> {
-    let p = Params::new(F::from_f64(0.05), F::from_f64(0.02)).ok()?;
-    let c = Constant::new(F::from_f64(0.02 * L as f64 + 0.5)).ok()?;
-    Chain::new(p, Control::Total, c, F::from_f64(0.01)).ok()
+    rollchain::floors::bench::chain().ok()
 }
 
 /// Mean instructions per step over the start and over the steady run (`None` if a step

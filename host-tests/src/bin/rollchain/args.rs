@@ -5,7 +5,7 @@
 use clap::Args;
 use rollchain::Control;
 use rollchain_host::reference::oracle::Coefficients;
-use rollchain_host::run::sim::cylinder_count;
+use rollchain_host::run::cylinder_count;
 /// `--cylinders`: an integer in 1..=256 (negative numbers are parsed, then refused).
 pub(crate) fn cylinders_arg(s: &str) -> Result<usize, String> {
     let l: i64 = s.parse().map_err(|_| "not an integer".to_string())?;

@@ -3,7 +3,7 @@
 
 use rollchain_host::figures;
 use rollchain_host::run::record::RunError;
-use rollchain_host::run::sim::BuildError;
+use rollchain_host::run::BuildError;
 /// Why a command failed, which sets the exit status.
 #[derive(Debug)]
 pub(crate) enum Failure {

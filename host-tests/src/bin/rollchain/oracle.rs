@@ -4,7 +4,7 @@ use crate::args::{confinement, plain_text, Friction};
 use crate::args::{cylinders_arg, finite_arg};
 use crate::failure::Failure;
 use clap::Args;
-use rollchain_host::run::sim::Scene;
+use rollchain_host::run::{Drive, Scene};
 #[derive(Args, Debug)]
 pub(crate) struct OracleArgs {
     #[command(flatten)]
@@ -37,11 +37,11 @@ pub(crate) fn run(a: OracleArgs) -> Result<(), Failure> {
         0,
     );
     scene.mu_wall = coeffs.mu_wall;
-    rollchain_host::run::sim::build(&scene)?;
+    rollchain_host::run::build(&scene)?;
     if let Some((control, value)) = given {
         scene.control = control;
-        scene.compression = value;
-        rollchain_host::run::sim::build(&scene)?.forces()?;
+        scene.drive = Drive::Constant { mean: value };
+        rollchain_host::run::build(&scene)?.forces()?;
     }
     let v = rollchain_host::reference::predictions::oracle_report(&coeffs, given, a.cylinders);
     if a.json {

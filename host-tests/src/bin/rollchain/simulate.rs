@@ -7,7 +7,7 @@ use crate::failure::Failure;
 use clap::Args;
 use rollchain_host::reference::predictions::predictions;
 use rollchain_host::run::record::{csv_header, csv_row, run_with_progress, AtomicCsv, RunError};
-use rollchain_host::run::sim::{LawChoice, Noise, Scene, StepperChoice, StepperKind};
+use rollchain_host::run::{Drive, LawChoice, Scene, StepperChoice, StepperKind};
 use std::path::{Path, PathBuf};
 #[derive(Args, Debug)]
 pub(crate) struct SimulateArgs {
@@ -104,14 +104,19 @@ pub(crate) fn simulate_scene(a: &SimulateArgs) -> Result<Scene, Failure> {
         mu_plane: a.friction.mu_plane,
         mu_wall: a.friction.mu_wall,
         control,
-        compression: value,
-        amplitude: a.amplitude.unwrap_or(0.0),
-        angular_frequency: a.angular_frequency.unwrap_or(0.0),
-        noise: a.noise.map(|sigma| Noise {
-            sigma,
-            correlation_time: a.correlation_time.unwrap_or(1.0),
-            seed: a.seed.unwrap_or(0),
-        }),
+        drive: match a.noise {
+            Some(sigma) => Drive::Random {
+                mean: value,
+                sigma,
+                correlation_time: a.correlation_time.unwrap_or(1.0),
+                seed: a.seed.unwrap_or(0),
+            },
+            None => Drive::cosine(
+                value,
+                a.amplitude.unwrap_or(0.0),
+                a.angular_frequency.unwrap_or(0.0),
+            ),
+        },
         dt: a.dt,
         steps: a.steps,
         omega0: a.omega0.clone(),
@@ -122,7 +127,7 @@ pub(crate) fn simulate_scene(a: &SimulateArgs) -> Result<Scene, Failure> {
 pub(crate) fn run(a: SimulateArgs) -> Result<(), Failure> {
     let scene = simulate_scene(&a)?;
     // Checks the scene before any file is created.
-    rollchain_host::run::sim::build(&scene)?;
+    rollchain_host::run::build(&scene)?;
     let csv_error = |path: &Path, e: RunError| {
         let e: Box<dyn std::error::Error> = format!("--csv {}: {e}", path.display()).into();
         Failure::Run(e)

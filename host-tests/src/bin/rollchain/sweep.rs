@@ -5,7 +5,7 @@ use crate::args::progress_bar;
 use crate::args::{cylinders_arg, positive_arg};
 use crate::failure::Failure;
 use clap::{Args, Subcommand};
-use rollchain_host::run::sim::StepperKind;
+use rollchain_host::run::StepperKind;
 use rollchain_host::studies::sweep::{Param, Shard, Spec, Values};
 use std::path::PathBuf;
 pub(crate) const SWEEP_HELP: &str = "An axis A:B:N is N >= 2 values from A to B (both included); at most two flags may be \

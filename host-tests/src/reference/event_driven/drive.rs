@@ -2,7 +2,7 @@
 //! (`integral C = C_0 (t - t_0) + (A / w) (sin w t - sin w t_0)`, units of `m g` and `v_p / g`),
 //! or the fluctuating drive, piecewise linear between its knots.
 
-use crate::run::sim::Scene;
+use crate::run::{Drive, Scene};
 
 /// The drive the solution follows: `C0 + A cos(w t')` (constant for `A = 0`), or the
 /// fluctuating drive, piecewise linear between its knots.
@@ -13,14 +13,26 @@ pub(super) enum Schedule {
 }
 
 impl Schedule {
-    /// The scene's drive.
+    /// The scene's drive, or the parameter the kernel refuses.
     pub(super) fn of(scene: &Scene) -> Result<Self, rollchain::ParamError> {
-        Ok(match scene.drive()? {
-            crate::run::sim::Drive::Fluctuating(r) => Schedule::Random(r),
-            _ => Schedule::Cosine {
-                c0: scene.compression,
-                amp: scene.amplitude,
-                w: scene.angular_frequency,
+        Ok(match (scene.drive, scene.drive.schedule()?) {
+            (_, rollchain::Schedule::Random(r)) => Schedule::Random(r),
+            (
+                Drive::Cosine {
+                    mean,
+                    amplitude,
+                    angular_frequency,
+                },
+                _,
+            ) => Schedule::Cosine {
+                c0: mean,
+                amp: amplitude,
+                w: angular_frequency,
+            },
+            (d, _) => Schedule::Cosine {
+                c0: d.mean(),
+                amp: 0.0,
+                w: 0.0,
             },
         })
     }

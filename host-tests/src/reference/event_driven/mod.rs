@@ -34,7 +34,7 @@ mod events;
 mod states;
 mod trajectory;
 
-use crate::run::sim::Scene;
+use crate::run::Scene;
 use assembly::{Integrator, Modes};
 use drive::Schedule;
 use events::Piece;

@@ -9,7 +9,7 @@
 use super::problems::{problems, steppers, time_steps, Problem};
 use crate::reference::event_driven;
 use crate::reference::event_driven::{ContactId, Trajectory};
-use crate::run::sim::{build, Scene, StepperChoice};
+use crate::run::{build, Scene, StepperChoice};
 use std::time::Instant;
 
 /// The figures of one run.

@@ -1,7 +1,7 @@
 //! The report's problems (the paper's set-ups and harder chains, each with its run length
 //! `t'_end` in units of `v_p / g`), its steppers and its ladder of time steps `dt'`.
 
-use crate::run::sim::{LawChoice, Scene, StepperChoice, StepperKind};
+use crate::run::{Drive, LawChoice, Scene, StepperChoice, StepperKind};
 
 /// One problem of the report: a scene and the length of its run.
 #[derive(Clone, Debug)]
@@ -21,17 +21,16 @@ pub fn problems() -> Vec<Problem> {
     let mut fig5 = Scene::new(1, 0.4, 0.3, 4.0, 0.1, 1);
     fig5.omega0 = vec![-1.0];
     let mut fig8 = Scene::new(4, 0.4, 0.3, 1.58, 0.1, 1);
-    fig8.amplitude = 0.2;
-    fig8.angular_frequency = 0.2;
+    fig8.drive = Drive::cosine(1.58, 0.2, 0.2);
     let mut fig10 = Scene::new(8, 0.2, 0.2, 1.8, 0.1, 1);
-    fig10.amplitude = 0.1;
-    fig10.angular_frequency = 5e-3;
+    fig10.drive = Drive::cosine(1.8, 0.1, 5e-3);
     let mut random = Scene::new(4, 0.4, 0.3, 1.6, 0.1, 1);
-    random.noise = Some(crate::run::sim::Noise {
+    random.drive = Drive::Random {
+        mean: 1.6,
         sigma: 0.1,
         correlation_time: 5.0,
         seed: 3,
-    });
+    };
     vec![
         Problem {
             name: "fig5",

@@ -9,6 +9,7 @@
 //! grid's. With one axis a boundary is a vertical line at the crossing.
 
 use super::{Param, Spec};
+use crate::run::Drive;
 use rayon::prelude::*;
 use std::collections::BTreeMap;
 
@@ -20,8 +21,10 @@ pub type Segment = [(f64, f64); 2];
 /// admissible (it opens: no start from rest).
 pub fn oracle_l1(spec: &Spec, at: &BTreeMap<Param, f64>) -> Option<usize> {
     let mut at_rest = spec.scene(at, 0);
-    at_rest.noise = None;
-    crate::run::sim::build(&at_rest).ok()?.forces().ok()?;
+    at_rest.drive = Drive::Constant {
+        mean: at_rest.drive.mean(),
+    };
+    crate::run::build(&at_rest).ok()?.forces().ok()?;
     let c = crate::reference::oracle::Coefficients {
         mu: at[&Param::Mu],
         mu_plane: at[&Param::MuPlane],

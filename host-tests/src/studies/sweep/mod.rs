@@ -17,7 +17,7 @@ pub mod phase_map;
 pub mod point;
 pub mod table;
 
-use crate::run::sim::{Noise, Scene, StepperChoice};
+use crate::run::{Drive, Scene, StepperChoice};
 use rollchain::Control;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -308,11 +308,14 @@ impl Spec {
         .with_stepper(StepperChoice::Implicit);
         s.mu_wall = get(Param::MuWall);
         s.control = control;
-        s.noise = self.random().then(|| Noise {
-            sigma: get(Param::Noise),
-            correlation_time: get(Param::CorrelationTime),
-            seed,
-        });
+        if self.random() {
+            s.drive = Drive::Random {
+                mean: get(flag),
+                sigma: get(Param::Noise),
+                correlation_time: get(Param::CorrelationTime),
+                seed,
+            };
+        }
         s
     }
 
@@ -372,7 +375,7 @@ impl Spec {
         }
         for p in 0..self.points() {
             let at = self.values_at(p);
-            if let Err(e) = crate::run::sim::build(&self.scene(&at, 0)) {
+            if let Err(e) = crate::run::build(&self.scene(&at, 0)) {
                 return Err(SpecError(format!("{} at {}", e, self.describe(&at))));
             }
         }

@@ -12,14 +12,14 @@
 //!   roll on the plane"), while its transient phase I has one cylinder (`docs/errata.md`, E1).
 //! * A random drive has no steady state: each realisation runs to `t'_end`, and from
 //!   `t'_end / 10` on every step counts towards the time fraction `p(L_1)` of its
-//!   instantaneous `L_1`, the leading cylinders with `omega' > 0.9` (the pattern's
+//!   instantaneous `L_1`, the leading cylinders with `omega' > ROLLING` (0.9) (the pattern's
 //!   threshold); `L_1` is then the most frequent one.
 //! * `N_0`: at the steady state (the force the last step imposed), or its mean over the
 //!   counted steps.
 
 use super::{Param, Spec};
-use crate::run::record::{pattern_of, RunError};
-use crate::run::sim::{build, DynForces};
+use crate::run::record::{pattern_of, RunError, ROLLING};
+use crate::run::{build, DynForces};
 use std::collections::BTreeMap;
 
 /// What one point records.
@@ -50,9 +50,9 @@ pub fn run(spec: &Spec, at: &BTreeMap<Param, f64>) -> Result<Outcome, RunError> 
     }
 }
 
-/// Leading `omega' > 0.9`: the instantaneous `L_1`.
+/// Leading `omega' > ROLLING`: the instantaneous `L_1`.
 fn leading_rolling(omega: &[f64]) -> usize {
-    omega.iter().take_while(|&&w| w > 0.9).count()
+    omega.iter().take_while(|&&w| w > ROLLING).count()
 }
 
 /// A constant drive, from rest until the steady state or `t'_end`.

@@ -13,14 +13,12 @@
 #![no_std]
 
 mod codes;
-mod drive;
 mod storage;
 
 pub use codes::*;
-use drive::Drive;
 use rollchain::{
     Angles, Chain, Constant, Control, Implicit, Model, Oscillating, ParamError, Params, Runtime,
-    Sign, StepError, Stepper, WallFriction,
+    Schedule, Sign, StepError, Stepper, WallFriction,
 };
 use storage::{chain_mut, chain_ref, Record};
 
@@ -31,6 +29,11 @@ pub const CAPACITY: usize = 256;
 /// The largest chain (the feature `capacity-64`).
 #[cfg(feature = "capacity-64")]
 pub const CAPACITY: usize = 64;
+
+/// The drive: the compression `C(t')` (m g), constant or `C + A cos(w t')`, as the kernel's
+/// run-time [`Schedule`] (each arm the kernel's schedule, so the bits are those of
+/// [`Constant`] and [`Oscillating`]).
+type Drive = Schedule<f64>;
 
 type Base<M> = Chain<f64, CAPACITY, Drive, WallFriction<f64>, Angles<f64, CAPACITY>, M, Runtime>;
 
@@ -117,7 +120,7 @@ fn build(
     };
     let n = cylinders as usize;
     let params = Params::with_wall_friction(mu, mu_plane, mu_wall).map_err(refused)?;
-    let drive = Drive::Constant(Constant::new(compression).map_err(refused)?);
+    let drive = Schedule::Constant(Constant::new(compression).map_err(refused)?);
     let chain = Chain::new(params, control, drive, dt).map_err(refused)?;
     let chain = chain.with_length(n).map_err(refused)?.with_angles();
     match stepper {
@@ -185,9 +188,9 @@ pub unsafe extern "C" fn rollchain_chain_drive(
     };
     let mean = with_chain!(&s.chain, c => c.schedule().mean());
     let drive = if amplitude == 0.0 {
-        Constant::new(mean).map(Drive::Constant)
+        Constant::new(mean).map(Schedule::Constant)
     } else {
-        Oscillating::new(mean, amplitude, angular_frequency).map(Drive::Cosine)
+        Oscillating::new(mean, amplitude, angular_frequency).map(Schedule::Cosine)
     };
     let drive = match drive {
         Ok(d) => d,
