@@ -288,23 +288,9 @@ impl<const L: usize> Implicit<L> {
             solve_states(iv, w, m, x, &mut sv.sweep).map_err(|d| d.at(t))?;
             let frozen = if last { None } else { Some(&*frozen) };
             let (c0, c1) = (schedule.at(t), schedule.at(stop));
-            // On a linear piece of the drive the event search needs the states before the
-            // iteration (`m`) beside those after it (`trial`); otherwise it runs on `m`.
             let ramp = knot.is_some() && !last && c0 != c1;
-            let event = if ramp {
-                trial.assign(m, n);
-                implicit_solve(iv, w, trial, x, frozen, sv)?;
-                let found = Ramp { iv, c0, c1, t }.event(w, m, trial, x, frozen, ends, sv)?;
-                m.assign(trial, n);
-                found.map(|(s, hit)| Event::Ramp(s, hit))
-            } else {
-                implicit_solve(iv, w, m, x, frozen, sv)?;
-                match last {
-                    true => None,
-                    false => first_crossing(p, m, w, &x.omega, n)
-                        .map(|(theta, which)| Event::Linear(theta, which)),
-                }
-            };
+            let on_ramp = ramp.then_some((c0, c1, t));
+            let event = m.piece_event(iv, w, (x, trial, frozen, ends, sv), on_ramp, last)?;
             let ends = if ramp { Some(&*ends) } else { None };
             whole &= event.is_none() && ends.is_none() && stop == end;
             if let Some(event) = event {
@@ -353,6 +339,48 @@ impl<const L: usize> Implicit<L> {
             (ctx.dt, start, c),
             n,
         )
+    }
+
+    /// The states on the piece `iv` from the velocities `w`, and the piece's first event. On a
+    /// linear piece of the drive (`ramp`: `C` from `c0` at `t` to `c1`) the event search needs
+    /// the states before the iteration (`self`) beside those after it (`trial`), and `self`
+    /// takes the latter; otherwise the iteration runs on `self` and the event is the first
+    /// zero crossing of a relative velocity (none on the last split, `last`).
+    #[allow(clippy::type_complexity)]
+    #[inline(always)]
+    fn piece_event<F: Float, W: Walls<F>, N: Length>(
+        &mut self,
+        iv: Interval<'_, F, W, N>,
+        w: &[F; L],
+        (x, trial, frozen, ends, sv): (
+            &mut Solution<F, L>,
+            &mut Implicit<L>,
+            Option<&Frozen<L>>,
+            &mut Ends<F, L>,
+            &mut Solver<F, L>,
+        ),
+        ramp: Option<(F, F, F)>,
+        last: bool,
+    ) -> Result<Option<Event<F, L>>, StepError> {
+        let n = within::<L>(iv.ctx.n::<L>());
+        let m = self;
+        Ok(match ramp {
+            Some((c0, c1, t)) => {
+                trial.assign(m, n);
+                implicit_solve(iv, w, trial, x, frozen, sv)?;
+                let found = Ramp { iv, c0, c1, t }.event(w, m, trial, x, frozen, ends, sv)?;
+                m.assign(trial, n);
+                found.map(|(s, hit)| Event::Ramp(s, hit))
+            }
+            None => {
+                implicit_solve(iv, w, m, x, frozen, sv)?;
+                match last {
+                    true => None,
+                    false => first_crossing(iv.ctx.params, m, w, &x.omega, n)
+                        .map(|(theta, which)| Event::Linear(theta, which)),
+                }
+            }
+        })
     }
 }
 
