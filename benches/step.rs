@@ -8,6 +8,7 @@
 //! Scene: `rollchain::floors::bench` (`mu = 0.05`, `mu' = 0.02`, frictionless walls, total
 //! compression `0.02 L + 0.5`, admissible for every L here, so no step takes the error path,
 //! `dt' = 0.01`), from rest and then steady; oscillating adds `0.2 cos(0.1 t')`.
+#![allow(missing_docs)] // `criterion_main!` defines an undocumented `main`
 
 use core::hint::black_box;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};

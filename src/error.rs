@@ -5,6 +5,7 @@ use core::fmt;
 
 /// What is wrong with a parameter value.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum ParamProblem {
     /// NaN or infinite.
     NotFinite,
@@ -103,6 +104,7 @@ impl core::error::Error for ParamError {}
 
 /// A quantity of a step that came out NaN or infinite ([`StepError::NotFinite`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Quantity {
     /// The compression `C(t')` the schedule gave.
     Compression,
@@ -126,6 +128,7 @@ pub enum Quantity {
 
 /// A force solve that is physically inadmissible. The chain's state is left exactly as it was.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum StepError {
     /// A normal force `N_k` (contact `k = 0..=L`, `0` and `L` are the walls) is negative:
     /// the chain would open at that contact.

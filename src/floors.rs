@@ -9,7 +9,7 @@
 //!   the two-ended recurrence `N_i = f_i N_{i-1} + g_i` that the solve runs
 //!   (`crate::Sign`'s pass 2). Everything else in the step is independent across cylinders.
 //!
-//! * [`bench`]: the benches' scene, defined once for every bench that steps it.
+//! * [`bench`](mod@bench): the benches' scene, defined once for every bench that steps it.
 //!
 //! Written like the kernel (no fused multiply-add); the caller hides the inputs from the
 //! optimiser (`core::hint::black_box`).

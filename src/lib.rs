@@ -1,6 +1,4 @@
 #![no_std]
-#![forbid(unsafe_code)]
-#![warn(missing_docs)]
 #![doc = include_str!("../README.md")]
 
 mod chain;

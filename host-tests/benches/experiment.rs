@@ -3,6 +3,7 @@
 //! the phase-transition measurements, without the file output. Target: under 5 s.
 //! `cargo bench -p rollchain-host --bench experiment`; the floor in the same run is the
 //! analysis alone.
+#![allow(missing_docs)] // `criterion_main!` defines an undocumented `main`
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use rollchain_host::experiment::setups::{analyse, simulate, transitions, Name, Setup};

@@ -112,6 +112,7 @@ pub fn digest(case: Case) -> u64 {
 
 /// Number of cases ([`Case::ALL`]), for the Node.js driver and the browser's self-test.
 #[cfg(feature = "std")]
+#[allow(unsafe_code)] // an export for Node.js and the browser: `no_mangle` only
 #[no_mangle]
 pub extern "C" fn cases() -> u32 {
     Case::ALL.len() as u32
@@ -120,6 +121,7 @@ pub extern "C" fn cases() -> u32 {
 /// [`digest`] of the case of index `case`, 0 for an index beyond [`Case::ALL`]; for the
 /// Node.js driver and the browser's self-test.
 #[cfg(feature = "std")]
+#[allow(unsafe_code)] // an export for Node.js and the browser: `no_mangle` only
 #[no_mangle]
 pub extern "C" fn digest_case(case: u32) -> u64 {
     Case::from_index(case).map_or(0, digest)

@@ -51,6 +51,7 @@ pub struct Options {
 
 /// A refused series or option: names it and its value.
 #[derive(Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum AnalysisError {
     /// Too few samples for the estimators.
     #[error("samples: {samples}, need at least {min}")]

@@ -12,6 +12,7 @@ use std::path::Path;
 
 /// Why an angle file was refused: names the row, the column and the value.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum ReadError {
     /// The file could not be read or parsed as CSV.
     #[error("{path}: {message}")]
@@ -177,6 +178,7 @@ impl Units {
 
 /// An output failed: a file or a figure.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum WriteError {
     /// A CSV file.
     #[error(transparent)]

@@ -207,6 +207,7 @@ pub struct Outcome {
 
 /// Why an experiment could not be simulated.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum ExperimentError {
     /// A parameter was refused.
     #[error(transparent)]

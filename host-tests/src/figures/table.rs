@@ -8,6 +8,7 @@ use std::fmt::Write as _;
 
 /// Why a scene could not be reproduced.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum FigureError {
     /// A run failed.
     #[error(transparent)]

@@ -108,6 +108,7 @@ impl<M: Stepper<f64, CAPACITY>> DynChain for Host<M> {
 
 /// Why a scene could not be built.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum BuildError {
     /// A cylinder count `L` outside 1..=256 (as given, so a negative count is named too).
     Cylinders(i64),

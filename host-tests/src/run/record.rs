@@ -49,6 +49,7 @@ pub struct Summary {
 
 /// A run failed: building, stepping or writing.
 #[derive(Debug)]
+#[non_exhaustive]
 pub enum RunError {
     /// Interrupted (the progress callback asked to stop).
     Interrupted,

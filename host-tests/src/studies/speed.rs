@@ -35,10 +35,15 @@ pub const BATCH_NS: f64 = 2e6;
 /// One chain length's figures: medians, ns per step or per floor call.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct Row {
+    /// The chain's length `L`.
     pub cylinders: usize,
+    /// The sign step of `Chain<f64, L>`.
     pub sign_ns: f64,
+    /// The stick-capturing step of `Chain<f64, L>`.
     pub implicit_ns: f64,
+    /// The serial floor ([`floors::serial`]) of `L`, per call.
     pub floor_serial_ns: f64,
+    /// The critical-path floor ([`floors::critical`]) of `L`, per call.
     pub floor_critical_ns: f64,
     /// ns per step of an [`Ensemble`] of [`LANES`] chains (lane `k`'s compression raised by
     /// `0.01 k`).
@@ -55,6 +60,7 @@ pub struct Row {
     /// solve before (`rollchain::ImplicitWork::solves`), at constant compression and under the
     /// random drive.
     pub implicit_reused: f64,
+    /// The same fraction under the random drive.
     pub implicit_random_reused: f64,
 }
 

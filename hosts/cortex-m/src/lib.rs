@@ -3,10 +3,12 @@
 //! no formatting machinery in the footprint images).
 #![no_std]
 
+#[allow(unsafe_code)] // the calibration loop in assembly
 pub mod clock;
 pub mod costs;
 pub mod live;
 pub mod micro;
+#[allow(unsafe_code)] // painting and reading the free RAM below the stack
 pub mod stack;
 
 use cortex_m_semihosting::{debug, hio};

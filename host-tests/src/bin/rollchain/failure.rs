@@ -28,7 +28,7 @@ impl From<BuildError> for Failure {
         Failure::Usage(match e {
             BuildError::Cylinders(_) => format!("--cylinders: {e}"),
             BuildError::Omega0Length { .. } => format!("--omega0: {e}"),
-            BuildError::Param(_) => e.to_string(),
+            _ => e.to_string(),
         })
     }
 }

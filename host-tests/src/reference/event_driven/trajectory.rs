@@ -68,6 +68,7 @@ pub const REST: f64 = 1e-12;
 
 /// Why the event-driven solution ends before its end time.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum EventError {
     /// The linear system of the contact states is singular.
     #[error("singular contact states at t' = {time}")]

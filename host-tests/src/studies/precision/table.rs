@@ -179,6 +179,7 @@ pub fn summary(ms: &[Measurement]) -> String {
 
 /// The report could not be written.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum ReportError {
     /// A file (or the output directory).
     #[error(transparent)]

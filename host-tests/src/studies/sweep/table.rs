@@ -24,6 +24,7 @@ use std::path::{Path, PathBuf};
 
 /// A sweep could not run or its files could not be read or written (exit status 1).
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum SweepError {
     /// A figure could not be drawn or written.
     #[error(transparent)]

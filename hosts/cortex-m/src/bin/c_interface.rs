@@ -14,6 +14,8 @@
 //! Its flash (`footprint.sh`) is the interface with both steppers for every length up to 64.
 #![no_std]
 #![no_main]
+// calls the C interface through its `unsafe extern "C"` functions
+#![allow(unsafe_code)]
 
 use core::sync::atomic::Ordering;
 use rollchain_golden::Case;

@@ -76,6 +76,8 @@ impl Record {
             | StepError::NewtonFails { iterations, time } => at(0, iterations as f64, time),
             StepError::Degenerate { cylinder, time } => at(cylinder, f64::NAN, time),
             StepError::Unstable { dt, time, .. } => at(0, dt, time),
+            // an error of a later kernel: its code says what it is, with no details
+            _ => at(0, f64::NAN, f64::NAN),
         }
     }
     /// Records the error `code` with `record`'s details and returns `code`.
@@ -114,7 +116,8 @@ fn slot(p: *const RollchainChain) -> Result<*const Slot, i32> {
 /// # Safety
 /// `s` points to `SIZE` readable bytes, aligned.
 unsafe fn tag(s: *const Slot) -> u64 {
-    // Volatile: the bytes of a storage never initialised are whatever the caller left there.
+    // SAFETY: `s` points to `SIZE` readable, aligned bytes (the contract above). Volatile: the
+    // bytes of a storage never initialised are whatever the caller left there.
     unsafe { core::ptr::addr_of!((*s).tag).read_volatile() }
 }
 
