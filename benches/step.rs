@@ -17,6 +17,7 @@ use rollchain::{
     Chain, Compression, Constant, Control, Ensemble, Float, Fluctuating, Forces, Implicit,
     Oscillating, Params, Ramp, Regularized, Stepper, WallFriction,
 };
+use rollchain::{CosineDrive, Friction, RandomDrive};
 use std::time::Duration;
 
 /// The benches' scene's compression (`rollchain::floors::bench`) in `F`.
@@ -44,7 +45,12 @@ fn bench_size<F: Float, const L: usize>(cr: &mut Criterion, ty: &str) {
     {
         let mut g = cr.benchmark_group(format!("step/{ty}/oscillating"));
         g.throughput(Throughput::Elements(L as u64));
-        let drive = Oscillating::new(c, F::from_f64(0.2), F::from_f64(0.1)).unwrap();
+        let drive = Oscillating::new(CosineDrive {
+            mean: c,
+            amplitude: F::from_f64(0.2),
+            angular_frequency: F::from_f64(0.1),
+        })
+        .unwrap();
         let mut chain = Chain::<F, L, _>::new(p, Control::Total, drive, dt).unwrap();
         chain.run(2000).unwrap();
         g.bench_function(BenchmarkId::from_parameter(L), |bn| {
@@ -97,8 +103,14 @@ fn bench_floor<F: Float, const L: usize>(
 fn bench_variants(cr: &mut Criterion) {
     const L: usize = 64;
     let p = bench::params::<f64>().unwrap();
-    let pw = Params::<f64, WallFriction<f64>>::with_wall_friction(bench::MU, bench::MU_PLANE, 0.0)
-        .unwrap();
+    let pw = Params::<f64, WallFriction<f64>>::with_wall_friction(
+        Friction {
+            mu: bench::MU,
+            mu_plane: bench::MU_PLANE,
+        },
+        0.0,
+    )
+    .unwrap();
     let c = Constant::new(compression::<f64>(L)).unwrap();
     let mut g = cr.benchmark_group("variants/f64/64");
     g.throughput(Throughput::Elements(L as u64));
@@ -130,13 +142,24 @@ fn bench_variants(cr: &mut Criterion) {
     g.bench_function("wall_friction", |bn| {
         bn.iter(|| black_box(&mut wall).step().unwrap())
     });
-    let osc = Oscillating::new(compression::<f64>(L), 0.0, 0.1).unwrap();
+    let osc = Oscillating::new(CosineDrive {
+        mean: compression::<f64>(L),
+        amplitude: 0.0,
+        angular_frequency: 0.1,
+    })
+    .unwrap();
     let mut cosine = Chain::<f64, L, _>::new(p, Control::Total, osc, bench::DT).unwrap();
     cosine.run(2000).unwrap();
     g.bench_function("cosine_drive", |bn| {
         bn.iter(|| black_box(&mut cosine).step().unwrap())
     });
-    let random = Fluctuating::new(compression::<f64>(L), 0.01, 10.0, 1).unwrap();
+    let random = Fluctuating::new(RandomDrive {
+        mean: compression::<f64>(L),
+        sigma: 0.01,
+        correlation_time: 10.0,
+        seed: 1,
+    })
+    .unwrap();
     let mut noisy = Chain::<f64, L, _>::new(p, Control::Total, random, bench::DT).unwrap();
     noisy.run(2000).unwrap();
     g.bench_function("random_drive", |bn| {
@@ -183,13 +206,23 @@ fn bench_stepper<M: Stepper<f64, L>, const L: usize>(
 /// Per-step cost of the steppers: Fig. 7's chain (L = 4, total 1.6, dt = 0.1) in its steady
 /// hyperstatic +-+- state, and the L = 64 scene of the other groups.
 fn bench_steppers(cr: &mut Criterion) {
-    let fig7 = Params::new(0.4, 0.3).unwrap();
+    let fig7 = Params::new(Friction {
+        mu: 0.4,
+        mu_plane: 0.3,
+    })
+    .unwrap();
     let mut g = cr.benchmark_group("steppers/f64/4");
     bench_stepper::<_, 4>(&mut g, fig7, 1.6, 0.01, rollchain::Sign, 4000);
     bench_stepper::<_, 4>(&mut g, fig7, 1.6, 0.1, Implicit::<4>::default(), 400);
     // The same chain under the random drive 1.6 +- 0.1 (T' = 5): steps split at the drive's
     // knots, with two more solves per piece (the drive's ends) for the exact event location.
-    let random = Fluctuating::new(1.6, 0.1, 5.0, 3).unwrap();
+    let random = Fluctuating::new(RandomDrive {
+        mean: 1.6,
+        sigma: 0.1,
+        correlation_time: 5.0,
+        seed: 3,
+    })
+    .unwrap();
     let mut noisy = Chain::<f64, 4, _>::new(fig7, Control::Total, random, 0.1)
         .unwrap()
         .with_stepper(Implicit::<4>::default());

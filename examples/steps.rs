@@ -7,10 +7,15 @@
 //! step = (total - total at 0 steps) / steps; per cylinder: divide by L). The bench scene:
 //! `mu = 0.05`, `mu' = 0.02`, total `0.02 L + 0.5`, `dt' = 0.01`, from rest.
 use rollchain::{Chain, Compression, Constant, Control, Float, Fluctuating, Implicit, Params};
+use rollchain::{Friction, RandomDrive};
 
 fn run<F: Float, const L: usize>(steps: u64) -> f64 {
     let f = F::from_f64;
-    let p = Params::new(f(0.05), f(0.02)).unwrap();
+    let p = Params::new(Friction {
+        mu: f(0.05),
+        mu_plane: f(0.02),
+    })
+    .unwrap();
     let c = Constant::new(f(L as f64 * 0.02 + 0.5)).unwrap();
     let mut chain = Chain::<F, L>::new(p, Control::Total, c, f(0.01)).unwrap();
     for _ in 0..steps {
@@ -21,7 +26,11 @@ fn run<F: Float, const L: usize>(steps: u64) -> f64 {
 
 /// The stick-capturing step on the scene.
 fn implicit<const L: usize>(steps: u64) -> f64 {
-    let p = Params::new(0.05, 0.02).unwrap();
+    let p = Params::new(Friction {
+        mu: 0.05,
+        mu_plane: 0.02,
+    })
+    .unwrap();
     let c = Constant::new(L as f64 * 0.02 + 0.5).unwrap();
     let mut chain = Chain::<f64, L>::new(p, Control::Total, c, 0.01)
         .unwrap()
@@ -32,7 +41,11 @@ fn implicit<const L: usize>(steps: u64) -> f64 {
 
 /// The scene of `l` cylinders in the storage of 256 (sign, or implicit with the budget of `l`).
 fn runtime(l: usize, steps: u64, implicit: bool) -> Option<f64> {
-    let p = Params::new(0.05, 0.02).unwrap();
+    let p = Params::new(Friction {
+        mu: 0.05,
+        mu_plane: 0.02,
+    })
+    .unwrap();
     let c = Constant::new(l as f64 * 0.02 + 0.5).unwrap();
     let chain = Chain::<f64, 256>::new(p, Control::Total, c, 0.01)
         .unwrap()
@@ -52,8 +65,18 @@ fn runtime(l: usize, steps: u64, implicit: bool) -> Option<f64> {
 
 /// The scene under the random drive (sign, or implicit).
 fn random<const L: usize>(steps: u64, implicit: bool) -> f64 {
-    let p = Params::new(0.05, 0.02).unwrap();
-    let c = Fluctuating::new(L as f64 * 0.02 + 0.5, 0.05, 50.0, 0).unwrap();
+    let p = Params::new(Friction {
+        mu: 0.05,
+        mu_plane: 0.02,
+    })
+    .unwrap();
+    let c = Fluctuating::new(RandomDrive {
+        mean: L as f64 * 0.02 + 0.5,
+        sigma: 0.05,
+        correlation_time: 50.0,
+        seed: 0,
+    })
+    .unwrap();
     let chain = Chain::<f64, L, Fluctuating<f64>>::new(p, Control::Total, c, 0.01).unwrap();
     if implicit {
         let mut chain = chain.with_stepper(Implicit::<L>::default());
@@ -73,7 +96,11 @@ fn sum<S: Compression<f64>, const L: usize>(omega: &[f64; L], s: &S) -> f64 {
 
 /// Eight lanes of the scene in an `Ensemble` (lane k's compression raised by 0.01 k).
 fn ensemble<const L: usize>(steps: u64) -> f64 {
-    let p = [Params::new(0.05, 0.02).unwrap(); 8];
+    let p = [Params::new(Friction {
+        mu: 0.05,
+        mu_plane: 0.02,
+    })
+    .unwrap(); 8];
     let c: [Constant<f64>; 8] =
         core::array::from_fn(|k| Constant::new(L as f64 * 0.02 + 0.5 + 0.01 * k as f64).unwrap());
     let mut e = rollchain::Ensemble::<f64, L, 8>::new(p, Control::Total, c, 0.01).unwrap();

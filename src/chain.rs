@@ -19,8 +19,8 @@ use crate::stepper::Stepper;
 /// A confined chain of `L >= 1` cylinders. `L = 0` does not compile:
 ///
 /// ```compile_fail
-/// use rollchain::{Chain, Constant, Control, Params};
-/// let p = Params::new(0.4, 0.3).unwrap();
+/// use rollchain::{Chain, Constant, Control, Friction, Params};
+/// let p = Params::new(Friction { mu: 0.4, mu_plane: 0.3 }).unwrap();
 /// let _ = Chain::<f64, 0>::new(p, Control::Total, Constant::new(1.0).unwrap(), 0.01);
 /// ```
 ///
@@ -35,8 +35,8 @@ use crate::stepper::Stepper;
 /// [`Chain::into_parts`] gives the model and the state, to step many states over one model.
 ///
 /// ```
-/// use rollchain::{Chain, Constant, Control, Params};
-/// let params = Params::new(0.4, 0.3)?;
+/// use rollchain::{Chain, Constant, Control, Friction, Params};
+/// let params = Params::new(Friction { mu: 0.4, mu_plane: 0.3 })?;
 /// let mut chain = Chain::<f64, 2>::new(params, Control::Total, Constant::new(4.0)?, 0.001)?;
 /// chain.run(1000)?;
 /// // both cylinders spun up at 2 mu' from rest during the first steps
@@ -76,8 +76,8 @@ impl<F: Float, const L: usize, S: Compression<F>, W: Walls<F>> Chain<F, L, S, W,
     /// [`Chain::with_stepper`]).
     ///
     /// ```
-    /// use rollchain::{Chain, Constant, Control, Params};
-    /// let p = Params::new(0.4, 0.3)?;
+    /// use rollchain::{Chain, Constant, Control, Friction, Params};
+    /// let p = Params::new(Friction { mu: 0.4, mu_plane: 0.3 })?;
     /// let c = Constant::new(1.4)?;
     /// // Fig. 7's chain of four, in the storage of 256
     /// let mut a = Chain::<f64, 256>::new(p, Control::Total, c, 0.01)?.with_length(4)?;

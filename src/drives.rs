@@ -144,9 +144,26 @@ pub struct Oscillating<F, T = Libm> {
     trig: T,
 }
 
+/// The parameters of `C(t') = mean + amplitude cos(angular_frequency t')`, by name
+/// ([`Oscillating::new`] checks them).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CosineDrive<F> {
+    /// The mean `C` (finite, units of m g).
+    pub mean: F,
+    /// The amplitude `A` (finite, units of m g).
+    pub amplitude: F,
+    /// The angular frequency `w = 2 pi nu` (finite, `>= 0`, units of g / v_p).
+    pub angular_frequency: F,
+}
+
 impl<F: Float> Oscillating<F> {
-    /// `mean`, `amplitude` (units of m g), `angular_frequency` (>= 0, units of g / v_p); all finite.
-    pub fn new(mean: F, amplitude: F, angular_frequency: F) -> Result<Self, ParamError> {
+    /// The cosine drive of `p` (libm's cosine), or the parameter it refuses.
+    pub fn new(p: CosineDrive<F>) -> Result<Self, ParamError> {
+        let CosineDrive {
+            mean,
+            amplitude,
+            angular_frequency,
+        } = p;
         Ok(Self {
             mean: finite("compression", mean)?,
             amplitude: finite("amplitude", amplitude)?,

@@ -46,9 +46,12 @@ impl<E: core::fmt::Debug + core::fmt::Display> core::error::Error for LaneError<
 /// `K >= 1` chains of `L >= 1` cylinders under the sign ansatz, stepped together.
 ///
 /// ```
-/// use rollchain::{Chain, Constant, Control, Ensemble, Params};
+/// use rollchain::{Chain, Constant, Control, Ensemble, Friction, Params};
 /// // two lanes: two coefficient pairs, two compressions
-/// let p = [Params::new(0.4, 0.3)?, Params::new(0.2, 0.1)?];
+/// let p = [
+///     Params::new(Friction { mu: 0.4, mu_plane: 0.3 })?,
+///     Params::new(Friction { mu: 0.2, mu_plane: 0.1 })?,
+/// ];
 /// let c = [Constant::new(1.6)?, Constant::new(2.0)?];
 /// let mut e = Ensemble::<f64, 4, 2>::new(p, Control::Total, c, 0.01)?;
 /// let mut one = Chain::<f64, 4>::new(p[1], Control::Total, c[1], 0.01)?;

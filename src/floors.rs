@@ -65,7 +65,7 @@ pub mod bench {
     use crate::drives::Constant;
     use crate::error::ParamError;
     use crate::float::Float;
-    use crate::params::{Control, Params};
+    use crate::params::{Control, Friction, Params};
 
     /// Cylinder-cylinder friction `mu`.
     pub const MU: f64 = 0.05;
@@ -81,7 +81,10 @@ pub mod bench {
 
     /// The coefficients in `F`.
     pub fn params<F: Float>() -> Result<Params<F>, ParamError> {
-        Params::new(F::from_f64(MU), F::from_f64(MU_PLANE))
+        Params::new(Friction {
+            mu: F::from_f64(MU),
+            mu_plane: F::from_f64(MU_PLANE),
+        })
     }
 
     /// The scene's chain of `L` cylinders in `F`, at rest.

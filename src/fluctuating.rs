@@ -35,8 +35,13 @@ use rand_xoshiro::SplitMix64;
 /// correlation time `T`, seeded, continuous and piecewise linear between knots.
 ///
 /// ```
-/// use rollchain::{Compression, Fluctuating};
-/// let c = Fluctuating::<f64>::new(1.6, 0.1, 5.0, 7)?;
+/// use rollchain::{Compression, Fluctuating, RandomDrive};
+/// let c = Fluctuating::<f64>::new(RandomDrive {
+///     mean: 1.6,
+///     sigma: 0.1,
+///     correlation_time: 5.0,
+///     seed: 7,
+/// })?;
 /// assert_eq!(c.at(12.5), c.at(12.5)); // a pure function of the seed and the time
 /// assert_eq!(c.knot_spacing(), 5.0 * 4.0 / 3.0);
 /// # Ok::<(), rollchain::ParamError>(())
@@ -59,10 +64,29 @@ pub struct Fluctuating<F> {
 /// `2^-53`: a 53-bit integer times this is a uniform number in `[0, 1)`.
 const UNIT: f64 = 1.0 / 9_007_199_254_740_992.0;
 
+/// The parameters of a stationary random compression, by name ([`Fluctuating::new`] checks
+/// them).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RandomDrive<F> {
+    /// The mean `C` (finite, units of m g).
+    pub mean: F,
+    /// The standard deviation `sigma` (finite, `>= 0`, units of m g).
+    pub sigma: F,
+    /// The correlation time `T = integral_0^inf rho` (finite, `> 0`, units of v_p / g).
+    pub correlation_time: F,
+    /// The seed of the knots (any).
+    pub seed: u64,
+}
+
 impl<F: Float> Fluctuating<F> {
-    /// `mean` (finite, m g), `sigma >= 0` (finite, m g), `correlation_time > 0` (finite,
-    /// reduced time), any `seed`.
-    pub fn new(mean: F, sigma: F, correlation_time: F, seed: u64) -> Result<Self, ParamError> {
+    /// The random drive of `p`, or the parameter it refuses.
+    pub fn new(p: RandomDrive<F>) -> Result<Self, ParamError> {
+        let RandomDrive {
+            mean,
+            sigma,
+            correlation_time,
+            seed,
+        } = p;
         let mean = finite("compression", mean)?;
         let sigma = non_negative("sigma", sigma)?;
         let correlation_time = positive("correlation_time", correlation_time)?;

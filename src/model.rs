@@ -27,8 +27,9 @@ use crate::stepper::{StepContext, Stepper};
 /// beside its [`State`]).
 ///
 /// ```
-/// use rollchain::{Constant, Control, Model, Params, State};
-/// let model = Model::new(Params::new(0.4, 0.3)?, Control::Total, Constant::new(4.0)?, 0.001)?;
+/// use rollchain::{Constant, Control, Friction, Model, Params, State};
+/// let params = Params::new(Friction { mu: 0.4, mu_plane: 0.3 })?;
+/// let model = Model::new(params, Control::Total, Constant::new(4.0)?, 0.001)?;
 /// // two chains of two cylinders over one model, from different starts
 /// let mut a = State::<f64, 2>::new();
 /// let mut b = State::<f64, 2>::new().with_omega([1.0, -1.0])?;
@@ -132,8 +133,9 @@ impl<F: Float, S: Compression<F>, W: Walls<F>> Model<F, S, W> {
     /// and its tables. On error the state is unchanged.
     ///
     /// ```
-    /// use rollchain::{Constant, Control, Model, Params, State};
-    /// let model = Model::new(Params::new(0.4, 0.3)?, Control::Total, Constant::new(1.58)?, 0.015)?;
+    /// use rollchain::{Constant, Control, Friction, Model, Params, State};
+    /// let params = Params::new(Friction { mu: 0.4, mu_plane: 0.3 })?;
+    /// let model = Model::new(params, Control::Total, Constant::new(1.58)?, 0.015)?;
     /// let mut live = State::<f32, 4>::new();
     /// for sample in [1.5, 1.6, 1.55] {
     ///     model.step_with(&mut live, &Constant::new(sample)?)?;

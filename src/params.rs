@@ -192,23 +192,34 @@ pub struct Params<F: Float, W: Walls<F> = Frictionless> {
     pub(crate) single: Recurrence<F>,
 }
 
+/// The friction coefficients between cylinders and on the plane, by name (dimensionless;
+/// [`Params::new`] checks them).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Friction<F> {
+    /// Cylinder-cylinder friction `mu` (finite, `>= 0`).
+    pub mu: F,
+    /// Cylinder-plane friction `mu'` (finite, `>= 0`, `mu mu' < 1`).
+    pub mu_plane: F,
+}
+
 impl<F: Float> Params<F, Frictionless> {
     /// Frictionless walls (`mu'' = 0`), the paper's case.
-    pub fn new(mu: F, mu_plane: F) -> Result<Self, ParamError> {
-        Params::with_walls(mu, mu_plane, Frictionless)
+    pub fn new(friction: Friction<F>) -> Result<Self, ParamError> {
+        Params::with_walls(friction, Frictionless)
     }
 }
 
 impl<F: Float> Params<F, WallFriction<F>> {
-    /// Walls with Coulomb friction `mu_wall` (`mu''`).
-    pub fn with_wall_friction(mu: F, mu_plane: F, mu_wall: F) -> Result<Self, ParamError> {
-        Params::with_walls(mu, mu_plane, WallFriction::new(mu_wall)?)
+    /// Walls with Coulomb friction `mu_wall` (`mu''`, finite, `>= 0`, `mu'' mu' < 1`).
+    pub fn with_wall_friction(friction: Friction<F>, mu_wall: F) -> Result<Self, ParamError> {
+        Params::with_walls(friction, WallFriction::new(mu_wall)?)
     }
 }
 
 impl<F: Float, W: Walls<F>> Params<F, W> {
     /// Any wall type.
-    pub fn with_walls(mu: F, mu_plane: F, walls: W) -> Result<Self, ParamError> {
+    pub fn with_walls(friction: Friction<F>, walls: W) -> Result<Self, ParamError> {
+        let Friction { mu, mu_plane } = friction;
         let mu = non_negative("mu", mu)?;
         let mu_plane = non_negative("mu_plane", mu_plane)?;
         let mu_wall = non_negative("mu_wall", walls.mu_wall())?;

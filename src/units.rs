@@ -29,9 +29,28 @@ impl SiScales<f64> {
     };
 }
 
+/// The rig's four scales, by name ([`SiScales::new`] checks them: all finite and positive).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rig<F> {
+    /// Cylinder radius `R` (m).
+    pub radius: F,
+    /// Cylinder mass `m` (kg).
+    pub mass: F,
+    /// Gravity `g` (m/s^2).
+    pub gravity: F,
+    /// Plane speed `v_p` (m/s).
+    pub plane_speed: F,
+}
+
 impl<F: Float> SiScales<F> {
-    /// All four scales finite and positive.
-    pub fn new(radius: F, mass: F, gravity: F, plane_speed: F) -> Result<Self, ParamError> {
+    /// The scales of the rig `r`, or the one it refuses.
+    pub fn new(r: Rig<F>) -> Result<Self, ParamError> {
+        let Rig {
+            radius,
+            mass,
+            gravity,
+            plane_speed,
+        } = r;
         Ok(Self {
             radius: positive("radius", radius)?,
             mass: positive("mass", mass)?,

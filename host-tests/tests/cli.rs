@@ -4,6 +4,7 @@
 //! goes through symbolic links or to standard output; options that would do nothing are
 //! refused.
 
+use rollchain::RandomDrive;
 mod common;
 use common::tolerance;
 use std::process::Command;
@@ -161,7 +162,13 @@ fn simulate_with_the_random_drive() {
         "kind": "random", "mean": 1.4, "sigma": 0.05, "correlation_time": 2.0, "seed": 11
     });
     assert_eq!(v["drive"], expected);
-    let kernel = rollchain::Fluctuating::<f64>::new(1.4, 0.05, 2.0, 11).unwrap();
+    let kernel = rollchain::Fluctuating::<f64>::new(RandomDrive {
+        mean: 1.4,
+        sigma: 0.05,
+        correlation_time: 2.0,
+        seed: 11,
+    })
+    .unwrap();
     let text = std::fs::read_to_string(&csv).unwrap();
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();

@@ -8,6 +8,7 @@ use proptest::prelude::*;
 use rollchain::{
     Chain, Control, Ensemble, Float, Oscillating, Params, StepError, WallFriction, Walls,
 };
+use rollchain::{CosineDrive, Friction};
 
 /// Lanes per ensemble in the test.
 const K: usize = 4;
@@ -57,7 +58,12 @@ fn compare<F: Float, const L: usize, W: Walls<F>>(
     // scenes stay admissible for the whole run and some do not)
     let drive = |l: &Lane| {
         let mean = l.mean + 1.1 * L as f64 * l.mu_plane;
-        Oscillating::new(f(mean), f(l.swing * mean), f(0.9)).unwrap()
+        Oscillating::new(CosineDrive {
+            mean: f(mean),
+            amplitude: f(l.swing * mean),
+            angular_frequency: f(0.9),
+        })
+        .unwrap()
     };
     let schedules: [Oscillating<F>; K] = core::array::from_fn(|k| drive(&lanes[k]));
     let spins: [[F; L]; K] =
@@ -114,12 +120,24 @@ fn scene<F: Float, const L: usize>(
     if walls {
         let p: [Params<F, WallFriction<F>>; K] = core::array::from_fn(|k| {
             let l = &lanes[k];
-            Params::with_wall_friction(f(l.mu), f(l.mu_plane), f(l.mu_wall)).unwrap()
+            Params::with_wall_friction(
+                Friction {
+                    mu: f(l.mu),
+                    mu_plane: f(l.mu_plane),
+                },
+                f(l.mu_wall),
+            )
+            .unwrap()
         });
         compare::<F, L, _>(p, lanes, control, dt, steps)
     } else {
-        let p: [Params<F>; K] =
-            core::array::from_fn(|k| Params::new(f(lanes[k].mu), f(lanes[k].mu_plane)).unwrap());
+        let p: [Params<F>; K] = core::array::from_fn(|k| {
+            Params::new(Friction {
+                mu: f(lanes[k].mu),
+                mu_plane: f(lanes[k].mu_plane),
+            })
+            .unwrap()
+        });
         compare::<F, L, _>(p, lanes, control, dt, steps)
     }
 }
@@ -166,7 +184,11 @@ proptest! {
 /// A non-finite initial spin is refused with its lane and cylinder, and nothing changes.
 #[test]
 fn non_finite_spins_are_refused_by_lane() {
-    let p = [Params::new(0.4, 0.3).unwrap(); 2];
+    let p = [Params::new(Friction {
+        mu: 0.4,
+        mu_plane: 0.3,
+    })
+    .unwrap(); 2];
     let c = [rollchain::Constant::new(1.6).unwrap(); 2];
     let mut e = Ensemble::<f64, 3, 2>::new(p, Control::Total, c, 0.01).unwrap();
     let err = e

@@ -3,6 +3,7 @@
 //! `rho(tau) = (3/2) B3(tau / h)` within their statistical errors; the correlation time as
 //! the integral of `rho`; bit reproducibility and the exact step mean.
 
+use rollchain::RandomDrive;
 mod common;
 use common::tolerance;
 use rollchain::{Compression, Fluctuating};
@@ -37,7 +38,13 @@ fn simpson(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> f64 {
 /// `[0, h]` and `[h, 2 h]`, so Simpson's rule on those pieces is exact to round-off.
 #[test]
 fn documented_autocorrelation_integrates_to_the_correlation_time() {
-    let c = Fluctuating::<f64>::new(1.0, 0.1, 3.0, 1).unwrap();
+    let c = Fluctuating::<f64>::new(RandomDrive {
+        mean: 1.0,
+        sigma: 0.1,
+        correlation_time: 3.0,
+        seed: 1,
+    })
+    .unwrap();
     let h = c.knot_spacing();
     assert_eq!(h, 4.0 * 3.0 / 3.0);
     let integral = simpson(|t| rho(t, h), 0.0, h, 2) + simpson(|t| rho(t, h), h, 2.0 * h, 2);
@@ -61,7 +68,13 @@ fn documented_autocorrelation_integrates_to_the_correlation_time() {
 #[test]
 fn sample_statistics_match_the_documented_process() {
     let (mean, sigma, t_corr) = (1.6, 0.2, 3.0);
-    let c = Fluctuating::<f64>::new(mean, sigma, t_corr, 42).unwrap();
+    let c = Fluctuating::<f64>::new(RandomDrive {
+        mean,
+        sigma,
+        correlation_time: t_corr,
+        seed: 42,
+    })
+    .unwrap();
     // the documented knot spacing, from T alone
     let h = 4.0 * t_corr / 3.0;
     let dt = h / std::f64::consts::PI; // incommensurate with h
@@ -102,9 +115,27 @@ fn sample_statistics_match_the_documented_process() {
 /// gives another drive; f32 is the f64 drive rounded once.
 #[test]
 fn drive_is_a_pure_function_of_seed_and_time() {
-    let a = Fluctuating::<f64>::new(1.6, 0.2, 3.0, 42).unwrap();
-    let b = Fluctuating::<f64>::new(1.6, 0.2, 3.0, 42).unwrap();
-    let other = Fluctuating::<f64>::new(1.6, 0.2, 3.0, 43).unwrap();
+    let a = Fluctuating::<f64>::new(RandomDrive {
+        mean: 1.6,
+        sigma: 0.2,
+        correlation_time: 3.0,
+        seed: 42,
+    })
+    .unwrap();
+    let b = Fluctuating::<f64>::new(RandomDrive {
+        mean: 1.6,
+        sigma: 0.2,
+        correlation_time: 3.0,
+        seed: 42,
+    })
+    .unwrap();
+    let other = Fluctuating::<f64>::new(RandomDrive {
+        mean: 1.6,
+        sigma: 0.2,
+        correlation_time: 3.0,
+        seed: 43,
+    })
+    .unwrap();
     let times: Vec<f64> = (0..2000).map(|i| i as f64 * 0.37).collect();
     let forwards: Vec<u64> = times.iter().map(|&t| a.at(t).to_bits()).collect();
     let backwards: Vec<u64> = times.iter().rev().map(|&t| b.at(t).to_bits()).collect();
@@ -115,8 +146,20 @@ fn drive_is_a_pure_function_of_seed_and_time() {
         "seeds 42 and 43 agree at {} times",
         2000 - differ
     );
-    let single = Fluctuating::<f32>::new(1.6f32, 0.2, 3.0, 42).unwrap();
-    let wide = Fluctuating::<f64>::new(1.6f32 as f64, 0.2f32 as f64, 3.0, 42).unwrap();
+    let single = Fluctuating::<f32>::new(RandomDrive {
+        mean: 1.6f32,
+        sigma: 0.2,
+        correlation_time: 3.0,
+        seed: 42,
+    })
+    .unwrap();
+    let wide = Fluctuating::<f64>::new(RandomDrive {
+        mean: 1.6f32 as f64,
+        sigma: 0.2f32 as f64,
+        correlation_time: 3.0,
+        seed: 42,
+    })
+    .unwrap();
     for i in 0..2000 {
         let t = i as f32 * 0.37;
         assert_eq!(single.at(t), wide.at(t as f64) as f32, "t' = {t}");
@@ -129,7 +172,13 @@ fn drive_is_a_pure_function_of_seed_and_time() {
 /// `mean + 4 sigma_k`.
 #[test]
 fn drive_interpolates_its_knots_and_its_mean_is_exact() {
-    let c = Fluctuating::<f64>::new(1.6, 0.2, 3.0, 9).unwrap();
+    let c = Fluctuating::<f64>::new(RandomDrive {
+        mean: 1.6,
+        sigma: 0.2,
+        correlation_time: 3.0,
+        seed: 9,
+    })
+    .unwrap();
     let scale = 1.6 + 4.0 * 0.2 * 1.5f64.sqrt();
     for k in 0..50 {
         let (t0, t1) = (c.knot_time(k), c.knot_time(k + 1));
@@ -181,13 +230,37 @@ fn integral_from_knots(c: &Fluctuating<f64>, t0: f64, t1: f64) -> (f64, u64) {
 /// Bad parameters are typed errors naming the parameter.
 #[test]
 fn fluctuating_parameters_are_checked() {
-    let e = Fluctuating::<f64>::new(1.0, -0.1, 3.0, 0).unwrap_err();
+    let e = Fluctuating::<f64>::new(RandomDrive {
+        mean: 1.0,
+        sigma: -0.1,
+        correlation_time: 3.0,
+        seed: 0,
+    })
+    .unwrap_err();
     assert_eq!(e.name, "sigma");
-    let e = Fluctuating::<f64>::new(1.0, 0.1, 0.0, 0).unwrap_err();
+    let e = Fluctuating::<f64>::new(RandomDrive {
+        mean: 1.0,
+        sigma: 0.1,
+        correlation_time: 0.0,
+        seed: 0,
+    })
+    .unwrap_err();
     assert_eq!(e.name, "correlation_time");
-    let e = Fluctuating::<f64>::new(1.0, 0.1, f64::MAX, 0).unwrap_err();
+    let e = Fluctuating::<f64>::new(RandomDrive {
+        mean: 1.0,
+        sigma: 0.1,
+        correlation_time: f64::MAX,
+        seed: 0,
+    })
+    .unwrap_err();
     assert_eq!((e.name, e.value), ("correlation_time", f64::MAX));
-    let e = Fluctuating::<f64>::new(f64::NAN, 0.1, 1.0, 0).unwrap_err();
+    let e = Fluctuating::<f64>::new(RandomDrive {
+        mean: f64::NAN,
+        sigma: 0.1,
+        correlation_time: 1.0,
+        seed: 0,
+    })
+    .unwrap_err();
     assert_eq!(e.name, "compression");
 }
 
@@ -213,7 +286,13 @@ fn one_cylinder_under_the_random_drive_is_exact_between_events() {
         correlation_time,
         seed: 5,
     };
-    let drive = Fluctuating::<f64>::new(1.0, sigma, correlation_time, 5).unwrap();
+    let drive = Fluctuating::<f64>::new(RandomDrive {
+        mean: 1.0,
+        sigma,
+        correlation_time,
+        seed: 5,
+    })
+    .unwrap();
     let a =
         |c: f64| rollchain_host::reference::oracle::one_cylinder_accel(mu_plane, mu_wall, c, -1.0);
     let exact =

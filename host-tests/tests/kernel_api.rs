@@ -1,6 +1,7 @@
 //! The kernel's contract: typed errors that leave the state untouched, exact time and angles,
 //! zero-cost variants that compute the same bits, f32 against f64.
 
+use rollchain::{CosineDrive, Friction, Rig};
 mod common;
 use common::tolerance;
 use rollchain::{
@@ -10,29 +11,63 @@ use rollchain::{
 
 #[test]
 fn parameters_are_validated_with_name_and_value() {
-    let e = Params::new(-0.1, 0.3).unwrap_err();
+    let e = Params::new(Friction {
+        mu: -0.1,
+        mu_plane: 0.3,
+    })
+    .unwrap_err();
     assert_eq!(
         (e.name, e.value, e.problem),
         ("mu", -0.1, ParamProblem::Negative)
     );
-    let e = Params::new(0.4, f64::NAN).unwrap_err();
+    let e = Params::new(Friction {
+        mu: 0.4,
+        mu_plane: f64::NAN,
+    })
+    .unwrap_err();
     assert_eq!((e.name, e.problem), ("mu_plane", ParamProblem::NotFinite));
-    let e = Params::new(2.0, 0.5).unwrap_err();
+    let e = Params::new(Friction {
+        mu: 2.0,
+        mu_plane: 0.5,
+    })
+    .unwrap_err();
     assert_eq!(
         (e.name, e.value, e.problem),
         ("mu * mu_plane", 1.0, ParamProblem::Singular)
     );
-    let e = Params::with_wall_friction(0.4, 0.5, 2.5).unwrap_err();
+    let e = Params::with_wall_friction(
+        Friction {
+            mu: 0.4,
+            mu_plane: 0.5,
+        },
+        2.5,
+    )
+    .unwrap_err();
     assert_eq!(
         (e.name, e.value, e.problem),
         ("mu_wall * mu_plane", 1.25, ParamProblem::Singular)
     );
-    let e = Params::with_wall_friction(0.4, 0.5, f64::INFINITY).unwrap_err();
+    let e = Params::with_wall_friction(
+        Friction {
+            mu: 0.4,
+            mu_plane: 0.5,
+        },
+        f64::INFINITY,
+    )
+    .unwrap_err();
     assert_eq!((e.name, e.problem), ("mu_wall", ParamProblem::NotFinite));
     assert!(e.to_string().contains("mu_wall"));
     // just below the singular limit is accepted
-    assert!(Params::new(1.99, 0.5).is_ok());
-    let p = Params::new(0.4, 0.3).unwrap();
+    assert!(Params::new(Friction {
+        mu: 1.99,
+        mu_plane: 0.5
+    })
+    .is_ok());
+    let p = Params::new(Friction {
+        mu: 0.4,
+        mu_plane: 0.3,
+    })
+    .unwrap();
     for dt in [0.0, -1.0, f64::NAN] {
         let e =
             Chain::<f64, 2>::new(p, Control::Total, Constant::new(1.0).unwrap(), dt).unwrap_err();
@@ -40,7 +75,12 @@ fn parameters_are_validated_with_name_and_value() {
     }
     let e = Constant::new(f64::NAN).unwrap_err();
     assert_eq!(e.name, "compression");
-    let e = Oscillating::new(1.0, 0.2, -1.0).unwrap_err();
+    let e = Oscillating::new(CosineDrive {
+        mean: 1.0,
+        amplitude: 0.2,
+        angular_frequency: -1.0,
+    })
+    .unwrap_err();
     assert_eq!(
         (e.name, e.problem),
         ("angular_frequency", ParamProblem::Negative)
@@ -59,7 +99,13 @@ fn parameters_are_validated_with_name_and_value() {
         &[0.0; 3],
         "a rejected omega leaves the chain unchanged"
     );
-    let e = SiScales::new(0.0125, 0.0561, 0.0, 75e-6).unwrap_err();
+    let e = SiScales::new(Rig {
+        radius: 0.0125,
+        mass: 0.0561,
+        gravity: 0.0,
+        plane_speed: 75e-6,
+    })
+    .unwrap_err();
     assert_eq!(e.name, "gravity");
 }
 
@@ -69,7 +115,11 @@ fn parameters_are_validated_with_name_and_value() {
 /// failed step changes nothing.
 #[test]
 fn failed_step_names_the_contact_and_leaves_the_state_untouched() {
-    let p = Params::new(0.4, 0.3).unwrap();
+    let p = Params::new(Friction {
+        mu: 0.4,
+        mu_plane: 0.3,
+    })
+    .unwrap();
     let mut chain = Chain::<f64, 1>::new(p, Control::Left, Constant::new(0.2).unwrap(), 0.01)
         .unwrap()
         .with_omega([0.95])
@@ -111,7 +161,11 @@ fn failed_step_names_the_contact_and_leaves_the_state_untouched() {
 /// with total control gives N_0 = (C - L mu') / 2.
 #[test]
 fn inadmissible_compression_is_reported_at_the_first_step() {
-    let p = Params::new(0.4, 0.3).unwrap();
+    let p = Params::new(Friction {
+        mu: 0.4,
+        mu_plane: 0.3,
+    })
+    .unwrap();
     let mut chain =
         Chain::<f64, 4>::new(p, Control::Total, Constant::new(0.5).unwrap(), 0.01).unwrap();
     match chain.step() {
@@ -156,9 +210,25 @@ fn inadmissible_compression_is_reported_at_the_first_step() {
 /// Frictionless walls by type and WallFriction(0) by value compute the same bits.
 #[test]
 fn frictionless_type_equals_zero_wall_friction_bitwise() {
-    let a = Params::new(0.4, 0.3).unwrap();
-    let b = Params::with_wall_friction(0.4, 0.3, 0.0).unwrap();
-    let drive = Oscillating::new(1.58, 0.2, 0.2).unwrap();
+    let a = Params::new(Friction {
+        mu: 0.4,
+        mu_plane: 0.3,
+    })
+    .unwrap();
+    let b = Params::with_wall_friction(
+        Friction {
+            mu: 0.4,
+            mu_plane: 0.3,
+        },
+        0.0,
+    )
+    .unwrap();
+    let drive = Oscillating::new(CosineDrive {
+        mean: 1.58,
+        amplitude: 0.2,
+        angular_frequency: 0.2,
+    })
+    .unwrap();
     let mut x = Chain::<f64, 4, _, Frictionless>::new(a, Control::Total, drive, 0.015)
         .unwrap()
         .with_angles();
@@ -178,7 +248,11 @@ fn frictionless_type_equals_zero_wall_friction_bitwise() {
 /// Observing forces or keeping angles does not change the trajectory.
 #[test]
 fn observation_does_not_change_the_trajectory() {
-    let p = Params::new(0.4, 0.3).unwrap();
+    let p = Params::new(Friction {
+        mu: 0.4,
+        mu_plane: 0.3,
+    })
+    .unwrap();
     let c = Constant::new(1.4).unwrap();
     let mut x = Chain::<f64, 4>::new(p, Control::Total, c, 0.01).unwrap();
     let mut y = Chain::<f64, 4>::new(p, Control::Total, c, 0.01)
@@ -198,7 +272,11 @@ fn observation_does_not_change_the_trajectory() {
 /// theta' = omega0 t + mu' t^2, and the time is n dt with a single rounding.
 #[test]
 fn angles_and_time_are_exact_under_constant_acceleration() {
-    let p = Params::new(0.4, 0.3).unwrap();
+    let p = Params::new(Friction {
+        mu: 0.4,
+        mu_plane: 0.3,
+    })
+    .unwrap();
     let mut chain = Chain::<f64, 1>::new(p, Control::Total, Constant::new(4.0).unwrap(), 0.001)
         .unwrap()
         .with_omega([-1.0])
@@ -244,7 +322,11 @@ fn piecewise_linear_schedule_interpolates_and_holds() {
     assert_eq!(one.at(0.0), 2.0);
     assert_eq!(one.at(9.0), 2.0);
     // used as a drive: the chain's compression follows it
-    let p = Params::new(0.4, 0.3).unwrap();
+    let p = Params::new(Friction {
+        mu: 0.4,
+        mu_plane: 0.3,
+    })
+    .unwrap();
     let mut chain = Chain::<f64, 4, _>::new(p, Control::Total, s, 0.01).unwrap();
     let mut f = Forces::default();
     for _ in 0..1500 {
@@ -258,7 +340,11 @@ fn piecewise_linear_schedule_interpolates_and_holds() {
 #[test]
 fn f32_reproduces_fig7() {
     for (c, pattern) in [(1.4f32, "++-+"), (1.6, "+-+-")] {
-        let p = Params::<f32>::new(0.4, 0.3).unwrap();
+        let p = Params::<f32>::new(Friction {
+            mu: 0.4,
+            mu_plane: 0.3,
+        })
+        .unwrap();
         let mut chain =
             Chain::<f32, 4>::new(p, Control::Total, Constant::new(c).unwrap(), 0.01).unwrap();
         let mut mean = [0.0f64; 4];
@@ -337,7 +423,11 @@ fn trajectory_matches_the_dense_reference() {
 /// cylinder off within the first steps (a `ChatterLiftOff`: the sticking forces are admissible).
 #[test]
 fn failed_step_leaves_a_long_chain_untouched() {
-    let p = Params::new(0.2, 0.2).unwrap();
+    let p = Params::new(Friction {
+        mu: 0.2,
+        mu_plane: 0.2,
+    })
+    .unwrap();
     let mut chain = Chain::<f64, 16>::new(p, Control::Total, Constant::new(3.6).unwrap(), 0.01)
         .unwrap()
         .with_angles();
@@ -364,7 +454,11 @@ fn failed_step_leaves_a_long_chain_untouched() {
 #[test]
 fn overflowing_angles_are_refused_and_leave_the_state_untouched() {
     fn check<const L: usize>() {
-        let p = Params::new(0.4, 0.3).unwrap();
+        let p = Params::new(Friction {
+            mu: 0.4,
+            mu_plane: 0.3,
+        })
+        .unwrap();
         let c = Constant::new(L as f64 * 0.3 + 2.0).unwrap();
         let mut chain = Chain::<f64, L>::new(p, Control::Total, c, 1e154)
             .unwrap()
@@ -391,7 +485,11 @@ fn overflowing_angles_are_refused_and_leave_the_state_untouched() {
     check::<16>();
     // Without angles, the time `n dt` is what overflows: at dt = 1e307 the 18th step would end
     // at 1.8e308 > f64::MAX (omega' stays near dt a ~ 1e307, finite).
-    let p = Params::new(0.4, 0.3).unwrap();
+    let p = Params::new(Friction {
+        mu: 0.4,
+        mu_plane: 0.3,
+    })
+    .unwrap();
     let mut chain =
         Chain::<f64, 1>::new(p, Control::Total, Constant::new(4.0).unwrap(), 1e307).unwrap();
     chain.run(17).unwrap();
@@ -440,7 +538,11 @@ fn error_messages_are_readable() {
         time: 0.0,
     };
     assert!(e.to_string().contains("mu' = 1"), "{e}");
-    let e = Params::new(0.4, 1e20).unwrap_err();
+    let e = Params::new(Friction {
+        mu: 0.4,
+        mu_plane: 1e20,
+    })
+    .unwrap_err();
     assert!(e.to_string().contains("= 4e19 "), "{e}");
 }
 
@@ -453,7 +555,14 @@ fn error_messages_are_readable() {
 #[test]
 fn force_accessors_satisfy_the_balance_laws() {
     let c = 1.6;
-    let p = Params::with_wall_friction(0.4, 0.3, 0.2).unwrap();
+    let p = Params::with_wall_friction(
+        Friction {
+            mu: 0.4,
+            mu_plane: 0.3,
+        },
+        0.2,
+    )
+    .unwrap();
     let drive = Constant::new(c).unwrap();
     let mut chain =
         Chain::<f64, 4, _, WallFriction<f64>>::new(p, Control::Total, drive, 0.01).unwrap();
@@ -629,7 +738,11 @@ fn unit_sign_is_sgn_bit_for_bit() {
 #[test]
 fn overflowing_velocities_with_admissible_forces_are_refused() {
     fn check<const L: usize>() {
-        let p = Params::new(0.4, 0.3).unwrap();
+        let p = Params::new(Friction {
+            mu: 0.4,
+            mu_plane: 0.3,
+        })
+        .unwrap();
         let c = Constant::new(L as f64 * 0.3 + 2.0).unwrap();
         let mut chain = Chain::<f64, L>::new(p, Control::Total, c, f64::MAX).unwrap();
         let w = *chain.omega();
@@ -647,7 +760,11 @@ fn overflowing_velocities_with_admissible_forces_are_refused() {
     check::<2>();
     check::<16>();
     // the ensemble's lanes take the same test: lane 0 fails first, nothing moves
-    let p = [Params::new(0.4, 0.3).unwrap(); 2];
+    let p = [Params::new(Friction {
+        mu: 0.4,
+        mu_plane: 0.3,
+    })
+    .unwrap(); 2];
     let c = [Constant::new(2.6).unwrap(); 2];
     let mut lanes = rollchain::Ensemble::<f64, 2, 2>::new(p, Control::Total, c, f64::MAX).unwrap();
     let e = lanes.step().unwrap_err();

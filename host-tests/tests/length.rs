@@ -9,6 +9,7 @@ use rollchain::{
     Angles, Chain, Compression, Constant, Control, Float, Forces, Implicit, Oscillating, Params,
     PiecewiseLinear, Regularized, Runtime, Sign, StepError, Stepper, Tanh, WallFriction, Walls,
 };
+use rollchain::{CosineDrive, Friction};
 
 mod common;
 
@@ -170,7 +171,12 @@ fn with_drive<F: Float, W: Walls<F>>(
             n,
             which,
             s,
-            Oscillating::new(f(c), f(0.3 * c), f(0.7)).expect("ok"),
+            Oscillating::new(CosineDrive {
+                mean: f(c),
+                amplitude: f(0.3 * c),
+                angular_frequency: f(0.7),
+            })
+            .expect("ok"),
         ),
         _ => {
             let times = [f(0.0), f(3.0), f(7.0), f(12.0)];
@@ -204,11 +210,22 @@ fn scene<F: Float>(
     };
     let at = (n, which, drive);
     if mu_wall == 0.0 {
-        let params = Params::new(f(mu), f(mu_plane)).expect("valid");
+        let params = Params::new(Friction {
+            mu: f(mu),
+            mu_plane: f(mu_plane),
+        })
+        .expect("valid");
         with_walls(params, (control, c), dt, omega0, at)
     } else {
         let walls = WallFriction::new(f(mu_wall)).expect("valid");
-        let params = Params::with_walls(f(mu), f(mu_plane), walls).expect("valid");
+        let params = Params::with_walls(
+            Friction {
+                mu: f(mu),
+                mu_plane: f(mu_plane),
+            },
+            walls,
+        )
+        .expect("valid");
         with_walls(params, (control, c), dt, omega0, at)
     }
 }
@@ -269,7 +286,11 @@ proptest! {
 /// Out of the capacity: a typed error that names the parameter and the value.
 #[test]
 fn lengths_outside_the_capacity_are_refused() {
-    let p = Params::new(0.4, 0.3).expect("valid");
+    let p = Params::new(Friction {
+        mu: 0.4,
+        mu_plane: 0.3,
+    })
+    .expect("valid");
     let make = || Chain::<f64, 4>::new(p, Control::Total, Constant::new(2.0).unwrap(), 0.01);
     for n in [0, 5, usize::MAX] {
         let e = make().unwrap().with_length(n).unwrap_err();

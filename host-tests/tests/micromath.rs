@@ -5,6 +5,7 @@
 //! step mean `C0 + A cos(w tm) sinc(w h)` by at most `0.002 A` plus the sinc's error, which the
 //! Taylor branch keeps below 1e-8 for the small `w h` of a step.
 
+use rollchain::CosineDrive;
 use rollchain::{Compression, Micromath, Oscillating};
 
 const A: f32 = 0.2;
@@ -13,7 +14,12 @@ const A: f32 = 0.2;
 const BOUND: f32 = 0.002 * A + 1e-6;
 
 fn drives() -> (Oscillating<f32>, Oscillating<f32, Micromath>) {
-    let libm = Oscillating::new(1.58f32, A, 0.2).unwrap();
+    let libm = Oscillating::new(CosineDrive {
+        mean: 1.58f32,
+        amplitude: A,
+        angular_frequency: 0.2,
+    })
+    .unwrap();
     (libm, libm.with_trig::<Micromath>())
 }
 

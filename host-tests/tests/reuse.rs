@@ -10,6 +10,7 @@ use rollchain::{
     Angles, Chain, Compression, Constant, Control, Fluctuating, Forces, Implicit, Params, Runtime,
     StepError, WallFriction,
 };
+use rollchain::{Friction, RandomDrive};
 
 /// The capacity of the chains.
 const CAP: usize = 24;
@@ -66,7 +67,7 @@ fn chain<S: Compression<f64>>(
     dt: f64,
     omega0: &[f64],
 ) -> Held<S> {
-    let p = Params::with_wall_friction(mu, mu_plane, mu_wall).unwrap();
+    let p = Params::with_wall_friction(Friction { mu, mu_plane }, mu_wall).unwrap();
     let control = if left { Control::Left } else { Control::Total };
     let mut c = Chain::<f64, CAP, S, WallFriction<f64>>::new(p, control, drive, dt)
         .and_then(|c| c.with_length(n))
@@ -135,7 +136,7 @@ proptest! {
     ) {
         let omega0 = start(kind, &r);
         let mean = confinement(n, mu_plane, extra);
-        let drive = Fluctuating::new(mean, sigma * mean, t, seed).unwrap();
+        let drive = Fluctuating::new(RandomDrive { mean, sigma: sigma * mean, correlation_time: t, seed }).unwrap();
         pair(chain((n, mu, mu_plane, mu_wall), left, drive, dt, &omega0), 300)?;
     }
 }
@@ -149,7 +150,13 @@ fn the_common_step_reuses_the_sweep() {
     let omega0 = [0.0; CAP];
     let c = Constant::new(0.02 * n as f64 + 0.5).unwrap();
     let (_, constant) = pair(chain(base, false, c, 0.01, &omega0), 3000).unwrap();
-    let drive = Fluctuating::new(0.02 * n as f64 + 0.5, 0.05, 50.0, 0).unwrap();
+    let drive = Fluctuating::new(RandomDrive {
+        mean: 0.02 * n as f64 + 0.5,
+        sigma: 0.05,
+        correlation_time: 50.0,
+        seed: 0,
+    })
+    .unwrap();
     let (_, random) = pair(chain(base, false, drive, 0.01, &omega0), 3000).unwrap();
     assert!(
         constant > 0.99 && random > 0.99,
@@ -163,7 +170,7 @@ fn the_common_step_reuses_the_sweep() {
 #[test]
 fn models_that_share_a_state_do_not_share_forms() {
     let model = |mu| {
-        let p = Params::with_wall_friction(mu, 0.02, 0.0).unwrap();
+        let p = Params::with_wall_friction(Friction { mu, mu_plane: 0.02 }, 0.0).unwrap();
         rollchain::Model::new(p, Control::Total, Constant::new(0.82).unwrap(), 0.01).unwrap()
     };
     let (m1, m2) = (model(0.05), model(0.06));

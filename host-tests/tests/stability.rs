@@ -4,6 +4,7 @@
 //! `eps (1 + |omega'|)` per cylinder and step); the exact reference's zero threshold `1e-12`
 //! adds `1e-12 (1 + t a_max)` per cylinder.
 
+use rollchain::{CosineDrive, Friction, RandomDrive};
 mod common;
 use common::tolerance;
 
@@ -75,7 +76,7 @@ fn mu_mu_plane_towards_one() {
         );
     }
     for mu in [2.0, 2.5] {
-        let e = Params::new(mu, 0.5).unwrap_err();
+        let e = Params::new(Friction { mu, mu_plane: 0.5 }).unwrap_err();
         assert_eq!(e.name, "mu * mu_plane");
         assert_eq!(e.problem, ParamProblem::Singular);
     }
@@ -97,7 +98,11 @@ fn mu_plane_towards_one() {
             Some((_, StepError::ChatterLiftOff { .. }))
         ));
     }
-    let p = Params::new(0.3, 1.0).unwrap();
+    let p = Params::new(Friction {
+        mu: 0.3,
+        mu_plane: 1.0,
+    })
+    .unwrap();
     let mut c = Chain::<f64, 4>::new(p, Control::Total, Constant::new(8.0).unwrap(), 0.01)
         .unwrap()
         .with_stepper(Implicit::default());
@@ -179,7 +184,11 @@ fn large_wall_friction() {
 /// the terms, `|T_{i-1}| + |T_i| + |S_i|` and `mu N_k` or `mu' R_i`: returns the worst of each
 /// and the steps taken.
 fn rest_residual<F: Float>() -> (f64, f64, u64) {
-    let p = Params::<F>::new(F::from_f64(0.05), F::from_f64(0.1)).unwrap();
+    let p = Params::<F>::new(Friction {
+        mu: F::from_f64(0.05),
+        mu_plane: F::from_f64(0.1),
+    })
+    .unwrap();
     let mut c = Chain::<F, 256>::new(
         p,
         Control::Total,
@@ -380,7 +389,11 @@ fn slow_and_transition_time_drives() {
 /// `n* = t* / dt` steps of spin-up, over a time `t`.
 #[test]
 fn tiny_time_step_keeps_time_and_angles() {
-    let p = Params::new(0.4, 0.3).unwrap();
+    let p = Params::new(Friction {
+        mu: 0.4,
+        mu_plane: 0.3,
+    })
+    .unwrap();
     let dt = 1e-6;
     let n = 10_000_000u64;
     let mk = |w0: f64| {
@@ -438,7 +451,11 @@ fn huge_time_steps() {
 /// eps, reports `NewtonFails`, never a wrong state.
 #[test]
 fn regularized_eps_range() {
-    let p = Params::new(0.4, 0.3).unwrap();
+    let p = Params::new(Friction {
+        mu: 0.4,
+        mu_plane: 0.3,
+    })
+    .unwrap();
     let reference = event_driven::integrate(&Scene::new(2, 0.4, 0.3, 4.0, 0.01, 1), 10.0);
     let exact_end = reference.omega_at(10.0);
     for eps in [1e-2, 1e-4, 1e-6, 1e-8] {
@@ -502,7 +519,11 @@ impl Compression<f64> for NanAfter {
 }
 
 fn refuses_nan<M: Stepper<f64, 2>>(m: M) {
-    let p = Params::new(0.4, 0.3).unwrap();
+    let p = Params::new(Friction {
+        mu: 0.4,
+        mu_plane: 0.3,
+    })
+    .unwrap();
     let mut c = Chain::<f64, 2, NanAfter>::new(p, Control::Total, NanAfter(0.05), 0.01)
         .unwrap()
         .with_stepper(m);
@@ -538,17 +559,48 @@ fn non_finite_inputs() {
         assert_eq!(e.problem, ParamProblem::NotFinite);
     };
     for x in bad {
-        check(Params::new(x, 0.3).map(|_| ()), "mu");
-        check(Params::new(0.4, x).map(|_| ()), "mu_plane");
+        check(
+            Params::new(Friction {
+                mu: x,
+                mu_plane: 0.3,
+            })
+            .map(|_| ()),
+            "mu",
+        );
+        check(
+            Params::new(Friction {
+                mu: 0.4,
+                mu_plane: x,
+            })
+            .map(|_| ()),
+            "mu_plane",
+        );
         check(WallFriction::new(x).map(|_| ()), "mu_wall");
         check(Constant::new(x).map(|_| ()), "compression");
-        check(Oscillating::new(1.0, x, 0.1).map(|_| ()), "amplitude");
         check(
-            Oscillating::new(1.0, 0.1, x).map(|_| ()),
+            Oscillating::new(CosineDrive {
+                mean: 1.0,
+                amplitude: x,
+                angular_frequency: 0.1,
+            })
+            .map(|_| ()),
+            "amplitude",
+        );
+        check(
+            Oscillating::new(CosineDrive {
+                mean: 1.0,
+                amplitude: 0.1,
+                angular_frequency: x,
+            })
+            .map(|_| ()),
             "angular_frequency",
         );
         check(Regularized::<f64, Ramp>::explicit(x).map(|_| ()), "epsilon");
-        let p = Params::new(0.4, 0.3).unwrap();
+        let p = Params::new(Friction {
+            mu: 0.4,
+            mu_plane: 0.3,
+        })
+        .unwrap();
         check(
             Chain::<f64, 2>::new(p, Control::Total, Constant::new(1.0).unwrap(), x).map(|_| ()),
             "dt",
@@ -591,7 +643,11 @@ fn compare<const L: usize>(ps: &precision::Problem) {
         dt: f64,
         m: M,
     ) -> Chain<F, L, TestDrive<F>, rollchain::Frictionless, rollchain::NoAngles, M> {
-        let p = Params::new(F::from_f64(s.mu), F::from_f64(s.mu_plane)).unwrap();
+        let p = Params::new(Friction {
+            mu: F::from_f64(s.mu),
+            mu_plane: F::from_f64(s.mu_plane),
+        })
+        .unwrap();
         let c = F::from_f64(s.drive.mean());
         let drive = match s.drive {
             Drive::Random {
@@ -600,20 +656,34 @@ fn compare<const L: usize>(ps: &precision::Problem) {
                 seed,
                 ..
             } => TestDrive::Random(
-                Fluctuating::new(c, F::from_f64(sigma), F::from_f64(correlation_time), seed)
-                    .unwrap(),
+                Fluctuating::new(RandomDrive {
+                    mean: c,
+                    sigma: F::from_f64(sigma),
+                    correlation_time: F::from_f64(correlation_time),
+                    seed,
+                })
+                .unwrap(),
             ),
             Drive::Cosine {
                 amplitude,
                 angular_frequency,
                 ..
             } => TestDrive::Cosine(
-                Oscillating::new(c, F::from_f64(amplitude), F::from_f64(angular_frequency))
-                    .unwrap(),
+                Oscillating::new(CosineDrive {
+                    mean: c,
+                    amplitude: F::from_f64(amplitude),
+                    angular_frequency: F::from_f64(angular_frequency),
+                })
+                .unwrap(),
             ),
-            Drive::Constant { .. } => {
-                TestDrive::Cosine(Oscillating::new(c, F::ZERO, F::ZERO).unwrap())
-            }
+            Drive::Constant { .. } => TestDrive::Cosine(
+                Oscillating::new(CosineDrive {
+                    mean: c,
+                    amplitude: F::ZERO,
+                    angular_frequency: F::ZERO,
+                })
+                .unwrap(),
+            ),
         };
         let mut w = [F::ZERO; L];
         for (x, y) in w.iter_mut().zip(&s.omega0) {

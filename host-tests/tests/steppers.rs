@@ -5,6 +5,7 @@
 //! reference treats velocities within `1e-12` as zero and locates events to round-off, so a
 //! run against it may differ by `1e-12 (1 + t_end a_max)` on top.
 
+use rollchain::Friction;
 mod common;
 use common::tolerance;
 
@@ -130,7 +131,11 @@ fn implicit_counter_rotating_accel_matches_eq17() {
 /// kernel, with exactly zero relative velocity there.
 #[test]
 fn stuck_contacts_do_not_move() {
-    let p = Params::new(0.4, 0.3).unwrap();
+    let p = Params::new(Friction {
+        mu: 0.4,
+        mu_plane: 0.3,
+    })
+    .unwrap();
     let dt = 0.05;
     let mut chain = Chain::<f64, 4>::new(p, Control::Total, Constant::new(1.6).unwrap(), dt)
         .unwrap()
@@ -178,7 +183,11 @@ fn stuck_contacts_do_not_move() {
 fn implicit_forces_are_the_exact_reference_s() {
     let dt = 0.05;
     for c in [1.6, 1.4] {
-        let p = Params::new(0.4, 0.3).unwrap();
+        let p = Params::new(Friction {
+            mu: 0.4,
+            mu_plane: 0.3,
+        })
+        .unwrap();
         let mut chain = Chain::<f64, 4>::new(p, Control::Total, Constant::new(c).unwrap(), dt)
             .unwrap()
             .with_stepper(Implicit::default());
@@ -559,7 +568,11 @@ fn implicit_follows_the_exact_reference_under_an_oscillating_drive() {
 /// error and leaves the chain untouched; below it, it runs.
 #[test]
 fn explicit_regularized_refuses_unstable_steps() {
-    let p = Params::new(0.4, 0.3).unwrap();
+    let p = Params::new(Friction {
+        mu: 0.4,
+        mu_plane: 0.3,
+    })
+    .unwrap();
     let eps = 1e-3;
     let chain = Chain::<f64, 4>::new(p, Control::Total, Constant::new(1.6).unwrap(), 1e-2)
         .unwrap()
@@ -643,7 +656,11 @@ fn regularized_steady_states_are_within_the_band() {
 #[test]
 fn regularized_explicit_and_implicit_agree() {
     let eps = 1e-2;
-    let p = Params::new(0.4, 0.3).unwrap();
+    let p = Params::new(Friction {
+        mu: 0.4,
+        mu_plane: 0.3,
+    })
+    .unwrap();
     let diff = |dt: f64| {
         let chain = Chain::<f64, 2>::new(p, Control::Total, Constant::new(4.0).unwrap(), dt);
         let chain = chain.unwrap();

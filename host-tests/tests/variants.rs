@@ -12,6 +12,7 @@
 use rollchain::{
     Angles, Chain, Compression, Constant, Fluctuating, Oscillating, Params, Runtime, WallFriction,
 };
+use rollchain::{CosineDrive, Friction, RandomDrive};
 use rollchain_host::reference::event_driven;
 use rollchain_host::reference::predictions::predictions;
 use rollchain_host::run::{build, Drive, LawChoice, Scene, StepperKind};
@@ -52,7 +53,14 @@ fn one_of_each() -> [Drive; 3] {
 /// 300 steps of Fig. 7's chain under `schedule`, straight from the kernel (the harness's
 /// storage: capacity 256, run-time length 4, wall friction by value, angles kept).
 fn kernel_omega<S: Compression<f64>>(schedule: S) -> Vec<f64> {
-    let p = Params::with_wall_friction(0.4, 0.3, 0.0).unwrap();
+    let p = Params::with_wall_friction(
+        Friction {
+            mu: 0.4,
+            mu_plane: 0.3,
+        },
+        0.0,
+    )
+    .unwrap();
     let chain: Chain<f64, 256, S, WallFriction<f64>> =
         Chain::new(p, rollchain::Control::Total, schedule, 0.01).unwrap();
     let mut chain: Chain<f64, 256, S, WallFriction<f64>, Angles<f64, 256>, _, Runtime> =
@@ -68,8 +76,23 @@ fn every_consumer_covers_every_drive() {
     assert_eq!(kinds, Drive::KINDS);
     let direct = [
         kernel_omega(Constant::new(1.58).unwrap()),
-        kernel_omega(Oscillating::new(1.58, 0.2, 0.2).unwrap()),
-        kernel_omega(Fluctuating::new(1.58, 0.05, 5.0, 7).unwrap()),
+        kernel_omega(
+            Oscillating::new(CosineDrive {
+                mean: 1.58,
+                amplitude: 0.2,
+                angular_frequency: 0.2,
+            })
+            .unwrap(),
+        ),
+        kernel_omega(
+            Fluctuating::new(RandomDrive {
+                mean: 1.58,
+                sigma: 0.05,
+                correlation_time: 5.0,
+                seed: 7,
+            })
+            .unwrap(),
+        ),
     ];
     for (drive, direct) in drives.into_iter().zip(direct) {
         let mut scene = Scene::new(4, 0.4, 0.3, 0.0, 0.01, 300);

@@ -6,6 +6,7 @@ use rollchain::{
     Angles, Chain, Compression, Constant, Control, Ensemble, Float, Fluctuating, Implicit,
     Micromath, Oscillating, Params, Ramp, Regularized, Stepper, Tanh, WallFriction, Walls,
 };
+use rollchain::{CosineDrive, Friction, RandomDrive};
 
 /// The chain type of every scene: wall friction by value (zero where a scene has none) and
 /// angles kept.
@@ -50,16 +51,25 @@ fn chain<F: Float, const L: usize, S: Compression<F>>(
     drive: Result<S, rollchain::ParamError>,
     dt: f64,
 ) -> Option<SceneChain<F, L, S, rollchain::Sign>> {
-    let p =
-        Params::with_wall_friction(F::from_f64(mu), F::from_f64(mu_plane), F::from_f64(mu_wall))
-            .ok()?;
+    let p = Params::with_wall_friction(
+        Friction {
+            mu: F::from_f64(mu),
+            mu_plane: F::from_f64(mu_plane),
+        },
+        F::from_f64(mu_wall),
+    )
+    .ok()?;
     Chain::new(p, control, drive.ok()?, F::from_f64(dt))
         .ok()
         .map(|c| c.with_angles())
 }
 
 fn cosine<F: Float>() -> Result<Oscillating<F>, rollchain::ParamError> {
-    Oscillating::new(F::from_f64(1.58), F::from_f64(0.2), F::from_f64(0.2))
+    Oscillating::new(CosineDrive {
+        mean: F::from_f64(1.58),
+        amplitude: F::from_f64(0.2),
+        angular_frequency: F::from_f64(0.2),
+    })
 }
 
 /// Visit case `case` ([`crate::Kind::Chain`], see [`Case`]): `None` for the live case, the
@@ -117,14 +127,24 @@ fn regularized_implicit<V: Visit>(v: &mut V) -> Option<V::Out> {
 
 #[inline(never)]
 fn random_sign<V: Visit>(v: &mut V) -> Option<V::Out> {
-    let d = Fluctuating::new(1.58, 0.05, 5.0, 7);
+    let d = Fluctuating::new(RandomDrive {
+        mean: 1.58,
+        sigma: 0.05,
+        correlation_time: 5.0,
+        seed: 7,
+    });
     let c = chain::<f64, 4, _>(0.4, 0.3, 0.0, Control::Total, d, 0.015)?;
     Some(v.visit(c, 20_000))
 }
 
 #[inline(never)]
 fn random_left_implicit<V: Visit>(v: &mut V) -> Option<V::Out> {
-    let d = Fluctuating::new(0.79f32, 0.025, 5.0, 7);
+    let d = Fluctuating::new(RandomDrive {
+        mean: 0.79f32,
+        sigma: 0.025,
+        correlation_time: 5.0,
+        seed: 7,
+    });
     let c = chain::<f32, 4, _>(0.4, 0.3, 0.0, Control::Left, d, 0.015)?;
     Some(v.visit(c.with_stepper(Implicit::<4>::default()), 20_000))
 }
@@ -176,7 +196,9 @@ pub fn walls_lanes() -> Option<Lanes<f64, Constant<f64>, WallFriction<f64>, 4>> 
         (0.05, 0.02, 0.2, 0.4),
         (0.2, 0.1, 0.05, 0.8),
     ];
-    let p = |(mu, mup, muw, _): (f64, f64, f64, f64)| Params::with_wall_friction(mu, mup, muw).ok();
+    let p = |(mu, mup, muw, _): (f64, f64, f64, f64)| {
+        Params::with_wall_friction(Friction { mu, mu_plane: mup }, muw).ok()
+    };
     let params = [p(lanes[0])?, p(lanes[1])?, p(lanes[2])?, p(lanes[3])?];
     let c = |(.., n0): (f64, f64, f64, f64)| Constant::new(n0).ok();
     let schedules = [c(lanes[0])?, c(lanes[1])?, c(lanes[2])?, c(lanes[3])?];
@@ -196,11 +218,25 @@ pub const COSINE_LANES_L: usize = 32;
 /// [`Case::Ensemble8L32F32SignCosine`]: eight lanes of L = 32 (f32) with the bench scene's coefficients, each under its
 /// own cosine drive `0.02 L + 0.5 + 0.01 k + 0.05 cos(0.2 t')` on the total (libm cos).
 pub fn cosine_lanes() -> Option<Lanes<f32, Oscillating<f32>, rollchain::Frictionless, 8>> {
-    let p = Params::new(0.05f32, 0.02).ok()?;
-    let mut schedules = [Oscillating::new(0.0f32, 0.0, 0.0).ok()?; 8];
+    let p = Params::new(Friction {
+        mu: 0.05f32,
+        mu_plane: 0.02,
+    })
+    .ok()?;
+    let mut schedules = [Oscillating::new(CosineDrive {
+        mean: 0.0f32,
+        amplitude: 0.0,
+        angular_frequency: 0.0,
+    })
+    .ok()?; 8];
     for (k, d) in schedules.iter_mut().enumerate() {
         let mean = 0.02 * COSINE_LANES_L as f64 + 0.5 + 0.01 * k as f64;
-        *d = Oscillating::new(mean as f32, 0.05, 0.2).ok()?;
+        *d = Oscillating::new(CosineDrive {
+            mean: mean as f32,
+            amplitude: 0.05,
+            angular_frequency: 0.2,
+        })
+        .ok()?;
     }
     let (control, dt, steps) = (Control::Total, 0.01, 4000);
     Some(Lanes {

@@ -5,6 +5,7 @@
 //! interrupt, the other hosts directly, and both must give the same digest.
 
 use crate::{fold, BASIS};
+use rollchain::Friction;
 use rollchain::{Angles, Constant, Control, Model, ParamError, Params, Sign, State};
 
 /// Steps per sample (`dt' = 0.015`: 0.15 reduced time units per sample).
@@ -43,8 +44,11 @@ impl Live {
     /// At rest, no state folded yet.
     pub fn new() -> Self {
         Self {
-            model: Params::new(0.4, 0.3)
-                .and_then(|p| Model::new(p, Control::Total, Constant::new(1.58)?, 0.015)),
+            model: Params::new(Friction {
+                mu: 0.4,
+                mu_plane: 0.3,
+            })
+            .and_then(|p| Model::new(p, Control::Total, Constant::new(1.58)?, 0.015)),
             state: State::new().with_angles(),
             hash: BASIS,
             failed: false,

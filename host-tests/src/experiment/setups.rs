@@ -25,6 +25,7 @@
 
 use crate::experiment::analysis::{self, Report, Series};
 use rollchain::{Chain, Control, Fluctuating, Implicit, Params, SiScales, StepError};
+use rollchain::{Friction, RandomDrive, Rig};
 
 /// One of the paper's set-ups.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -104,7 +105,13 @@ impl Setup {
             },
             Name::Fig16 => Setup {
                 cylinders: 14,
-                scales: SiScales::new(12.5e-3, 56.1e-3, 9.81, 125e-6).expect("positive scales"),
+                scales: SiScales::new(Rig {
+                    radius: 12.5e-3,
+                    mass: 56.1e-3,
+                    gravity: 9.81,
+                    plane_speed: 125e-6,
+                })
+                .expect("positive scales"),
                 cylinder: 14,
                 ..base
             },
@@ -138,7 +145,12 @@ impl LogNormalPush {
     /// Mean push `mean` (m g), log standard deviation `s`, correlation time `t` (reduced) of
     /// the underlying knots (spacing `4 t / 3`), `seed`.
     pub fn new(mean: f64, s: f64, t: f64, seed: u64) -> Result<Self, rollchain::ParamError> {
-        let knots = Fluctuating::new(0.0, 1.0 / 1.5f64.sqrt(), t, seed)?;
+        let knots = Fluctuating::new(RandomDrive {
+            mean: 0.0,
+            sigma: 1.0 / 1.5f64.sqrt(),
+            correlation_time: t,
+            seed,
+        })?;
         Ok(Self {
             knots,
             geometric_mean: mean * (-0.5 * s * s).exp(),
@@ -247,7 +259,10 @@ fn run<const L: usize>(s: &Setup) -> Result<Outcome, ExperimentError> {
     let mean = s.push();
     let drive = LogNormalPush::new(mean, s.noise, sc.reduced_time(s.correlation_time), s.seed)?;
     let dt = sc.reduced_time(s.snapshot / s.substeps as f64);
-    let params = Params::new(s.mu, s.mu_plane)?;
+    let params = Params::new(Friction {
+        mu: s.mu,
+        mu_plane: s.mu_plane,
+    })?;
     let mut chain = Chain::<f64, L, _>::new(params, Control::Left, drive, dt)?
         .with_stepper(Implicit::<L>::default())
         .with_angles();
@@ -334,7 +349,10 @@ pub fn transitions(setup: &Setup) -> Result<Vec<Transition>, ExperimentError> {
 }
 
 fn transitions_of<const L: usize>(s: &Setup) -> Result<Vec<Transition>, ExperimentError> {
-    let params = Params::new(s.mu, s.mu_plane)?;
+    let params = Params::new(Friction {
+        mu: s.mu,
+        mu_plane: s.mu_plane,
+    })?;
     let g = s.push() * (-0.5 * s.noise * s.noise).exp();
     let (lo, hi) = (g * (-2.0 * s.noise).exp(), g * (2.0 * s.noise).exp());
     let model =

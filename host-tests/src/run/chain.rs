@@ -5,6 +5,7 @@
 
 use super::scene::Scene;
 use super::stepper::{LawChoice, StepperChoice};
+use rollchain::Friction;
 use rollchain::{
     Angles, Chain, Forces, Forward, Implicit, Params, Ramp, Regularized, Runtime, Schedule, Sign,
     StepError, Stepper, Tanh, WallFriction,
@@ -162,7 +163,13 @@ fn build_with<M: Stepper<f64, CAPACITY> + 'static>(
     stepper: M,
 ) -> Result<Box<dyn DynChain>, BuildError> {
     let n = cylinder_count(i64::try_from(scene.cylinders).unwrap_or(i64::MAX))?;
-    let params = Params::with_wall_friction(scene.mu, scene.mu_plane, scene.mu_wall)?;
+    let params = Params::with_wall_friction(
+        Friction {
+            mu: scene.mu,
+            mu_plane: scene.mu_plane,
+        },
+        scene.mu_wall,
+    )?;
     let mut chain = Chain::<f64, CAPACITY, Schedule<f64>, WallFriction<f64>>::new(
         params,
         scene.control,

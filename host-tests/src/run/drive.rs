@@ -5,6 +5,7 @@
 //! predictions, the exact reference) reads this value, never loose fields.
 
 use rollchain::{Constant, Fluctuating, Oscillating, ParamError, Schedule};
+use rollchain::{CosineDrive, RandomDrive};
 
 /// A run's drive.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
@@ -126,13 +127,24 @@ impl Drive {
                 mean,
                 amplitude,
                 angular_frequency,
-            } => Oscillating::new(mean, amplitude, angular_frequency)?.into(),
+            } => Oscillating::new(CosineDrive {
+                mean,
+                amplitude,
+                angular_frequency,
+            })?
+            .into(),
             Drive::Random {
                 mean,
                 sigma,
                 correlation_time,
                 seed,
-            } => Fluctuating::new(mean, sigma, correlation_time, seed)?.into(),
+            } => Fluctuating::new(RandomDrive {
+                mean,
+                sigma,
+                correlation_time,
+                seed,
+            })?
+            .into(),
         })
     }
 

@@ -16,6 +16,7 @@
 //! time `T = 50`, seed 0).
 
 use rollchain::floors::bench;
+use rollchain::RandomDrive;
 use rollchain::{
     floors, Chain, Compression, Constant, Control, Ensemble, Fluctuating, Implicit, Params, Sign,
     StepError, Stepper,
@@ -152,7 +153,13 @@ fn scene(l: usize) -> (Params<f64>, f64) {
 
 /// The random drive about `mean`.
 fn random(mean: f64) -> Fluctuating<f64> {
-    Fluctuating::new(mean, 0.05, 50.0, 0).expect("fixed drive")
+    Fluctuating::new(RandomDrive {
+        mean,
+        sigma: 0.05,
+        correlation_time: 50.0,
+        seed: 0,
+    })
+    .expect("fixed drive")
 }
 
 /// ns per step of stepper `m` on the bench scene of `L` cylinders under `drive`.

@@ -6,6 +6,7 @@
 
 use crate::clock::Clock;
 use rollchain::{Chain, Compression, Control, Float, Micromath, Oscillating, Params};
+use rollchain::{CosineDrive, Friction};
 
 const MEAN: f32 = 1.58;
 const AMPLITUDE: f32 = 0.2;
@@ -52,7 +53,11 @@ impl Spread {
 
 /// Fig. 8's chain (f32 or f64) under `drive` at step `dt`.
 fn fig8<F: Float, S: Compression<F>>(drive: S, dt: F) -> Option<Chain<F, 4, S>> {
-    let p = Params::new(F::from_f64(0.4), F::from_f64(0.3)).ok()?;
+    let p = Params::new(Friction {
+        mu: F::from_f64(0.4),
+        mu_plane: F::from_f64(0.3),
+    })
+    .ok()?;
     Chain::new(p, Control::Total, drive, dt).ok()
 }
 
@@ -79,7 +84,12 @@ fn step_cost<S: Compression<f32>>(clock: &Clock, s: S) -> Option<u64> {
 
 /// Run the comparison; `None` if a chain refused its parameters or a step failed.
 pub fn compare(clock: &Clock) -> Option<Report> {
-    let libm_drive = Oscillating::new(MEAN, AMPLITUDE, OMEGA).ok()?;
+    let libm_drive = Oscillating::new(CosineDrive {
+        mean: MEAN,
+        amplitude: AMPLITUDE,
+        angular_frequency: OMEGA,
+    })
+    .ok()?;
     let fast = libm_drive.with_trig::<Micromath>();
     let drive = (drive_cost(clock, &libm_drive), drive_cost(clock, &fast));
     let step = (step_cost(clock, libm_drive)?, step_cost(clock, fast)?);
@@ -122,8 +132,18 @@ fn half_step_difference(drive: Oscillating<f32>) -> Option<(f32, f32)> {
 
 /// `omega'_f32 - omega'_f64` of the libm runs.
 fn f64_difference() -> Option<(f32, f32)> {
-    let drive = Oscillating::new(MEAN, AMPLITUDE, OMEGA).ok()?;
-    let wide = Oscillating::new(MEAN as f64, AMPLITUDE as f64, OMEGA as f64).ok()?;
+    let drive = Oscillating::new(CosineDrive {
+        mean: MEAN,
+        amplitude: AMPLITUDE,
+        angular_frequency: OMEGA,
+    })
+    .ok()?;
+    let wide = Oscillating::new(CosineDrive {
+        mean: MEAN as f64,
+        amplitude: AMPLITUDE as f64,
+        angular_frequency: OMEGA as f64,
+    })
+    .ok()?;
     let mut a = fig8(drive, DT)?;
     let mut b = fig8(wide, DT as f64)?;
     let mut d = Spread::default();

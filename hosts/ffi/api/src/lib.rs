@@ -12,6 +12,7 @@
 //! references after those checks.
 #![no_std]
 
+use rollchain::{CosineDrive, Friction};
 mod codes;
 mod storage;
 
@@ -119,7 +120,7 @@ fn build(
         c => return Err((ROLLCHAIN_ERR_CONTROL, Record::value(c as f64))),
     };
     let n = cylinders as usize;
-    let params = Params::with_wall_friction(mu, mu_plane, mu_wall).map_err(refused)?;
+    let params = Params::with_wall_friction(Friction { mu, mu_plane }, mu_wall).map_err(refused)?;
     let drive = Schedule::Constant(Constant::new(compression).map_err(refused)?);
     let chain = Chain::new(params, control, drive, dt).map_err(refused)?;
     let chain = chain.with_length(n).map_err(refused)?.with_angles();
@@ -190,7 +191,12 @@ pub unsafe extern "C" fn rollchain_chain_drive(
     let drive = if amplitude == 0.0 {
         Constant::new(mean).map(Schedule::Constant)
     } else {
-        Oscillating::new(mean, amplitude, angular_frequency).map(Schedule::Cosine)
+        Oscillating::new(CosineDrive {
+            mean,
+            amplitude,
+            angular_frequency,
+        })
+        .map(Schedule::Cosine)
     };
     let drive = match drive {
         Ok(d) => d,
