@@ -4,7 +4,9 @@
 //! goes through symbolic links or to standard output; options that would do nothing are
 //! refused.
 
+use rollchain::Friction;
 use rollchain::RandomDrive;
+use rollchain_host::run::Drive;
 mod common;
 use common::tolerance;
 use std::process::Command;
@@ -69,7 +71,14 @@ fn simulate_json_matches_the_kernel_bitwise() {
     assert_eq!(v["oracle"]["steady_pattern"], "++-+");
     assert_eq!(v["t_end"], 60.0);
     let mut chain = rollchain_host::run::build(&rollchain_host::run::Scene::new(
-        4, 0.4, 0.3, 1.4, 0.01, 6000,
+        4,
+        Friction {
+            mu: 0.4,
+            mu_plane: 0.3,
+        },
+        Drive::Constant { mean: 1.4 },
+        0.01,
+        6000,
     ))
     .unwrap();
     for _ in 0..6000 {
@@ -595,7 +604,16 @@ fn zero_steps_report_the_initial_state() {
     let out = rollchain(&fig7(&["--steps", "0", "--omega0", "0.5,0,0,0", "--json"]));
     let v = json_of(&out);
     assert_eq!(v["omega_mean"], serde_json::json!([0.5, 0.0, 0.0, 0.0]));
-    let mut scene = rollchain_host::run::Scene::new(4, 0.4, 0.3, 1.4, 0.01, 0);
+    let mut scene = rollchain_host::run::Scene::new(
+        4,
+        Friction {
+            mu: 0.4,
+            mu_plane: 0.3,
+        },
+        Drive::Constant { mean: 1.4 },
+        0.01,
+        0,
+    );
     scene.omega0 = vec![0.5, 0.0, 0.0, 0.0];
     let n0 = rollchain_host::run::build(&scene)
         .unwrap()

@@ -3,8 +3,10 @@
 //! ulps of the largest force: tolerance `64 eps (1 + C)`. Event times are roots of linear
 //! functions at constant compression: `64 eps (1 + t)`.
 
+use rollchain::Friction;
 use rollchain_host::reference::event_driven::{integrate, ContactId};
 use rollchain_host::reference::oracle;
+use rollchain_host::run::Drive;
 use rollchain_host::run::Scene;
 
 mod common;
@@ -21,7 +23,16 @@ fn lock(t: &rollchain_host::reference::event_driven::Trajectory, id: ContactId) 
 /// oracle's one-cylinder rate on either side of 0) and locks at omega' = 1.
 #[test]
 fn one_cylinder() {
-    let mut s = Scene::new(1, 0.4, 0.3, 4.0, 0.01, 1);
+    let mut s = Scene::new(
+        1,
+        Friction {
+            mu: 0.4,
+            mu_plane: 0.3,
+        },
+        Drive::Constant { mean: 4.0 },
+        0.01,
+        1,
+    );
     s.omega0 = vec![-1.0];
     let t = integrate(&s, 6.0);
     assert!(t.outcome.is_ok());
@@ -31,7 +42,16 @@ fn one_cylinder() {
     assert!((t_lock - 2.0 / 0.6).abs() <= tol(t_lock));
     assert_eq!(t.omega_at(6.0), vec![1.0]);
     // mu'' = 0.2, C = 1: the rate below and above omega' = 0 (the wall contact reverses).
-    let mut s = Scene::new(1, 0.4, 0.3, 1.0, 0.01, 1);
+    let mut s = Scene::new(
+        1,
+        Friction {
+            mu: 0.4,
+            mu_plane: 0.3,
+        },
+        Drive::Constant { mean: 1.0 },
+        0.01,
+        1,
+    );
     s.mu_wall = 0.2;
     s.omega0 = vec![-0.5];
     let t = integrate(&s, 0.2);
@@ -43,7 +63,16 @@ fn one_cylinder() {
 /// `2 mu'^2` and cylinder 1 locks at `1 / (2 mu'^2)`; then exactly +-.
 #[test]
 fn two_cylinders() {
-    let s = Scene::new(2, 0.4, 0.3, 4.0, 0.01, 1);
+    let s = Scene::new(
+        2,
+        Friction {
+            mu: 0.4,
+            mu_plane: 0.3,
+        },
+        Drive::Constant { mean: 4.0 },
+        0.01,
+        1,
+    );
     let t = integrate(&s, 15.0);
     assert!(t.outcome.is_ok());
     assert_eq!(lock(&t, ContactId::Contact(1)), 0.0);
@@ -60,7 +89,16 @@ fn two_cylinders() {
 #[test]
 fn four_cylinders() {
     for (c, pattern) in [(1.4, [1.0, 1.0, -1.0, 1.0]), (1.6, [1.0, -1.0, 1.0, -1.0])] {
-        let s = Scene::new(4, 0.4, 0.3, c, 0.01, 1);
+        let s = Scene::new(
+            4,
+            Friction {
+                mu: 0.4,
+                mu_plane: 0.3,
+            },
+            Drive::Constant { mean: c },
+            0.01,
+            1,
+        );
         let t = integrate(&s, 80.0);
         assert!(t.outcome.is_ok());
         let t1 = lock(&t, ContactId::Plane(1));

@@ -3,6 +3,7 @@
 //! `rho(tau) = (3/2) B3(tau / h)` within their statistical errors; the correlation time as
 //! the integral of `rho`; bit reproducibility and the exact step mean.
 
+use rollchain::Friction;
 use rollchain::RandomDrive;
 mod common;
 use common::tolerance;
@@ -276,7 +277,13 @@ fn fluctuating_parameters_are_checked() {
 fn one_cylinder_under_the_random_drive_is_exact_between_events() {
     use rollchain_host::run::{build, Drive, Scene, StepperChoice};
     let (mu_plane, mu_wall, omega0) = (0.3, 0.2, -5.0);
-    let mut s = Scene::new(1, 0.4, mu_plane, 1.0, 0.1, 40);
+    let mut s = Scene::new(
+        1,
+        Friction { mu: 0.4, mu_plane },
+        Drive::Constant { mean: 1.0 },
+        0.1,
+        40,
+    );
     s.mu_wall = mu_wall;
     s.omega0 = vec![omega0];
     let (sigma, correlation_time) = (0.1, 0.5);

@@ -2,6 +2,7 @@
 //! zero-cost variants that compute the same bits, f32 against f64.
 
 use rollchain::{CosineDrive, Friction, Rig};
+use rollchain_host::run::Drive;
 mod common;
 use common::tolerance;
 use rollchain::{
@@ -389,7 +390,16 @@ fn trajectory_matches_the_dense_reference() {
         fig7_scene(1.6),
         fig8_scene(1.58, 0.2),
     ];
-    let mut long = rollchain_host::run::Scene::new(16, 0.1, 0.2, 3.6, 0.01, 0);
+    let mut long = rollchain_host::run::Scene::new(
+        16,
+        Friction {
+            mu: 0.1,
+            mu_plane: 0.2,
+        },
+        Drive::Constant { mean: 3.6 },
+        0.01,
+        0,
+    );
     long.mu_wall = 0.1;
     scenes.push(long);
     for mut s in scenes {

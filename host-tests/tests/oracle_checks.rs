@@ -1,6 +1,8 @@
 //! Each closed form of the oracle against the kernel's force solve or simulation, over many
 //! parameter values, and the printed formulas the simulation contradicts (docs/errata.md).
 
+use rollchain::Friction;
+use rollchain_host::run::Drive;
 mod common;
 use common::*;
 use proptest::prelude::*;
@@ -22,7 +24,7 @@ proptest! {
     #[test]
     fn eq14_t_star(l in 3usize..=12, mu in 0.0..0.9f64, mu_plane in 0.0..0.9f64, extra in 0.0..3.0f64) {
         let c = l as f64 * mu_plane + extra;
-        let mut s = Scene::new(l, mu, mu_plane, c, 0.01, 0);
+        let mut s = Scene::new(l, Friction { mu, mu_plane }, Drive::Constant { mean: c }, 0.01, 0);
         s.omega0 = vec![0.5; l];
         let f = build(&s).unwrap().forces();
         let dense = rollchain_host::reference::dense_solve::solve(mu, mu_plane, 0.0, Control::Total, c, &s.omega0).unwrap();
@@ -49,7 +51,7 @@ proptest! {
     /// (constant while the sign holds; the explicit step is exact, round-off per step).
     #[test]
     fn one_cylinder_spin_up(mu_plane in 0.0..0.9f64, mu_wall in 0.0..0.9f64, c in 0.5..5.0f64, w0 in prop_oneof![-0.9..-0.1f64, 0.1..0.9f64]) {
-        let mut s = Scene::new(1, 0.4, mu_plane, c, 0.01, 0);
+        let mut s = Scene::new(1, Friction { mu: 0.4, mu_plane }, Drive::Constant { mean: c }, 0.01, 0);
         s.mu_wall = mu_wall;
         s.omega0 = vec![w0];
         let f = build(&s).unwrap().forces();
@@ -104,7 +106,16 @@ fn erratum_phase1_bound_on_fig7() {
         mu_plane: 0.3,
         mu_wall: 0.0,
     };
-    let s = Scene::new(4, 0.4, 0.3, 1.4, 0.002, 7_500);
+    let s = Scene::new(
+        4,
+        Friction {
+            mu: 0.4,
+            mu_plane: 0.3,
+        },
+        Drive::Constant { mean: 1.4 },
+        0.002,
+        7_500,
+    );
     let r = record(&s);
     // at t' = 15 cylinder 1 rolls, cylinders 2..4 counter-rotate with |omega'| < 1
     let smp = &r.samples[7_500];

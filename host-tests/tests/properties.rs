@@ -1,6 +1,8 @@
 //! Property tests (proptest) over random parameters, kernel against the oracle and against
 //! the independent dense solve.
 
+use rollchain::Friction;
+use rollchain_host::run::Drive;
 mod common;
 use common::*;
 use proptest::prelude::*;
@@ -44,7 +46,7 @@ proptest! {
         // make some contacts exactly counter-rotating
         for j in (1..l).step_by(3) { omega[j] = -omega[j - 1]; }
         let control = if total { Control::Total } else { Control::Left };
-        let mut s = Scene::new(l, mu, mu_plane, c, 0.01, 1);
+        let mut s = Scene::new(l, Friction { mu, mu_plane }, Drive::Constant { mean: c }, 0.01, 1);
         s.mu_wall = mu_wall;
         s.control = control;
         s.omega0 = omega.clone();
@@ -163,7 +165,13 @@ fn steady_states_are_plus_minus_one_and_match_the_oracle_case(
     excess: f64,
 ) -> Result<(), TestCaseError> {
     let c = l as f64 * mu_plane + excess;
-    let s = Scene::new(l, mu, mu_plane, c, 0.005, 0);
+    let s = Scene::new(
+        l,
+        Friction { mu, mu_plane },
+        Drive::Constant { mean: c },
+        0.005,
+        0,
+    );
     let pred = oracle::steady_pattern(l, &s.coefficients(), Control::Total, c).unwrap();
     prop_assume!(pred.is_some());
     let pred = pred.unwrap();
@@ -214,7 +222,14 @@ fn counter_rotating_array_accelerates_as_eq17_case(
     extra: f64,
 ) -> Result<(), TestCaseError> {
     let c = l as f64 * mu_plane + extra;
-    let mut s = Scene::new(l, mu, mu_plane, c, 0.002, 0).with_stepper(StepperChoice::Implicit);
+    let mut s = Scene::new(
+        l,
+        Friction { mu, mu_plane },
+        Drive::Constant { mean: c },
+        0.002,
+        0,
+    )
+    .with_stepper(StepperChoice::Implicit);
     let tr = oracle::two_phase(l, &s.coefficients(), Control::Total, c, 0).unwrap();
     prop_assume!(tr.array_sticks && tr.admissible);
     let accel = oracle::counter_rotating_accel(mu_plane, l, 0.0, 0.0).unwrap();
@@ -262,7 +277,13 @@ fn phase1_excesses(mu: f64, mu_plane: f64) -> Vec<f64> {
         .map(|k| 0.005 * k as f64)
         .filter(|e| {
             let c = l as f64 * mu_plane + e;
-            let s = Scene::new(l, mu, mu_plane, c, 0.005, 0);
+            let s = Scene::new(
+                l,
+                Friction { mu, mu_plane },
+                Drive::Constant { mean: c },
+                0.005,
+                0,
+            );
             oracle::steady_pattern(l, &s.coefficients(), Control::Total, c)
                 .unwrap()
                 .is_some_and(|p| p.leading_plus >= 3 && p.transient.accel.abs() > 0.01)
@@ -277,7 +298,13 @@ fn phase1_forces_grow_geometrically_case(
 ) -> Result<(), TestCaseError> {
     let l = PHASE1_L;
     let c = l as f64 * mu_plane + excess;
-    let s = Scene::new(l, mu, mu_plane, c, 0.005, 0);
+    let s = Scene::new(
+        l,
+        Friction { mu, mu_plane },
+        Drive::Constant { mean: c },
+        0.005,
+        0,
+    );
     let pred = oracle::steady_pattern(l, &s.coefficients(), Control::Total, c).unwrap();
     // never true of a generated draw (the compression comes from `phase1_excesses`); the
     // recorded counterexamples from before that generator still meet it
@@ -319,7 +346,13 @@ fn wall_friction_adds_the_jammed_state_case(
     excess: f64,
 ) -> Result<(), TestCaseError> {
     let c = l as f64 * mu_plane + excess;
-    let mut s = Scene::new(l, mu, mu_plane, c, 0.005, 0);
+    let mut s = Scene::new(
+        l,
+        Friction { mu, mu_plane },
+        Drive::Constant { mean: c },
+        0.005,
+        0,
+    );
     s.mu_wall = mu_wall;
     let band = chatter(&s, c);
     let steady = steady_state(&s, band)?;

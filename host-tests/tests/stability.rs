@@ -67,7 +67,13 @@ const PLUS_MINUS: [f64; 4] = [1.0, -1.0, 1.0, -1.0];
 #[test]
 fn mu_mu_plane_towards_one() {
     for mu in [1.8, 1.98, 1.998] {
-        let s = Scene::new(4, mu, 0.5, 3.0, 0.01, 3000);
+        let s = Scene::new(
+            4,
+            Friction { mu, mu_plane: 0.5 },
+            Drive::Constant { mean: 3.0 },
+            0.01,
+            3000,
+        );
         assert_eq!(run(&implicit(s.clone())).unwrap(), PLUS_MINUS, "mu = {mu}");
         let (n, e) = first_error(&s).expect("sign ansatz fails");
         assert!(
@@ -87,7 +93,16 @@ fn mu_mu_plane_towards_one() {
 #[test]
 fn mu_plane_towards_one() {
     for mup in [0.9, 0.99, 0.999] {
-        let s = Scene::new(4, 0.3, mup, 8.0, 0.01, 3000);
+        let s = Scene::new(
+            4,
+            Friction {
+                mu: 0.3,
+                mu_plane: mup,
+            },
+            Drive::Constant { mean: 8.0 },
+            0.01,
+            3000,
+        );
         assert_eq!(
             run(&implicit(s.clone())).unwrap(),
             PLUS_MINUS,
@@ -116,7 +131,13 @@ fn mu_plane_towards_one() {
 #[test]
 fn mu_towards_one() {
     for mu in [0.9, 0.99, 0.999, 1.0] {
-        let s = Scene::new(4, mu, 0.3, 3.0, 0.01, 3000);
+        let s = Scene::new(
+            4,
+            Friction { mu, mu_plane: 0.3 },
+            Drive::Constant { mean: 3.0 },
+            0.01,
+            3000,
+        );
         assert_eq!(run(&implicit(s.clone())).unwrap(), PLUS_MINUS, "mu = {mu}");
         assert!(matches!(
             first_error(&s),
@@ -129,13 +150,32 @@ fn mu_towards_one() {
 /// the exact reference says (to round-off), at dt = 0.1 for the implicit step.
 #[test]
 fn frictionless_contacts() {
-    let s = implicit(Scene::new(4, 0.0, 0.3, 3.0, 0.1, 100));
+    let s = implicit(Scene::new(
+        4,
+        Friction {
+            mu: 0.0,
+            mu_plane: 0.3,
+        },
+        Drive::Constant { mean: 3.0 },
+        0.1,
+        100,
+    ));
     let (e, reference) = error_vs_exact(&s);
     assert!(reference.outcome.is_ok());
     assert!(e <= roundoff(100, 4, f64::EPSILON), "{e}");
     assert_eq!(run(&s).unwrap(), vec![1.0; 4]);
     // The sign ansatz chatters within one step of the lock: |omega' - 1| <= dt 2 mu'.
-    let w = run(&Scene::new(4, 0.0, 0.3, 3.0, 0.01, 1000)).unwrap();
+    let w = run(&Scene::new(
+        4,
+        Friction {
+            mu: 0.0,
+            mu_plane: 0.3,
+        },
+        Drive::Constant { mean: 3.0 },
+        0.01,
+        1000,
+    ))
+    .unwrap();
     for x in w {
         assert!((x - 1.0).abs() <= 0.01 * 2.0 * 0.3 + 1e-12);
     }
@@ -145,7 +185,16 @@ fn frictionless_contacts() {
 /// the interparticle friction stops it, as the exact reference says.
 #[test]
 fn frictionless_plane() {
-    let s = implicit(Scene::new(3, 0.4, 0.0, 2.0, 0.1, 100));
+    let s = implicit(Scene::new(
+        3,
+        Friction {
+            mu: 0.4,
+            mu_plane: 0.0,
+        },
+        Drive::Constant { mean: 2.0 },
+        0.1,
+        100,
+    ));
     assert_eq!(run(&s).unwrap(), vec![0.0; 3]);
     let mut s = s;
     s.omega0 = vec![0.5, 0.2, -0.1];
@@ -162,7 +211,16 @@ fn frictionless_plane() {
 /// cylinder off: the implicit step and the exact reference both report it.
 #[test]
 fn large_wall_friction() {
-    let mut s = implicit(Scene::new(1, 0.4, 0.3, 1.0, 0.01, 1000));
+    let mut s = implicit(Scene::new(
+        1,
+        Friction {
+            mu: 0.4,
+            mu_plane: 0.3,
+        },
+        Drive::Constant { mean: 1.0 },
+        0.01,
+        1000,
+    ));
     s.mu_wall = 1.0;
     assert_eq!(run(&s).unwrap(), vec![0.0]);
     for mw in [2.0, 3.0] {
@@ -285,7 +343,17 @@ fn closed_forms_do_not_overflow() {
 #[test]
 fn admissibility_limit() {
     for st in [StepperChoice::Sign, StepperChoice::Implicit] {
-        let s = Scene::new(1, 0.4, 0.3, 0.3, 0.01, 10).with_stepper(st);
+        let s = Scene::new(
+            1,
+            Friction {
+                mu: 0.4,
+                mu_plane: 0.3,
+            },
+            Drive::Constant { mean: 0.3 },
+            0.01,
+            10,
+        )
+        .with_stepper(st);
         assert!(run(&s).is_ok(), "{st:?} at the limit");
         let mut past = s.clone();
         past.drive = Drive::Constant { mean: 0.3 - 1e-9 };
@@ -309,7 +377,16 @@ fn threshold_between_patterns() {
     let t_end = 80.0;
     let signs = |w: &[f64]| w.iter().map(|x| x.signum()).collect::<Vec<_>>();
     let pattern = |c: f64| {
-        let s = Scene::new(4, 0.4, 0.3, c, 0.1, 800);
+        let s = Scene::new(
+            4,
+            Friction {
+                mu: 0.4,
+                mu_plane: 0.3,
+            },
+            Drive::Constant { mean: c },
+            0.1,
+            800,
+        );
         signs(&event_driven::integrate(&s, t_end).omega_at(t_end))
     };
     let (mut lo, mut hi) = (1.4, 1.6);
@@ -325,7 +402,16 @@ fn threshold_between_patterns() {
         }
     }
     for c in [lo, hi] {
-        let s = implicit(Scene::new(4, 0.4, 0.3, c, 0.1, 800));
+        let s = implicit(Scene::new(
+            4,
+            Friction {
+                mu: 0.4,
+                mu_plane: 0.3,
+            },
+            Drive::Constant { mean: c },
+            0.1,
+            800,
+        ));
         let (e, _) = error_vs_exact(&s);
         let a_max = common::accel_bound(&s, c);
         assert!(
@@ -341,7 +427,16 @@ fn threshold_between_patterns() {
 /// admissible and ends at +-+-, and so does the implicit step (to round-off).
 #[test]
 fn high_load_chatter() {
-    let s = Scene::new(4, 0.6, 0.25, 3.5, 0.001, 40_000);
+    let s = Scene::new(
+        4,
+        Friction {
+            mu: 0.6,
+            mu_plane: 0.25,
+        },
+        Drive::Constant { mean: 3.5 },
+        0.001,
+        40_000,
+    );
     let (n, e) = first_error(&s).expect("sign ansatz fails");
     assert!(
         n <= 2 && matches!(e, StepError::ChatterLiftOff { .. }),
@@ -372,7 +467,16 @@ fn slow_and_transition_time_drives() {
         (std::f64::consts::TAU / 30.0, 0.05, 2400),
         (1e-4, 0.1, 200_000),
     ] {
-        let mut s = implicit(Scene::new(4, 0.4, 0.3, 1.5, dt, steps));
+        let mut s = implicit(Scene::new(
+            4,
+            Friction {
+                mu: 0.4,
+                mu_plane: 0.3,
+            },
+            Drive::Constant { mean: 1.5 },
+            dt,
+            steps,
+        ));
         s.drive = Drive::cosine(1.5, 0.1, w);
         let (e, reference) = error_vs_exact(&s);
         assert!(reference.outcome.is_ok());
@@ -431,7 +535,16 @@ fn huge_time_steps() {
     for dt in [1.0, 10.0] {
         for c in [1.4, 1.6] {
             let steps = (600.0 / dt) as u64;
-            let s = implicit(Scene::new(4, 0.4, 0.3, c, dt, steps));
+            let s = implicit(Scene::new(
+                4,
+                Friction {
+                    mu: 0.4,
+                    mu_plane: 0.3,
+                },
+                Drive::Constant { mean: c },
+                dt,
+                steps,
+            ));
             let (e, reference) = error_vs_exact(&s);
             assert!(reference.outcome.is_ok());
             let a_max = common::accel_bound(&s, c);
@@ -439,7 +552,17 @@ fn huge_time_steps() {
                 e <= roundoff(steps, 4, f64::EPSILON) + tolerance::rest_snap(4, 600.0, a_max),
                 "dt = {dt}, C = {c}: {e}"
             );
-            let w = run(&Scene::new(4, 0.4, 0.3, c, dt, steps)).expect("admissible");
+            let w = run(&Scene::new(
+                4,
+                Friction {
+                    mu: 0.4,
+                    mu_plane: 0.3,
+                },
+                Drive::Constant { mean: c },
+                dt,
+                steps,
+            ))
+            .expect("admissible");
             assert!(w.iter().all(|x| x.is_finite()), "dt = {dt}, C = {c}: {w:?}");
         }
     }
@@ -456,7 +579,19 @@ fn regularized_eps_range() {
         mu_plane: 0.3,
     })
     .unwrap();
-    let reference = event_driven::integrate(&Scene::new(2, 0.4, 0.3, 4.0, 0.01, 1), 10.0);
+    let reference = event_driven::integrate(
+        &Scene::new(
+            2,
+            Friction {
+                mu: 0.4,
+                mu_plane: 0.3,
+            },
+            Drive::Constant { mean: 4.0 },
+            0.01,
+            1,
+        ),
+        10.0,
+    );
     let exact_end = reference.omega_at(10.0);
     for eps in [1e-2, 1e-4, 1e-6, 1e-8] {
         let mut c = Chain::<f64, 2>::new(p, Control::Total, Constant::new(4.0).unwrap(), 0.01)
@@ -472,8 +607,17 @@ fn regularized_eps_range() {
                 .with_stepper(Regularized::<f64, Ramp>::explicit(eps).unwrap());
         ok.run(200).unwrap();
         for law in [LawChoice::Ramp, LawChoice::Tanh] {
-            let s = Scene::new(2, 0.4, 0.3, 4.0, 0.01, 1000)
-                .with_stepper(StepperChoice::RegularizedImplicit { law, epsilon: eps });
+            let s = Scene::new(
+                2,
+                Friction {
+                    mu: 0.4,
+                    mu_plane: 0.3,
+                },
+                Drive::Constant { mean: 4.0 },
+                0.01,
+                1000,
+            )
+            .with_stepper(StepperChoice::RegularizedImplicit { law, epsilon: eps });
             match run(&s) {
                 Ok(w) => {
                     for (a, b) in w.iter().zip(&exact_end) {
@@ -495,7 +639,17 @@ fn regularized_eps_range() {
 #[test]
 fn huge_initial_spin() {
     for st in [StepperChoice::Sign, StepperChoice::Implicit] {
-        let mut s = Scene::new(4, 0.4, 0.3, 3.0, 0.01, 100).with_stepper(st);
+        let mut s = Scene::new(
+            4,
+            Friction {
+                mu: 0.4,
+                mu_plane: 0.3,
+            },
+            Drive::Constant { mean: 3.0 },
+            0.01,
+            100,
+        )
+        .with_stepper(st);
         s.omega0 = vec![1e6, 2e6, -3e6, 4e6];
         let (e, reference) = error_vs_exact(&s);
         assert!(reference.outcome.is_ok());

@@ -36,13 +36,43 @@ fn omega_series(scene: &Scene) -> Vec<Vec<f64>> {
 #[test]
 fn implicit_steady_states_are_exact_at_dt_0_1() {
     for (scene, pattern) in [
-        (Scene::new(2, 0.4, 0.3, 4.0, 0.1, 300), vec![1.0, -1.0]),
         (
-            Scene::new(4, 0.4, 0.3, 1.4, 0.1, 600),
+            Scene::new(
+                2,
+                Friction {
+                    mu: 0.4,
+                    mu_plane: 0.3,
+                },
+                Drive::Constant { mean: 4.0 },
+                0.1,
+                300,
+            ),
+            vec![1.0, -1.0],
+        ),
+        (
+            Scene::new(
+                4,
+                Friction {
+                    mu: 0.4,
+                    mu_plane: 0.3,
+                },
+                Drive::Constant { mean: 1.4 },
+                0.1,
+                600,
+            ),
             vec![1.0, 1.0, -1.0, 1.0],
         ),
         (
-            Scene::new(4, 0.4, 0.3, 1.6, 0.1, 600),
+            Scene::new(
+                4,
+                Friction {
+                    mu: 0.4,
+                    mu_plane: 0.3,
+                },
+                Drive::Constant { mean: 1.6 },
+                0.1,
+                600,
+            ),
             vec![1.0, -1.0, 1.0, -1.0],
         ),
     ] {
@@ -57,7 +87,17 @@ fn implicit_steady_states_are_exact_at_dt_0_1() {
 #[test]
 fn implicit_two_cylinder_slope_at_dt_0_1() {
     let dt = 0.1;
-    let scene = Scene::new(2, 0.4, 0.3, 4.0, dt, 80).with_stepper(StepperChoice::Implicit);
+    let scene = Scene::new(
+        2,
+        Friction {
+            mu: 0.4,
+            mu_plane: 0.3,
+        },
+        Drive::Constant { mean: 4.0 },
+        dt,
+        80,
+    )
+    .with_stepper(StepperChoice::Implicit);
     let w = omega_series(&scene);
     let slope = oracle::two_cylinder_accel(0.3);
     // omega'_1 climbs from rest to 1 at that slope.
@@ -86,7 +126,17 @@ fn implicit_two_cylinder_slope_at_dt_0_1() {
 #[test]
 fn implicit_counter_rotating_accel_matches_eq17() {
     let dt = 0.1;
-    let scene = Scene::new(4, 0.4, 0.3, 1.4, dt, 300).with_stepper(StepperChoice::Implicit);
+    let scene = Scene::new(
+        4,
+        Friction {
+            mu: 0.4,
+            mu_plane: 0.3,
+        },
+        Drive::Constant { mean: 1.4 },
+        dt,
+        300,
+    )
+    .with_stepper(StepperChoice::Implicit);
     let reference = event_driven::integrate(&scene, 30.0);
     let lock = |id| {
         reference
@@ -140,7 +190,19 @@ fn stuck_contacts_do_not_move() {
     let mut chain = Chain::<f64, 4>::new(p, Control::Total, Constant::new(1.6).unwrap(), dt)
         .unwrap()
         .with_stepper(Implicit::default());
-    let reference = event_driven::integrate(&Scene::new(4, 0.4, 0.3, 1.6, dt, 1200), 60.0 + dt);
+    let reference = event_driven::integrate(
+        &Scene::new(
+            4,
+            Friction {
+                mu: 0.4,
+                mu_plane: 0.3,
+            },
+            Drive::Constant { mean: 1.6 },
+            dt,
+            1200,
+        ),
+        60.0 + dt,
+    );
     assert!(reference.outcome.is_ok());
     let mut stuck_seen = 0;
     for n in 1..=1200 {
@@ -191,7 +253,19 @@ fn implicit_forces_are_the_exact_reference_s() {
         let mut chain = Chain::<f64, 4>::new(p, Control::Total, Constant::new(c).unwrap(), dt)
             .unwrap()
             .with_stepper(Implicit::default());
-        let reference = event_driven::integrate(&Scene::new(4, 0.4, 0.3, c, dt, 1200), 60.0 + dt);
+        let reference = event_driven::integrate(
+            &Scene::new(
+                4,
+                Friction {
+                    mu: 0.4,
+                    mu_plane: 0.3,
+                },
+                Drive::Constant { mean: c },
+                dt,
+                1200,
+            ),
+            60.0 + dt,
+        );
         assert!(reference.outcome.is_ok());
         let mut f = Forces::<f64, 4>::default();
         let mut forces_checked = 0;
@@ -230,7 +304,17 @@ fn implicit_forces_are_the_exact_reference_s() {
 /// state the exact reference reaches.
 #[test]
 fn jammed_against_the_right_wall_is_exactly_at_rest() {
-    let mut scene = Scene::new(3, 0.2, 0.2, 0.8, 0.01, 5000).with_stepper(StepperChoice::Implicit);
+    let mut scene = Scene::new(
+        3,
+        Friction {
+            mu: 0.2,
+            mu_plane: 0.2,
+        },
+        Drive::Constant { mean: 0.8 },
+        0.01,
+        5000,
+    )
+    .with_stepper(StepperChoice::Implicit);
     scene.mu_wall = 0.3;
     let reference = event_driven::integrate(&scene, 50.0);
     assert!(reference.outcome.is_ok());
@@ -245,7 +329,16 @@ fn jammed_against_the_right_wall_is_exactly_at_rest() {
 /// step are both the exact linear motion.
 #[test]
 fn all_steppers_are_exact_while_everything_slides() {
-    let mut scene = Scene::new(1, 0.4, 0.3, 4.0, 0.01, 300);
+    let mut scene = Scene::new(
+        1,
+        Friction {
+            mu: 0.4,
+            mu_plane: 0.3,
+        },
+        Drive::Constant { mean: 4.0 },
+        0.01,
+        300,
+    );
     scene.omega0 = vec![-1.0];
     let reference = event_driven::integrate(&scene, 3.0);
     for st in [StepperChoice::Sign, StepperChoice::Implicit] {
@@ -295,7 +388,7 @@ proptest! {
     ) {
         let c = l as f64 * mu_plane + extra;
         let t_end = 30.0;
-        let mut scene = Scene::new(l, mu, mu_plane, c, dt, (t_end / dt) as u64);
+        let mut scene = Scene::new(l, Friction { mu, mu_plane }, Drive::Constant { mean: c }, dt, (t_end / dt) as u64);
         scene.mu_wall = mu_wall;
         if left {
             scene.control = Control::Left;
@@ -340,7 +433,7 @@ proptest! {
     ) {
         let c = l as f64 * mu_plane + extra;
         let t_end = 30.0;
-        let mut scene = Scene::new(l, mu, mu_plane, c, dt, (t_end / dt) as u64);
+        let mut scene = Scene::new(l, Friction { mu, mu_plane }, Drive::Constant { mean: c }, dt, (t_end / dt) as u64);
         scene.drive = Drive::cosine(c, amp, w);
         let scene = scene.with_stepper(StepperChoice::Implicit);
         let reference = event_driven::integrate(&scene, t_end);
@@ -387,7 +480,7 @@ proptest! {
     ) {
         let c = l as f64 * mu_plane + extra;
         let t_end = 30.0;
-        let mut scene = Scene::new(l, mu, mu_plane, c, dt, (t_end / dt).round() as u64);
+        let mut scene = Scene::new(l, Friction { mu, mu_plane }, Drive::Constant { mean: c }, dt, (t_end / dt).round() as u64);
         scene.mu_wall = mu_wall;
         if left {
             scene.control = Control::Left;
@@ -445,7 +538,16 @@ fn angle_and_velocity_errors(
 /// `omega'_1 = 0.348 t'` until cylinder 1 rolls at `t' = 2.871`, the others at `-+0.0503 t'`.
 #[test]
 fn the_search_completes_the_state_iteration() {
-    let mut scene = Scene::new(5, 0.305, 0.382, 2.636, 0.1, 60);
+    let mut scene = Scene::new(
+        5,
+        Friction {
+            mu: 0.305,
+            mu_plane: 0.382,
+        },
+        Drive::Constant { mean: 2.636 },
+        0.1,
+        60,
+    );
     scene.mu_wall = 0.158;
     let scene = scene.with_stepper(StepperChoice::Implicit);
     let reference = event_driven::integrate(&scene, 6.1);
@@ -462,7 +564,16 @@ fn the_search_completes_the_state_iteration() {
     // A scene (found by the proptest below) whose only consistent states at rest lift
     // cylinder 7: the step names that force, as the exact reference does, where the iteration
     // alone reported `NoConvergence`.
-    let mut scene = Scene::new(7, 0.2213917167801973, 0.39342353113016704, 0.0, 0.1, 10);
+    let mut scene = Scene::new(
+        7,
+        Friction {
+            mu: 0.2213917167801973,
+            mu_plane: 0.39342353113016704,
+        },
+        Drive::Constant { mean: 0.0 },
+        0.1,
+        10,
+    );
     scene.drive = Drive::Constant {
         mean: 7.0 * scene.mu_plane + 0.6468845418807726,
     };
@@ -501,7 +612,7 @@ proptest! {
     ) {
         let c = l as f64 * mu_plane + extra;
         let t_end = 10.0;
-        let mut scene = Scene::new(l, mu, mu_plane, c, 0.1, 100);
+        let mut scene = Scene::new(l, Friction { mu, mu_plane }, Drive::Constant { mean: c }, 0.1, 100);
         scene.mu_wall = mu_wall;
         if left {
             scene.control = Control::Left;
@@ -543,7 +654,16 @@ proptest! {
 /// 5e-6`) fails it by orders of magnitude, and at every rung.
 #[test]
 fn implicit_follows_the_exact_reference_under_an_oscillating_drive() {
-    let mut base = Scene::new(4, 0.4, 0.3, 1.58, 0.1, 600);
+    let mut base = Scene::new(
+        4,
+        Friction {
+            mu: 0.4,
+            mu_plane: 0.3,
+        },
+        Drive::Constant { mean: 1.58 },
+        0.1,
+        600,
+    );
     base.drive = Drive::cosine(1.58, 0.2, 0.2);
     let reference = event_driven::integrate(&base, 60.0 + 0.1);
     assert!(reference.outcome.is_ok());
@@ -618,8 +738,26 @@ fn explicit_regularized_refuses_unstable_steps() {
 #[test]
 fn regularized_steady_states_are_within_the_band() {
     for scene in [
-        Scene::new(2, 0.4, 0.3, 4.0, 1e-4, 150_000),
-        Scene::new(4, 0.4, 0.3, 1.6, 1e-4, 600_000),
+        Scene::new(
+            2,
+            Friction {
+                mu: 0.4,
+                mu_plane: 0.3,
+            },
+            Drive::Constant { mean: 4.0 },
+            1e-4,
+            150_000,
+        ),
+        Scene::new(
+            4,
+            Friction {
+                mu: 0.4,
+                mu_plane: 0.3,
+            },
+            Drive::Constant { mean: 1.6 },
+            1e-4,
+            600_000,
+        ),
     ] {
         let l = scene.cylinders;
         let reference = event_driven::integrate(&scene, scene.steps as f64 * scene.dt);
@@ -690,11 +828,38 @@ fn regularized_explicit_and_implicit_agree() {
 /// Scenes for the regularised steppers: Fig. 7's chain with wall friction, under the left
 /// control, and under Fig. 8's drive.
 fn regularized_scenes() -> Vec<(&'static str, Scene, f64)> {
-    let mut walls = Scene::new(4, 0.4, 0.3, 1.6, 0.1, 0);
+    let mut walls = Scene::new(
+        4,
+        Friction {
+            mu: 0.4,
+            mu_plane: 0.3,
+        },
+        Drive::Constant { mean: 1.6 },
+        0.1,
+        0,
+    );
     walls.mu_wall = 0.25;
-    let mut left = Scene::new(4, 0.4, 0.3, 0.6, 0.1, 0);
+    let mut left = Scene::new(
+        4,
+        Friction {
+            mu: 0.4,
+            mu_plane: 0.3,
+        },
+        Drive::Constant { mean: 0.6 },
+        0.1,
+        0,
+    );
     left.control = Control::Left;
-    let mut driven = Scene::new(4, 0.4, 0.3, 1.58, 0.1, 0);
+    let mut driven = Scene::new(
+        4,
+        Friction {
+            mu: 0.4,
+            mu_plane: 0.3,
+        },
+        Drive::Constant { mean: 1.58 },
+        0.1,
+        0,
+    );
     driven.drive = Drive::cosine(1.58, 0.2, 0.2);
     vec![
         ("walls", walls, 40.0),

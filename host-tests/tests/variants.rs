@@ -26,7 +26,17 @@ fn every_consumer_covers_every_stepper() {
         assert_eq!(k.to_possible_value().unwrap().get_name(), k.name());
         assert_eq!(choice.kind(), k);
         assert_eq!(serde_json::to_value(choice).unwrap()["kind"], k.name());
-        let scene = Scene::new(2, 0.4, 0.3, 4.0, 0.01, 1).with_stepper(choice);
+        let scene = Scene::new(
+            2,
+            Friction {
+                mu: 0.4,
+                mu_plane: 0.3,
+            },
+            Drive::Constant { mean: 4.0 },
+            0.01,
+            1,
+        )
+        .with_stepper(choice);
         assert!(build(&scene).is_ok(), "{}", k.name());
     }
     let report: Vec<StepperKind> = rollchain_host::studies::precision::steppers(1e-3)
@@ -95,7 +105,16 @@ fn every_consumer_covers_every_drive() {
         ),
     ];
     for (drive, direct) in drives.into_iter().zip(direct) {
-        let mut scene = Scene::new(4, 0.4, 0.3, 0.0, 0.01, 300);
+        let mut scene = Scene::new(
+            4,
+            Friction {
+                mu: 0.4,
+                mu_plane: 0.3,
+            },
+            Drive::Constant { mean: 0.0 },
+            0.01,
+            300,
+        );
         scene.drive = drive;
         let mut chain = build(&scene).unwrap();
         for _ in 0..300 {

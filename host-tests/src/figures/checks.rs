@@ -6,7 +6,9 @@ use super::record::record;
 use super::table::{num_row, text_row, FigureError, Row};
 use crate::reference::oracle;
 use crate::run::record::Sample;
+use crate::run::Drive;
 use crate::run::Scene;
+use rollchain::Friction;
 
 /// Mean of each force over the samples (every sample must carry forces).
 pub(super) fn mean_forces(
@@ -46,7 +48,16 @@ pub(super) fn all(rows: &mut Vec<Row>) -> Result<(), FigureError> {
 
 /// Eq. (14): all contacts sliding forward, every interior cylinder at `4 (T_{i-1} - T*)`.
 pub(super) fn check_eq14(rows: &mut Vec<Row>) -> Result<(), FigureError> {
-    let mut s = Scene::new(8, 0.2, 0.3, 2.6, 0.01, 0);
+    let mut s = Scene::new(
+        8,
+        Friction {
+            mu: 0.2,
+            mu_plane: 0.3,
+        },
+        Drive::Constant { mean: 2.6 },
+        0.01,
+        0,
+    );
     s.omega0 = vec![0.5; 8];
     let f = crate::run::build(&s)?.forces()?;
     rows.push(num_row(
@@ -60,7 +71,16 @@ pub(super) fn check_eq14(rows: &mut Vec<Row>) -> Result<(), FigureError> {
 
 /// One cylinder between rough walls, rotating backwards.
 pub(super) fn check_one_cylinder(rows: &mut Vec<Row>) -> Result<(), FigureError> {
-    let mut s = Scene::new(1, 0.4, 0.3, 1.0, 0.001, 400);
+    let mut s = Scene::new(
+        1,
+        Friction {
+            mu: 0.4,
+            mu_plane: 0.3,
+        },
+        Drive::Constant { mean: 1.0 },
+        0.001,
+        400,
+    );
     s.mu_wall = 0.2;
     s.omega0 = vec![-0.5];
     let r = record(s, 400)?;
@@ -81,7 +101,16 @@ pub(super) fn check_one_cylinder(rows: &mut Vec<Row>) -> Result<(), FigureError>
 /// A counter-rotating array from the left wall to the right wall: Eqs. (17), (18).
 pub(super) fn check_counter_rotating(rows: &mut Vec<Row>) -> Result<(), FigureError> {
     let l = 5;
-    let mut s = Scene::new(l, 0.4, 0.2, 1.5, 0.002, 0);
+    let mut s = Scene::new(
+        l,
+        Friction {
+            mu: 0.4,
+            mu_plane: 0.2,
+        },
+        Drive::Constant { mean: 1.5 },
+        0.002,
+        0,
+    );
     let tr = oracle::two_phase(l, &s.coefficients(), s.control, 1.5, 0)?;
     if !(tr.array_sticks && tr.admissible) {
         return Err(FigureError::Unexpected {
@@ -123,7 +152,16 @@ pub(super) fn check_counter_rotating(rows: &mut Vec<Row>) -> Result<(), FigureEr
 
 /// Phase-I growth in a steady state: L = 8, mu = mu' = 0.2, C = 1.7 (pattern ++++-+-+).
 pub(super) fn check_phase1_growth(rows: &mut Vec<Row>) -> Result<(), FigureError> {
-    let s = Scene::new(8, 0.2, 0.2, 1.7, 0.005, 200_000);
+    let s = Scene::new(
+        8,
+        Friction {
+            mu: 0.2,
+            mu_plane: 0.2,
+        },
+        Drive::Constant { mean: 1.7 },
+        0.005,
+        200_000,
+    );
     let mut samples = Vec::new();
     let summary = crate::run::record::run(&s, s.steps, false, |_| {})?;
     let mut tail = s.clone();
@@ -154,8 +192,17 @@ pub(super) fn check_phase1_growth(rows: &mut Vec<Row>) -> Result<(), FigureError
 /// Phase-I length: Fig. 7 at 1.4, the transient phase I measured at t' = 15 (stick-capturing
 /// stepper: a cylinder in phase I rolls with the plane exactly, omega' = 1).
 pub(super) fn check_phase1_length(rows: &mut Vec<Row>) -> Result<(), FigureError> {
-    let transient =
-        Scene::new(4, 0.4, 0.3, 1.4, 0.01, 1500).with_stepper(crate::run::StepperChoice::Implicit);
+    let transient = Scene::new(
+        4,
+        Friction {
+            mu: 0.4,
+            mu_plane: 0.3,
+        },
+        Drive::Constant { mean: 1.4 },
+        0.01,
+        1500,
+    )
+    .with_stepper(crate::run::StepperChoice::Implicit);
     let mut chain = crate::run::build(&transient)?;
     for _ in 0..transient.steps {
         chain.step(None)?;

@@ -4,7 +4,7 @@
 
 use super::drive::Drive;
 use super::stepper::StepperChoice;
-use rollchain::Control;
+use rollchain::{Control, Friction};
 
 /// Everything that defines a run, in reduced units.
 #[derive(Clone, Debug, PartialEq)]
@@ -32,22 +32,22 @@ pub struct Scene {
 }
 
 impl Scene {
-    /// A scene with frictionless walls, total control, constant compression, from rest.
+    /// A scene of `cylinders` with frictionless walls and total control, from rest, under
+    /// `drive`, `steps` steps of `dt`, with the sign stepper.
     pub fn new(
         cylinders: usize,
-        mu: f64,
-        mu_plane: f64,
-        compression: f64,
+        friction: Friction<f64>,
+        drive: Drive,
         dt: f64,
         steps: u64,
     ) -> Self {
         Self {
             cylinders,
-            mu,
-            mu_plane,
+            mu: friction.mu,
+            mu_plane: friction.mu_plane,
             mu_wall: 0.0,
             control: Control::Total,
-            drive: Drive::Constant { mean: compression },
+            drive,
             dt,
             steps,
             omega0: Vec::new(),

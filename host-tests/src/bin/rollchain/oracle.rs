@@ -30,9 +30,11 @@ pub(crate) fn run(a: OracleArgs) -> Result<(), Failure> {
     // (L = 1 stands for a chain of unknown length under left control: N_0 >= 0).
     let mut scene = Scene::new(
         a.cylinders.unwrap_or(1),
-        coeffs.mu,
-        coeffs.mu_plane,
-        1.0,
+        rollchain::Friction {
+            mu: coeffs.mu,
+            mu_plane: coeffs.mu_plane,
+        },
+        Drive::Constant { mean: 1.0 },
         1.0,
         0,
     );

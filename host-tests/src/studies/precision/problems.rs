@@ -2,6 +2,7 @@
 //! `t'_end` in units of `v_p / g`), its steppers and its ladder of time steps `dt'`.
 
 use crate::run::{Drive, LawChoice, Scene, StepperChoice, StepperKind};
+use rollchain::Friction;
 
 /// One problem of the report: a scene and the length of its run.
 #[derive(Clone, Debug)]
@@ -18,13 +19,49 @@ pub struct Problem {
 
 /// The fixed problem set.
 pub fn problems() -> Vec<Problem> {
-    let mut fig5 = Scene::new(1, 0.4, 0.3, 4.0, 0.1, 1);
+    let mut fig5 = Scene::new(
+        1,
+        Friction {
+            mu: 0.4,
+            mu_plane: 0.3,
+        },
+        Drive::Constant { mean: 4.0 },
+        0.1,
+        1,
+    );
     fig5.omega0 = vec![-1.0];
-    let mut fig8 = Scene::new(4, 0.4, 0.3, 1.58, 0.1, 1);
+    let mut fig8 = Scene::new(
+        4,
+        Friction {
+            mu: 0.4,
+            mu_plane: 0.3,
+        },
+        Drive::Constant { mean: 1.58 },
+        0.1,
+        1,
+    );
     fig8.drive = Drive::cosine(1.58, 0.2, 0.2);
-    let mut fig10 = Scene::new(8, 0.2, 0.2, 1.8, 0.1, 1);
+    let mut fig10 = Scene::new(
+        8,
+        Friction {
+            mu: 0.2,
+            mu_plane: 0.2,
+        },
+        Drive::Constant { mean: 1.8 },
+        0.1,
+        1,
+    );
     fig10.drive = Drive::cosine(1.8, 0.1, 5e-3);
-    let mut random = Scene::new(4, 0.4, 0.3, 1.6, 0.1, 1);
+    let mut random = Scene::new(
+        4,
+        Friction {
+            mu: 0.4,
+            mu_plane: 0.3,
+        },
+        Drive::Constant { mean: 1.6 },
+        0.1,
+        1,
+    );
     random.drive = Drive::Random {
         mean: 1.6,
         sigma: 0.1,
@@ -41,19 +78,46 @@ pub fn problems() -> Vec<Problem> {
         Problem {
             name: "fig6",
             note: "counter-rotation",
-            scene: Scene::new(2, 0.4, 0.3, 4.0, 0.1, 1),
+            scene: Scene::new(
+                2,
+                Friction {
+                    mu: 0.4,
+                    mu_plane: 0.3,
+                },
+                Drive::Constant { mean: 4.0 },
+                0.1,
+                1,
+            ),
             t_end: 15.0,
         },
         Problem {
             name: "fig7_1.4",
             note: "steady ++-+",
-            scene: Scene::new(4, 0.4, 0.3, 1.4, 0.1, 1),
+            scene: Scene::new(
+                4,
+                Friction {
+                    mu: 0.4,
+                    mu_plane: 0.3,
+                },
+                Drive::Constant { mean: 1.4 },
+                0.1,
+                1,
+            ),
             t_end: 60.0,
         },
         Problem {
             name: "fig7_1.6",
             note: "steady +-+-",
-            scene: Scene::new(4, 0.4, 0.3, 1.6, 0.1, 1),
+            scene: Scene::new(
+                4,
+                Friction {
+                    mu: 0.4,
+                    mu_plane: 0.3,
+                },
+                Drive::Constant { mean: 1.6 },
+                0.1,
+                1,
+            ),
             t_end: 60.0,
         },
         Problem {
@@ -77,7 +141,16 @@ pub fn problems() -> Vec<Problem> {
         Problem {
             name: "L64",
             note: "long chain",
-            scene: Scene::new(64, 0.05, 0.1, 10.0, 0.1, 1),
+            scene: Scene::new(
+                64,
+                Friction {
+                    mu: 0.05,
+                    mu_plane: 0.1,
+                },
+                Drive::Constant { mean: 10.0 },
+                0.1,
+                1,
+            ),
             t_end: 50.0,
         },
     ]

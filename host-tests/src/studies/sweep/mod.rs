@@ -12,6 +12,7 @@
 //! * [`boundaries`]: the oracle's boundaries between predicted patterns.
 //! * [`phase_map`]: the heat maps of `L_1` and `T'_trans` with the oracle's boundaries.
 
+use rollchain::Friction;
 pub mod boundaries;
 pub mod phase_map;
 pub mod point;
@@ -299,9 +300,11 @@ impl Spec {
         let steps = (self.t_end / self.dt).ceil() as u64;
         let mut s = Scene::new(
             self.cylinders,
-            get(Param::Mu),
-            get(Param::MuPlane),
-            get(flag),
+            Friction {
+                mu: get(Param::Mu),
+                mu_plane: get(Param::MuPlane),
+            },
+            Drive::Constant { mean: get(flag) },
             self.dt,
             steps,
         )
