@@ -17,142 +17,64 @@ pub struct Problem {
     pub t_end: f64,
 }
 
+/// A problem's scene: `l` cylinders, `(mu, mu')`, under `drive`, from rest (its `dt` and
+/// `steps` are set per run).
+fn scene(l: usize, (mu, mu_plane): (f64, f64), drive: Drive) -> Scene {
+    Scene::new(l, Friction { mu, mu_plane }, drive, 0.1, 1)
+}
+
+/// A problem at constant compression `c` (m g).
+fn constant(
+    name: &'static str,
+    note: &'static str,
+    l: usize,
+    mu: (f64, f64),
+    c: f64,
+    t_end: f64,
+) -> Problem {
+    let scene = scene(l, mu, Drive::Constant { mean: c });
+    Problem {
+        name,
+        note,
+        scene,
+        t_end,
+    }
+}
+
 /// The fixed problem set.
 pub fn problems() -> Vec<Problem> {
-    let mut fig5 = Scene::new(
-        1,
-        Friction {
-            mu: 0.4,
-            mu_plane: 0.3,
-        },
-        Drive::Constant { mean: 4.0 },
-        0.1,
-        1,
-    );
-    fig5.omega0 = vec![-1.0];
-    let mut fig8 = Scene::new(
-        4,
-        Friction {
-            mu: 0.4,
-            mu_plane: 0.3,
-        },
-        Drive::Constant { mean: 1.58 },
-        0.1,
-        1,
-    );
-    fig8.drive = Drive::cosine(1.58, 0.2, 0.2);
-    let mut fig10 = Scene::new(
-        8,
-        Friction {
-            mu: 0.2,
-            mu_plane: 0.2,
-        },
-        Drive::Constant { mean: 1.8 },
-        0.1,
-        1,
-    );
-    fig10.drive = Drive::cosine(1.8, 0.1, 5e-3);
-    let mut random = Scene::new(
-        4,
-        Friction {
-            mu: 0.4,
-            mu_plane: 0.3,
-        },
-        Drive::Constant { mean: 1.6 },
-        0.1,
-        1,
-    );
-    random.drive = Drive::Random {
+    let mut fig5 = constant("fig5", "spin-up from ω′ = −1", 1, (0.4, 0.3), 4.0, 6.0);
+    fig5.scene.omega0 = vec![-1.0];
+    let random = Drive::Random {
         mean: 1.6,
         sigma: 0.1,
         correlation_time: 5.0,
         seed: 3,
     };
     vec![
-        Problem {
-            name: "fig5",
-            note: "spin-up from ω′ = −1",
-            scene: fig5,
-            t_end: 6.0,
-        },
-        Problem {
-            name: "fig6",
-            note: "counter-rotation",
-            scene: Scene::new(
-                2,
-                Friction {
-                    mu: 0.4,
-                    mu_plane: 0.3,
-                },
-                Drive::Constant { mean: 4.0 },
-                0.1,
-                1,
-            ),
-            t_end: 15.0,
-        },
-        Problem {
-            name: "fig7_1.4",
-            note: "steady ++-+",
-            scene: Scene::new(
-                4,
-                Friction {
-                    mu: 0.4,
-                    mu_plane: 0.3,
-                },
-                Drive::Constant { mean: 1.4 },
-                0.1,
-                1,
-            ),
-            t_end: 60.0,
-        },
-        Problem {
-            name: "fig7_1.6",
-            note: "steady +-+-",
-            scene: Scene::new(
-                4,
-                Friction {
-                    mu: 0.4,
-                    mu_plane: 0.3,
-                },
-                Drive::Constant { mean: 1.6 },
-                0.1,
-                1,
-            ),
-            t_end: 60.0,
-        },
+        fig5,
+        constant("fig6", "counter-rotation", 2, (0.4, 0.3), 4.0, 15.0),
+        constant("fig7_1.4", "steady ++-+", 4, (0.4, 0.3), 1.4, 60.0),
+        constant("fig7_1.6", "steady +-+-", 4, (0.4, 0.3), 1.6, 60.0),
         Problem {
             name: "fig8",
             note: "two periods",
-            scene: fig8,
+            scene: scene(4, (0.4, 0.3), Drive::cosine(1.58, 0.2, 0.2)),
             t_end: 2.0 * std::f64::consts::TAU / 0.2,
         },
         Problem {
             name: "fig10",
             note: "one period",
-            scene: fig10,
+            scene: scene(8, (0.2, 0.2), Drive::cosine(1.8, 0.1, 5e-3)),
             t_end: std::f64::consts::TAU / 5e-3,
         },
         Problem {
             name: "random",
             note: "seed 3",
-            scene: random,
+            scene: scene(4, (0.4, 0.3), random),
             t_end: 60.0,
         },
-        Problem {
-            name: "L64",
-            note: "long chain",
-            scene: Scene::new(
-                64,
-                Friction {
-                    mu: 0.05,
-                    mu_plane: 0.1,
-                },
-                Drive::Constant { mean: 10.0 },
-                0.1,
-                1,
-            ),
-            t_end: 50.0,
-        },
+        constant("L64", "long chain", 64, (0.05, 0.1), 10.0, 50.0),
     ]
 }
 
