@@ -345,3 +345,215 @@ fn section_iv_numbers_from_their_inputs() {
         above(0.16)
     );
 }
+
+/// Least-squares slope of `y` on `x` with intercept, written out here (the test's own, not
+/// the module's).
+fn ls_slope(x: &[f64], y: &[f64]) -> f64 {
+    let n = x.len() as f64;
+    let (sx, sy) = (x.iter().sum::<f64>(), y.iter().sum::<f64>());
+    let sxy: f64 = x.iter().zip(y).map(|(a, b)| a * b).sum();
+    let sxx: f64 = x.iter().map(|a| a * a).sum();
+    (n * sxy - sx * sy) / (n * sxx - sx * sx)
+}
+
+/// The spectrum fit needs two frequencies, `m <= N / 16` with `m = 1, 2`: a series of
+/// `2 * 16 - 1` samples is refused (naming the minimum, 32), one of 32 is analysed.
+#[test]
+fn the_shortest_series_has_two_spectrum_frequencies() {
+    let series = |n: usize| Series {
+        interval: 1.0,
+        theta: vec![(0..n).map(|j| (j as f64).sqrt()).collect()],
+    };
+    let o = Options {
+        lag: 1,
+        max_lag: 4,
+        omega_p: 1.0,
+    };
+    assert_eq!(
+        analyze(&series(31), &o).unwrap_err(),
+        AnalysisError::TooShort {
+            samples: 31,
+            min: 32
+        }
+    );
+    let r = analyze(&series(32), &o).unwrap();
+    assert_eq!(r.samples, 32);
+    assert_eq!(r.spectra[0].len(), 32 / 2 + 1);
+}
+
+/// The spectrum's slope is fitted over `1 <= m <= N / 16`, exactly: a sum of cosines at whole
+/// numbers of cycles, `theta_j = sum_m a_m cos(2 pi m j / N)`, has `S(f_m) = (a_m / 2)^2` at
+/// each `m < N / 2`, and with `a_m = 1 / m` for `m <= 2` and `4 / m^2` beyond, the slope over the
+/// band is the least-squares slope of `(ln m, 2 ln a_m)` over `m = 1 .. N / 16` (about -3.6 at
+/// N = 512, where the first two frequencies alone give -2). Tolerance 1e-9: the FFT's
+/// round-off, relative 1e-13 in `S`, through the logarithms and the fit.
+#[test]
+fn the_spectrum_slope_is_fitted_over_the_band() {
+    let n = 512;
+    let a = |m: usize| {
+        if m <= 2 {
+            1.0 / m as f64
+        } else {
+            4.0 / (m * m) as f64
+        }
+    };
+    let theta: Vec<f64> = (0..n)
+        .map(|j| {
+            (1..n / 2)
+                .map(|m| a(m) * (std::f64::consts::TAU * (m * j) as f64 / n as f64).cos())
+                .sum()
+        })
+        .collect();
+    let series = Series {
+        interval: 0.5,
+        theta: vec![theta],
+    };
+    let r = analyze(&series, &opts(1.0)).unwrap();
+    let band: Vec<usize> = (1..=n / 16).collect();
+    let x: Vec<f64> = band.iter().map(|&m| (m as f64).ln()).collect();
+    let y: Vec<f64> = band.iter().map(|&m| 2.0 * a(m).ln()).collect();
+    let expected = ls_slope(&x, &y);
+    assert!(expected < -3.0, "{expected}");
+    let got = r.cylinder[0].spectrum_slope;
+    assert!((got - expected).abs() < 1e-9, "{got} against {expected}");
+    // and the spectrum itself: `f_m = m / (N dt)`, `|Theta~| = a_m / 2` (absolute 1e-15: the
+    // sums' round-off on angles of size 2, measured 6e-17)
+    for (m, &(f, s)) in r.spectra[0].iter().enumerate().take(n / 2).skip(1) {
+        assert_eq!(f, m as f64 / (n as f64 * 0.5), "m = {m}");
+        let want = a(m) / 2.0;
+        assert!(
+            (s.sqrt() - want).abs() < 1e-15,
+            "m = {m}: {s} against {want}^2"
+        );
+    }
+}
+
+/// The variance of the increments over `k = 1 .. K`, `K = clamp(N / 10, 2, 200)`, and `2 D` its
+/// slope over the first half, against the closed form of a quadratic angle `theta_j = j^2`:
+/// `Delta_k theta_j = 2 k j + k^2`, whose variance over `j = 0 .. N - k - 1` is
+/// `4 k^2 ((N - k)^2 - 1) / 12`. At `N = 600` (`K = 60`) and `N = 3000` (`K = 200`, the cap).
+/// Tolerance: relative 1e-12 on each variance (sums of 600 squares of numbers up to 1e7),
+/// 1e-9 on the slope.
+#[test]
+fn the_variance_curve_and_two_d_of_a_quadratic_angle() {
+    for (n, k_max) in [(600usize, 60usize), (3000, 200)] {
+        let dt = 0.25;
+        let series = Series {
+            interval: dt,
+            theta: vec![(0..n).map(|j| (j * j) as f64).collect()],
+        };
+        let r = analyze(&series, &opts(1.0)).unwrap();
+        let v = &r.cylinder[0].variance;
+        assert_eq!(v.len(), k_max, "N = {n}");
+        let exact = |k: usize| {
+            let m = (n - k) as f64;
+            4.0 * (k * k) as f64 * (m * m - 1.0) / 12.0
+        };
+        for (i, p) in v.iter().enumerate() {
+            let k = i + 1;
+            assert_eq!(p[0], k as f64 * dt);
+            assert!((p[1] / exact(k) - 1.0).abs() < 1e-12, "N = {n}, k = {k}");
+        }
+        let half = k_max / 2;
+        let x: Vec<f64> = (1..=half).map(|k| k as f64 * dt).collect();
+        let y: Vec<f64> = (1..=half).map(exact).collect();
+        let expected = ls_slope(&x, &y);
+        let got = r.cylinder[0].two_d;
+        assert!(
+            (got / expected - 1.0).abs() < 1e-9,
+            "N = {n}: {got} against {expected}"
+        );
+    }
+}
+
+/// The zero of a measured angle is arbitrary: every result depends on differences of angles
+/// only, so an offset of each cylinder's series (here `10^k` degrees on cylinder `k`) changes
+/// nothing (round-off: 1e-12 on quantities of size one, the offsets being 1e4 at most).
+#[test]
+fn an_offset_of_the_angles_changes_nothing() {
+    let s = patterns_series(5, &[1, 3, 0], &[200, 150, 250], 0.34, 9.0);
+    let mut shifted = s.clone();
+    for (k, th) in shifted.theta.iter_mut().enumerate() {
+        th.iter_mut().for_each(|x| *x += 10f64.powi(k as i32));
+    }
+    let (a, b) = (
+        analyze(&s, &opts(0.34)).unwrap(),
+        analyze(&shifted, &opts(0.34)).unwrap(),
+    );
+    let close = |x: &[f64], y: &[f64]| x.iter().zip(y).all(|(p, q)| (p - q).abs() < 1e-12);
+    assert!(
+        close(&a.phase.p_l1, &b.phase.p_l1),
+        "{:?} {:?}",
+        a.phase,
+        b.phase
+    );
+    assert!(close(&a.phase.t_i, &b.phase.t_i));
+    assert!(close(&a.cross_correlation, &b.cross_correlation));
+    for (p, q) in a.cylinder.iter().zip(&b.cylinder) {
+        assert!((p.two_d - q.two_d).abs() < 1e-12 * (1.0 + p.two_d.abs()));
+    }
+}
+
+/// The options' limits, at the limit: `lag` and `max_lag` up to `N - 2` samples (the
+/// autocorrelation and the short-time angles need two values), `omega_p > 0`; one beyond is
+/// refused, naming the option and the value.
+#[test]
+fn options_are_refused_exactly_beyond_their_limits() {
+    let s = patterns_series(3, &[1], &[99], 1.0, 1.0); // N = 100 samples
+    let n = 100;
+    let with = |lag, max_lag, omega_p| Options {
+        lag,
+        max_lag,
+        omega_p,
+    };
+    assert!(analyze(&s, &with(n - 2, 10, 1.0)).is_ok());
+    assert!(analyze(&s, &with(1, n - 2, 1.0)).is_ok());
+    let refused = |o: Options| match analyze(&s, &o) {
+        Err(AnalysisError::Option { name, value, .. }) => Some((name, value)),
+        _ => None,
+    };
+    assert_eq!(refused(with(n - 1, 10, 1.0)), Some(("lag", (n - 1) as f64)));
+    assert_eq!(
+        refused(with(1, n - 1, 1.0)),
+        Some(("max_lag", (n - 1) as f64))
+    );
+    assert_eq!(refused(with(1, 10, 0.0)), Some(("omega_p", 0.0)));
+    assert_eq!(
+        refused(with(1, 10, f64::INFINITY)),
+        Some(("omega_p", f64::INFINITY))
+    );
+}
+
+/// Increments with a mean and an exact alternating part, `f_i = 0.5 + (-1)^i` (an even number
+/// of them): Eq. (21) subtracts the mean, so `A(k) = (-1)^k` exactly, and Bartlett's error is
+/// `sqrt((2 k - 1) / N)` for `k >= 1` (each `A(j)^2 = 1`). Round-off: 1e-14 (sums of 1000
+/// terms of size one). A direct call asks for lags beyond the series and gets its `N` lags.
+#[test]
+fn autocorrelation_of_an_alternating_series_with_a_mean() {
+    let n = 1000;
+    let mut theta = vec![0.0];
+    for i in 0..n {
+        let f = 0.5 + if i % 2 == 0 { 1.0 } else { -1.0 };
+        theta.push(theta[i] + f);
+    }
+    let series = Series {
+        interval: 1.0,
+        theta: vec![theta],
+    };
+    let r = analyze(&series, &opts(1.0)).unwrap();
+    let (a, b) = (&r.cylinder[0].autocorrelation, &r.cylinder[0].bartlett);
+    assert_eq!(a.len(), 11);
+    for k in 0..=10 {
+        let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
+        assert!((a[k] - sign).abs() < 1e-14, "A({k}) = {}", a[k]);
+        if k >= 1 {
+            let want = ((2 * k - 1) as f64 / n as f64).sqrt();
+            assert!(
+                (b[k] - want).abs() < 1e-14,
+                "Bartlett({k}) = {} against {want}",
+                b[k]
+            );
+        }
+    }
+    assert_eq!(autocorrelation(&[1.0, 3.0, 2.0], 10).len(), 3);
+}

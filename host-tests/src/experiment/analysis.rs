@@ -159,7 +159,7 @@ pub fn analyze(series: &Series, opt: &Options) -> Result<Report, AnalysisError> 
         .windows(2)
         .map(|p| cross_correlation(&p[0], &p[1]))
         .collect();
-    let k_var = (n / 10).clamp(2, 200).min(n - 1);
+    let k_var = (n / 10).clamp(2, 200);
     let mut spectra = Vec::with_capacity(l);
     let cylinder = series
         .theta
