@@ -82,3 +82,38 @@ fn micromath_sine_and_sinc_within_their_error() {
     }
     assert!(worst > 1e-5, "{worst}: not the approximation");
 }
+
+/// The cosine drive `C(t') = mean + A cos(w t')`: its accessors give back its parameters, its
+/// value is that sum with libm's cosine (the same operations, so the same bits), and its step
+/// mean `mean + A cos(w t_m) sinc(w h)` equals the integral's closed form
+/// `mean + A (sin(w t1) - sin(w t0)) / (w (t1 - t0))`. Over steps with `w (t1 - t0) >= 0.1`
+/// the closed form's difference of sines loses at most `2 eps / 0.1` relative to `A`, so the
+/// two agree within `4e-14 (|mean| + |A|)`; a factor of 2 in `h` or `t_m` moves the mean by
+/// `1e-3 A` or more at these steps.
+#[test]
+fn the_cosine_drive_is_its_closed_form() {
+    use rollchain::{CosineDrive, Oscillating};
+    let (mean, amplitude, w) = (1.58, 0.2, 0.7);
+    let c = Oscillating::new(CosineDrive {
+        mean,
+        amplitude,
+        angular_frequency: w,
+    })
+    .unwrap();
+    assert_eq!(
+        (c.mean(), c.amplitude(), c.angular_frequency()),
+        (mean, amplitude, w)
+    );
+    for t in [0.0, 0.3, 4.5, -2.0, 100.0] {
+        assert_eq!(c.at(t), mean + amplitude * libm::cos(w * t), "t' = {t}");
+    }
+    let tol = 4e-14 * (mean + amplitude);
+    for (t0, t1) in [(0.0, 0.15), (1.0, 3.0), (-2.0, 0.5), (10.0, 10.2)] {
+        let closed = mean + amplitude * (f64::sin(w * t1) - f64::sin(w * t0)) / (w * (t1 - t0));
+        let got = c.mean_over(t0, t1);
+        assert!(
+            (got - closed).abs() <= tol,
+            "[{t0}, {t1}]: {got} against {closed}"
+        );
+    }
+}
