@@ -2,7 +2,8 @@
 //! (tolerance `TOLERANCE` px), and legends that do not hide a curve.
 
 use super::style::{
-    err, font, px, stroke, tick, Area, Column, Heading, Panel, PlotError, Series, SCALE, TOLERANCE,
+    err, font, px, stroke, tick, Area, Column, Heading, Marker, Panel, PlotError, Series, SCALE,
+    TOLERANCE,
 };
 use super::text::{banner, headed, render};
 use plotters::coord::types::RangedCoordf64;
@@ -221,12 +222,12 @@ pub(super) fn legend_width(label: &str) -> f64 {
     width
 }
 
-/// A legend entry: label, stroke, dash, and whether it shows a point marker.
+/// A legend entry: label, stroke, dash, and the point marker it shows (if any).
 pub(super) struct Entry {
     pub(super) label: String,
     pub(super) style: ShapeStyle,
     pub(super) dashed: bool,
-    pub(super) marker: bool,
+    pub(super) marker: Option<Marker>,
 }
 
 /// The stroke of `s` ([`stroke`]); dashed only where `several` curves share the panel.
@@ -236,8 +237,43 @@ pub(super) fn entry(s: &Series, several: bool) -> Entry {
         label: s.label.clone(),
         style: colour.stroke_width(px(width)),
         dashed: dashed && several,
-        marker: false,
+        marker: None,
     }
+}
+
+/// A marker of shape `m` centred at `(x, y)` (drawing units), some 8 px across.
+pub(super) fn draw_marker(
+    area: &Area,
+    (x, y): (i32, i32),
+    m: Marker,
+    style: ShapeStyle,
+) -> Result<(), PlotError> {
+    let r = px(4.0) as i32;
+    match m {
+        Marker::Circle => area.draw(&Circle::new((x, y), r as u32, style)),
+        Marker::Square => {
+            let q = r * 7 / 8;
+            area.draw(&Rectangle::new([(x - q, y - q), (x + q, y + q)], style))
+        }
+        Marker::Triangle => area.draw(&Polygon::new(
+            vec![
+                (x, y - r * 5 / 4),
+                (x + r * 9 / 8, y + r * 3 / 4),
+                (x - r * 9 / 8, y + r * 3 / 4),
+            ],
+            style,
+        )),
+        Marker::Diamond => area.draw(&Polygon::new(
+            vec![
+                (x, y - r * 5 / 4),
+                (x + r, y),
+                (x, y + r * 5 / 4),
+                (x - r, y),
+            ],
+            style,
+        )),
+    }
+    .map_err(err)
 }
 
 /// Legend entries in a row (`horizontal`) or a column, each a stroke sample then its label.
@@ -265,13 +301,12 @@ pub(super) fn legend(area: &Area, entries: &[Entry], horizontal: bool) -> Result
             area.draw(&PathElement::new(vec![(x, y), (x + line, y)], e.style))
                 .map_err(err)?;
         }
-        if e.marker {
+        if let Some(m) = e.marker {
             let dot = ShapeStyle {
                 filled: true,
                 ..e.style
             };
-            area.draw(&Circle::new((x + line / 2, y), px(4.0), dot))
-                .map_err(err)?;
+            draw_marker(area, (x + line / 2, y), m, dot)?;
         }
         let style = font(13.0).pos(Pos::new(HPos::Left, VPos::Center));
         area.draw_text(&e.label, &style, (x + line + px(6.0) as i32, y))

@@ -2,7 +2,9 @@
 //! step, with the round-off floor drawn.
 
 use super::lines::{bounds, legend, Entry};
-use super::style::{decade, err, font, px, Area, Heading, PlotError, Series, PALETTE, SCALE};
+use super::style::{
+    decade, err, font, px, Area, Heading, Marker, PlotError, Series, PALETTE, SCALE,
+};
 use super::text::{banner, headed, render};
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -30,12 +32,22 @@ pub fn work_precision(
                     label: s.label.clone(),
                     style: colour.stroke_width(px(2.0)),
                     dashed: false,
-                    marker: true,
+                    marker: Some(s.marker),
                 });
             }
         }
-        let (strip, body) = body.split_vertically(px(28.0));
-        legend(&strip, &entries, true)?;
+        // one row of legend entries, or rows of four where more than six would crowd it
+        let per_row = if entries.len() > 6 {
+            4
+        } else {
+            entries.len().max(1)
+        };
+        let rows_of_legend = entries.len().div_ceil(per_row).max(1);
+        let (strip, body) = body.split_vertically(px(28.0 * rows_of_legend as f64));
+        let strips = strip.split_evenly((rows_of_legend, 1));
+        for (strip, chunk) in strips.iter().zip(entries.chunks(per_row)) {
+            legend(strip, chunk, true)?;
+        }
         for (area, (title, series)) in body.split_evenly((rows, cols)).iter().zip(panels) {
             log_panel(area, title, series, floor)?;
         }
@@ -100,12 +112,36 @@ pub(super) fn log_panel(
     for s in series {
         let colour = PALETTE[s.style % PALETTE.len()];
         let pts = clamped(s);
-        chart
-            .draw_series(
-                pts.iter()
-                    .map(|&p| Circle::new(p, px(4.0), colour.filled())),
-            )
-            .map_err(err)?;
+        let fill = colour.filled();
+        let r = px(4.0) as i32;
+        match s.marker {
+            Marker::Circle => chart
+                .draw_series(pts.iter().map(|&p| Circle::new(p, px(4.0), fill)))
+                .map(|_| ()),
+            Marker::Square => {
+                let q = r * 7 / 8;
+                chart
+                    .draw_series(
+                        pts.iter().map(|&p| {
+                            EmptyElement::at(p) + Rectangle::new([(-q, -q), (q, q)], fill)
+                        }),
+                    )
+                    .map(|_| ())
+            }
+            Marker::Triangle => chart
+                .draw_series(pts.iter().map(|&p| {
+                    let (a, b) = (r * 9 / 8, r * 3 / 4);
+                    EmptyElement::at(p) + Polygon::new(vec![(0, -r * 5 / 4), (a, b), (-a, b)], fill)
+                }))
+                .map(|_| ()),
+            Marker::Diamond => chart
+                .draw_series(pts.iter().map(|&p| {
+                    let h = r * 5 / 4;
+                    EmptyElement::at(p) + Polygon::new(vec![(0, -h), (r, 0), (0, h), (-r, 0)], fill)
+                }))
+                .map(|_| ()),
+        }
+        .map_err(err)?;
         let style = font(10.5)
             .color(&colour)
             .pos(Pos::new(HPos::Left, VPos::Bottom));

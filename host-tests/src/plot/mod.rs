@@ -16,7 +16,9 @@ pub use lines::{decimate, lines, padded_y_range};
 pub use log::work_precision;
 pub use polar::polar;
 pub(crate) use style::{err, font, px, tick, Area};
-pub use style::{stroke, Column, Heading, Panel, PlotError, Series, PALETTE, SCALE, TOLERANCE};
+pub use style::{
+    stroke, Column, Heading, Marker, Panel, PlotError, Series, PALETTE, SCALE, TOLERANCE,
+};
 pub(crate) use text::{banner, headed, render};
 
 #[cfg(test)]

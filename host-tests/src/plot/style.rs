@@ -22,6 +22,22 @@ pub struct Series {
     pub style: usize,
     /// A label per point (empty: no point labels).
     pub notes: Vec<String>,
+    /// The shape of its point markers, where a figure draws them.
+    pub marker: Marker,
+}
+
+/// The shape of a series' point markers (a work-precision figure gives each engine its own).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Marker {
+    /// A filled circle (the default).
+    #[default]
+    Circle,
+    /// A filled square.
+    Square,
+    /// A filled triangle, apex up.
+    Triangle,
+    /// A filled diamond.
+    Diamond,
 }
 
 impl Series {
@@ -32,6 +48,7 @@ impl Series {
             points,
             style,
             notes: Vec::new(),
+            marker: Marker::Circle,
         }
     }
 }

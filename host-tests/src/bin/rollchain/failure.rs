@@ -50,5 +50,7 @@ run_failure!(
     rollchain_host::plot::PlotError,
     figures::FigureError,
     rollchain_host::studies::precision::ReportError,
+    rollchain_host::studies::peers::report::PeersError,
+    rollchain_host::run::files::FileError,
     serde_json::Error
 );

@@ -12,6 +12,7 @@ mod experiment;
 mod failure;
 mod figure;
 mod oracle;
+mod peers;
 mod precision;
 mod simulate;
 mod sweep;
@@ -52,6 +53,11 @@ enum Command {
     /// event-driven reference: CSV, markdown table and log-log SVG in --out.
     #[command(after_help = EXIT_CODES)]
     Precision(precision::PrecisionArgs),
+    /// The comparison with Siconos, rapier and MuJoCo (run by `peers/run.sh`): `peers cases`
+    /// writes the cases with the exact reference's samples, `peers report` runs rollchain's
+    /// steppers on them and writes peers.md, peers.csv and peers.svg from the engines' results.
+    #[command(after_help = EXIT_CODES)]
+    Peers(peers::PeersArgs),
     /// Analyse rotation angles (columns t, theta1..thetaL of a CSV, equidistant samples: the
     /// CSV of `simulate` or measured angles) as Secs. II and IV do: cross-correlation (Fig. 3),
     /// autocorrelation with Bartlett's error (Fig. 13), spectrum slope (Fig. 14), variance and
@@ -120,6 +126,7 @@ fn main() -> ExitCode {
         Command::Figure(a) => figure::run(a),
         Command::Oracle(a) => oracle::run(a),
         Command::Precision(a) => precision::run(a),
+        Command::Peers(a) => peers::run(a),
         Command::Analyze(a) => analyze::run(a),
         Command::Experiment(a) => experiment::run(a),
         Command::Bench(a) => bench::run(a),

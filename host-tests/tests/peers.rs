@@ -1,0 +1,195 @@
+//! The peers' comparison (`studies::peers`): the event classes of its cases against closed
+//! forms and against the exact trajectory itself, its error figures against constructed
+//! runs, and rollchain's stick-capturing stepper on every case against the exact reference.
+
+mod common;
+use common::tolerance;
+use rollchain_host::reference::event_driven;
+use rollchain_host::studies::peers::cases::{self, events};
+use rollchain_host::studies::peers::report::row;
+use rollchain_host::studies::peers::runs::Run;
+
+/// Fig. 5's cylinder (`L = 1`, `mu' = 0.3`, frictionless walls, from `omega' = -1`): its plane
+/// contact slides with `S = mu' R_1 = 0.3`, so `d omega' / d t' = 2 mu' = 0.6` and it is
+/// captured once, at `t' = 2 / 0.6 = 10 / 3`; nothing releases or reverses (a frictionless
+/// wall contact has no friction to reverse). The capture time is the root of a linear function
+/// solved exactly: 8 ulps of `t'`.
+#[test]
+fn fig5_has_one_capture_at_its_closed_form_time() {
+    let c = &cases::cases(true)[0];
+    assert_eq!(c.name, "fig5");
+    let tr = event_driven::integrate(&c.scene, c.t_end);
+    let ev = events(&tr, 4.0);
+    assert_eq!(ev.captures.len(), 1, "{ev:?}");
+    assert!(
+        (ev.captures[0] - 10.0 / 3.0).abs() <= tolerance::short_sum(10.0 / 3.0),
+        "{ev:?}"
+    );
+    assert!(ev.releases.is_empty() && ev.reversals.is_empty(), "{ev:?}");
+}
+
+/// Relative velocity of contact `k` (0 and L the walls) or of the plane contact of cylinder
+/// `i` (`None`), from `omega'`.
+fn velocity(w: &[f64], contact: Option<usize>, i: usize) -> f64 {
+    let l = w.len();
+    match contact {
+        None => 1.0 - w[i],
+        Some(0) => w[0],
+        Some(k) if k == l => w[l - 1],
+        Some(k) => w[k - 1] + w[k],
+    }
+}
+
+/// Every contact's velocity just before and just after `t` (`delta` away).
+fn around(tr: &event_driven::Trajectory, t: f64, delta: f64) -> Vec<(f64, f64)> {
+    let (a, b) = (tr.omega_at(t - delta), tr.omega_at(t + delta));
+    let l = a.len();
+    let ids: Vec<(Option<usize>, usize)> = (0..l)
+        .map(|i| (None, i))
+        .chain((0..=l).map(|k| (Some(k), 0)))
+        .collect();
+    ids.iter()
+        .map(|&(k, i)| (velocity(&a, k, i), velocity(&b, k, i)))
+        .collect()
+}
+
+/// The event cases hold what their notes claim: at least one release and one reversal after
+/// `t' = 0`, each off every time-step grid of the comparison (farther than 1e-6 from a multiple
+/// of 0.001), and each what its class says when the exact trajectory is looked at `1e-4` on
+/// either side (the events are farther apart): at a release some contact is at rest before
+/// (`|v| <= 1e-9`, the reference's snap is 1e-12) and moving after (`|v| > 1e-7`, its rate
+/// times 1e-4 being above 1e-3 here); at a reversal some contact changes the sign of its
+/// velocity, moving on both sides.
+#[test]
+fn the_event_cases_release_and_reverse_inside_every_step() {
+    let all = cases::cases(true);
+    let picked: Vec<_> = all
+        .iter()
+        .filter(|c| c.name.starts_with("events"))
+        .collect();
+    assert_eq!(picked.len(), 4);
+    let (d, still) = (1e-4, 1e-9);
+    for c in picked {
+        let tr = event_driven::integrate(&c.scene, c.t_end);
+        assert!(tr.outcome.is_ok(), "{}: {:?}", c.name, tr.outcome);
+        let mean = match c.scene.drive {
+            rollchain_host::run::Drive::Constant { mean } => mean,
+            _ => unreachable!("the cases are at constant compression"),
+        };
+        let ev = events(&tr, mean);
+        assert!(
+            !ev.releases.is_empty() && !ev.reversals.is_empty(),
+            "{}: {ev:?}",
+            c.name
+        );
+        for &t in ev.releases.iter().chain(&ev.reversals) {
+            let off = (t / 1e-3 - (t / 1e-3).round()).abs() * 1e-3;
+            assert!(off > 1e-6, "{}: event at {t} on the grid", c.name);
+        }
+        for &t in &ev.releases {
+            let v = around(&tr, t, d);
+            assert!(
+                v.iter()
+                    .any(|(a, b)| a.abs() <= still && b.abs() > 100.0 * still),
+                "{}: no contact starts to slip at {t}: {v:?}",
+                c.name
+            );
+        }
+        for &t in &ev.reversals {
+            let v = around(&tr, t, d);
+            assert!(
+                v.iter()
+                    .any(|(a, b)| a * b < 0.0 && a.abs() > still && b.abs() > still),
+                "{}: no contact reverses at {t}: {v:?}",
+                c.name
+            );
+        }
+    }
+}
+
+/// A run of `omega` (one row per sample) for the report's figures.
+fn run_of(omega: Vec<Vec<f64>>, n0: f64, nl: f64) -> Run {
+    Run {
+        case: "fig7_1.4".into(),
+        setting: "test".into(),
+        dt: 0.1,
+        steps: 600,
+        status: "ok".into(),
+        omega,
+        n0: Some(n0),
+        nl: Some(nl),
+        seconds_per_step: Some(1e-6),
+    }
+}
+
+/// The report's figures of constructed runs: the exact samples give zero error; an offset
+/// `delta` on cylinder 2 over the last `m` samples gives `err_max = err_end = delta`,
+/// `err_mean = m delta / n`, a drift of `delta` where the offset starts inside the last
+/// quarter (0 where it covers it); the control's residual is `|N_0 + N_L - C|` (total
+/// control). Sums of `n` equal terms: `n` ulps.
+#[test]
+fn the_report_measures_constructed_errors() {
+    let file = cases::CaseFile {
+        cases: vec![cases::record(&cases::cases(false)[2])],
+        speed: cases::speed_scene(true),
+    };
+    let case = &file.cases[0];
+    let n = case.omega.len();
+    let exact = row("x", &run_of(case.omega.clone(), 0.5, 0.9), case);
+    assert_eq!(
+        (exact.err_max, exact.err_mean, exact.err_end, exact.drift),
+        (0.0, 0.0, 0.0, 0.0)
+    );
+    assert!((exact.control_err - 0.0).abs() <= tolerance::one_operation(1.4));
+    let delta = 1e-3;
+    for m in [10, n] {
+        let mut w = case.omega.clone();
+        for row in w.iter_mut().skip(n - m) {
+            row[1] += delta;
+        }
+        let r = row("x", &run_of(w, 0.5, 1.0), case);
+        let tol = tolerance::short_sum(1.0) * n as f64;
+        assert!(
+            (r.err_max - delta).abs() <= tol && (r.err_end - delta).abs() <= tol,
+            "{r:?}"
+        );
+        assert!(
+            (r.err_mean - m as f64 * delta / n as f64).abs() <= tol,
+            "{r:?}"
+        );
+        let drift = if m < n / 4 { delta } else { 0.0 };
+        assert!((r.drift - drift).abs() <= tol, "m = {m}: {r:?}");
+        assert!(
+            (r.control_err - 0.1).abs() <= tolerance::one_operation(1.4),
+            "{r:?}"
+        );
+    }
+}
+
+/// rollchain's stick-capturing stepper on every case of the comparison at `dt' = 0.1`: exact
+/// but for the reference's snaps to rest (`tolerance::rest_snap`, with the acceleration bound
+/// `2 (2 mu N + mu' (1 + 2 mu N))` at `N <= 2 C`) and one rounding per step of `omega'`
+/// (`short_sum(1)` a step).
+#[test]
+fn the_stick_capturing_stepper_is_exact_on_every_case() {
+    for case in cases::cases(false) {
+        let run = rollchain_host::studies::peers::runs::run_case(
+            &case,
+            rollchain_host::run::StepperChoice::Implicit,
+            0.1,
+        );
+        let c = &cases::record(&case);
+        let r = row("rollchain", &run, c);
+        let ch = &c.chain;
+        let mu = ch.mu.max(ch.mu_wall);
+        let n_max = 2.0 * ch.compression + 2.0;
+        let a_max = 2.0 * (2.0 * mu * n_max + ch.mu_plane * (1.0 + 2.0 * mu * n_max));
+        let tol = tolerance::rest_snap(ch.cylinders, c.t_end, a_max)
+            + run.steps as f64 * tolerance::short_sum(1.0);
+        assert!(
+            r.status == "ok" && r.err_max <= tol,
+            "{}: {r:?} > {tol:e}",
+            c.name
+        );
+    }
+}
