@@ -57,17 +57,19 @@ def run_case(Chain, case, setting, dt):
         run["status"] = f"error: {type(e).__name__}: {e}"
         return run
     if any(x != x for w in omega for x in w):
-        run["status"] = "error: NaN"
+        run["status"] = "diverged: NaN"
     run.update(omega=omega, n0=n0, nl=nl, seconds_per_step=elapsed / max(steps, 1))
     return run
 
 
 def run_speed(Chain, speed, setting):
     """Time per step of the speed scene at each length: `steps` steps from rest after
-    `warmup` steps, timed as a whole."""
+    `warmup` steps, timed as a whole; and, where the engine has its own loop of steps
+    (`Chain.native_steps(n)`), the same steps in it, or else the cost of the Python loop alone
+    (`Chain.loop_only(n)`: the loop with one trivial call into the engine per step)."""
     out = []
-    for l in speed["cylinders"]:
-        case = dict(speed["scene"], cylinders=l, omega0=[], name=f"speed L={l}")
+    for l, c in zip(speed["cylinders"], speed["compressions"]):
+        case = dict(speed["scene"], cylinders=l, compression=c, omega0=[], name=f"speed L={l}")
         dt, steps = speed["dt"], speed["steps"]
         row = {"cylinders": l, "setting": setting, "dt": dt, "steps": steps,
                "seconds_per_step": None, "status": "ok"}
@@ -79,6 +81,11 @@ def run_speed(Chain, speed, setting):
             for _ in range(steps):
                 chain.step()
             row["seconds_per_step"] = (time.perf_counter() - start) / steps
+            for name in ("native_steps", "loop_only"):
+                if hasattr(chain, name):
+                    start = time.perf_counter()
+                    getattr(chain, name)(steps)
+                    row[name] = (time.perf_counter() - start) / steps
         except Exception as e:
             row["status"] = f"error: {type(e).__name__}: {e}"
         out.append(row)

@@ -24,6 +24,10 @@ done
 [ -n "$out" ] || { echo "usage: bash peers/run.sh [--quick] --out DIR (--out is required)" >&2; exit 2; }
 mkdir -p "$out"
 
+# every engine on one thread, as rollchain: BLAS threads on a busy machine made Siconos 20
+# to 40 times slower
+export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1
+
 echo "== peers: install"
 MUJOCO_VERSION=4.2.0
 if ! /usr/bin/python3 -c "import siconos.kernel" 2> /dev/null; then
@@ -51,6 +55,9 @@ py="$venv/bin/python"
 PYTHONPATH=peers timeout 7200 "$py" peers/siconos/chain.py "$out/cases.json" "$out/siconos.json"
 timeout 3600 "$rapier" "$out/cases.json" "$out/rapier.json"
 PYTHONPATH=peers timeout 3600 "$py" peers/mujoco/chain.py "$out/cases.json" "$out/mujoco.json"
+
+echo "== peers: every engine ran every case it can express"
+python3 peers/check.py "$out/cases.json" "$out/siconos.json" "$out/rapier.json" "$out/mujoco.json"
 
 echo "== peers: rollchain's steppers and the report"
 "$rollchain" peers report --cases "$out/cases.json" \

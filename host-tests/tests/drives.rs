@@ -81,6 +81,12 @@ fn micromath_sine_and_sinc_within_their_error() {
         assert!(e <= bound, "sinc({x}) off by {e}");
     }
     assert!(worst > 1e-5, "{worst}: not the approximation");
+    // at |x| = 0.5 itself the quotient, not the series (they differ there by the
+    // approximation's error over x, some 1e-3)
+    for x in [0.5f32, -0.5] {
+        assert_eq!(Micromath::sinc(x), Micromath::sin(x) / x, "x = {x}");
+        assert!((Micromath::sinc(x) as f64 - (x as f64).sin() / x as f64).abs() > 1e-5);
+    }
 }
 
 /// The cosine drive `C(t') = mean + A cos(w t')`: its accessors give back its parameters, its
@@ -114,6 +120,72 @@ fn the_cosine_drive_is_its_closed_form() {
         assert!(
             (got - closed).abs() <= tol,
             "[{t0}, {t1}]: {got} against {closed}"
+        );
+    }
+}
+
+/// The table drive through `(0, 1), (1, 3), (3, 2)` (m g): held at 1 before `t' = 0` and at 2
+/// after `t' = 3`, linear between (slopes 2 and -1/2, dyadic: every value below is exact in
+/// binary, so compared bit for bit); the next knot after `t'` (`F::MAX` past the last; a
+/// knot's own time gives the next one). Held after the last point for every `t'`, `+inf`
+/// included (no `0 * inf` of a slope).
+#[test]
+fn the_table_drive_interpolates_and_names_its_knots() {
+    use rollchain::PiecewiseLinear;
+    let c = PiecewiseLinear::new([0.0, 1.0, 3.0], [1.0, 3.0, 2.0]).unwrap();
+    for (t, want) in [
+        (-1.0, 1.0),
+        (0.0, 1.0),
+        (0.25, 1.5),
+        (1.0, 3.0),
+        (2.0, 2.5),
+        (3.0, 2.0),
+        (7.0, 2.0),
+        (f64::INFINITY, 2.0),
+    ] {
+        assert_eq!(c.at(t), want, "C({t})");
+    }
+    for (t, next) in [
+        (-1.0, 0.0),
+        (0.0, 1.0),
+        (0.5, 1.0),
+        (1.0, 3.0),
+        (3.0, f64::MAX),
+    ] {
+        assert_eq!(c.linear_until(t), Some(next), "after {t}");
+    }
+}
+
+/// The table drive's step mean is the integral over the step divided by its length: the
+/// trapezoids over the pieces between the knots inside `[t0, t1]` (over `[0.5, 3.5]`, with
+/// knots 1 and 3 inside: `(1.25 + 5 + 1) / 3`, each piece exact in binary), and without a knot
+/// inside the plain trapezoid `(C(t0) + C(t1)) / 2`, bit for bit (so also on steps that end
+/// on a knot). Over 200 steps of irrational length the general sum, divided back by the
+/// step, differs from the trapezoid in the last bit on some: a mean that took the general
+/// path without a knot inside (also for a step that starts or ends on a knot) would show
+/// there.
+#[test]
+fn the_table_drive_step_mean_is_its_integral() {
+    use rollchain::PiecewiseLinear;
+    let c = PiecewiseLinear::new([0.0, 1.0, 3.0], [1.0, 3.0, 2.0]).unwrap();
+    // integral over [0.5, 3.5]: (2 + 3) / 2 * 0.5 + (3 + 2) / 2 * 2 + 2 * 0.5 = 7.25
+    assert_eq!(c.mean_over(0.5, 3.5), 7.25 / 3.0);
+    // over [-1, 0.5]: 1 * 1 + (1 + 2) / 2 * 0.5 = 1.75
+    assert_eq!(c.mean_over(-1.0, 0.5), 1.75 / 1.5);
+    for (t0, t1) in [(1.0, 3.0), (1.0, 2.0), (2.0, 3.0), (3.0, 5.0)] {
+        assert_eq!(
+            c.mean_over(t0, t1),
+            0.5 * (c.at(t0) + c.at(t1)),
+            "[{t0}, {t1}]"
+        );
+    }
+    let h = std::f64::consts::PI / 1000.0;
+    for k in 0..200 {
+        let (t0, t1) = (1.0 + k as f64 * h * 0.01, 1.0 + (k as f64 * 0.01 + 1.0) * h);
+        assert_eq!(
+            c.mean_over(t0, t1),
+            0.5 * (c.at(t0) + c.at(t1)),
+            "[{t0}, {t1}]"
         );
     }
 }

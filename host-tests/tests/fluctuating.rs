@@ -169,8 +169,8 @@ fn drive_is_a_pure_function_of_seed_and_time() {
 
 /// The drive passes through its knots and is linear between them; the step mean is the exact
 /// integral (trapezoids over the pieces between knots, each exact for a linear piece) for
-/// steps inside one piece and across many. Round-off: a few operations on values of size
-/// `mean + 4 sigma_k`.
+/// steps inside one piece and across many, and over a step of zero length the value itself.
+/// Round-off: a few operations on values of size `mean + 4 sigma_k`.
 #[test]
 fn drive_interpolates_its_knots_and_its_mean_is_exact() {
     let c = Fluctuating::<f64>::new(RandomDrive {
@@ -206,6 +206,10 @@ fn drive_interpolates_its_knots_and_its_mean_is_exact() {
     // inside one piece the mean is the midpoint value
     let (a, b) = (c.knot_time(3) + 0.1, c.knot_time(3) + 0.5);
     assert!((c.mean_over(a, b) - c.at(0.5 * (a + b))).abs() <= tolerance::short_sum(scale));
+    // over no time at all (a step of zero length) the mean is the value there, exactly
+    for t in [a, c.knot_time(5), 12.25] {
+        assert_eq!(c.mean_over(t, t), c.at(t), "t' = {t}");
+    }
 }
 
 /// `integral_{t0}^{t1} C` from the drive's values at the knots and the ends (trapezoids over
@@ -263,6 +267,26 @@ fn fluctuating_parameters_are_checked() {
     })
     .unwrap_err();
     assert_eq!(e.name, "compression");
+}
+
+/// The drive gives back the parameters it was built from (the mean, spread, correlation time
+/// and seed that the host programs print and a fit would read), for two seeds, since a seed's
+/// accessor that returned a constant would pass for one.
+#[test]
+fn fluctuating_parameters_are_given_back() {
+    for (mean, sigma, correlation_time, seed) in [(1.6, 0.1, 5.0, 7), (0.9, 0.25, 0.5, 12345)] {
+        let c = Fluctuating::<f64>::new(RandomDrive {
+            mean,
+            sigma,
+            correlation_time,
+            seed,
+        })
+        .unwrap();
+        assert_eq!(
+            (c.mean(), c.sigma(), c.correlation_time(), c.seed()),
+            (mean, sigma, correlation_time, seed)
+        );
+    }
 }
 
 /// One cylinder between rough walls, rotating backwards under the random total: while its
@@ -327,4 +351,111 @@ fn one_cylinder_under_the_random_drive_is_exact_between_events() {
     }
     let sign_error = (sign.omega()[0] - exact(4.0)).abs();
     assert!(sign_error > 3e-4, "{sign_error}");
+}
+
+/// SplitMix64 from its published definition (Steele, Lea and Flood 2014; Vigna's reference C):
+/// the state advances by the golden-ratio increment, the output is the state mixed.
+fn splitmix64_next(state: &mut u64) -> u64 {
+    *state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    let mut z = *state;
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+/// The knots as the module documents them, computed here from the generator's definition:
+/// the seed's stream starts at `base`, its first output from the seed; knot `k` takes the
+/// outputs at positions `2 k` and `2 k + 1` of the stream from `base`, `u1 = (b1 / 2^11 + 1)
+/// 2^-53` in `(0, 1]` and `u2 = (b2 / 2^11) 2^-53` in `[0, 1)`, and is `mean + sigma
+/// sqrt(3/2) sqrt(-2 ln u1) cos(2 pi u2)` (libm's functions); the phase is `h` times the
+/// first output of the stream from `!base`, as a 53-bit fraction; knot `k` sits at `phi + k h`.
+/// The drive's knots and their times are these, bit for bit (a sign of the deviation, an
+/// offset of the uniform numbers or a shifted stream is invisible to the sample statistics
+/// above, whose distribution it leaves as it is).
+#[test]
+fn knots_are_the_documented_generator_bit_for_bit() {
+    let unit = 1.0 / 9_007_199_254_740_992.0;
+    for (seed, mean, sigma, t_corr) in [(42u64, 1.6, 0.2, 3.0), (7, 0.9, 0.05, 0.5)] {
+        let c = Fluctuating::<f64>::new(RandomDrive {
+            mean,
+            sigma,
+            correlation_time: t_corr,
+            seed,
+        })
+        .unwrap();
+        let mut s = seed;
+        let base = splitmix64_next(&mut s);
+        let mut p = !base;
+        let h = 4.0 * t_corr / 3.0;
+        let phase = h * ((splitmix64_next(&mut p) >> 11) as f64 * unit);
+        assert_eq!(c.knot_spacing(), h);
+        for k in [-3i64, 0, 1, 2, 17, 1000] {
+            let mut st = base.wrapping_add(
+                (k as u64)
+                    .wrapping_mul(2)
+                    .wrapping_mul(0x9e37_79b9_7f4a_7c15),
+            );
+            let u1 = ((splitmix64_next(&mut st) >> 11) + 1) as f64 * unit;
+            let u2 = (splitmix64_next(&mut st) >> 11) as f64 * unit;
+            let z = libm::sqrt(-2.0 * libm::log(u1)) * libm::cos(std::f64::consts::TAU * u2);
+            assert_eq!(
+                c.knot(k),
+                mean + sigma * libm::sqrt(1.5) * z,
+                "seed {seed}, knot {k}"
+            );
+            assert_eq!(
+                c.knot_time(k),
+                phase + k as f64 * h,
+                "seed {seed}, knot {k}"
+            );
+        }
+    }
+}
+
+/// Where the drive is linear: from any `t'` to the first knot after it. Inside piece `k` and at
+/// knot `k` itself that is knot `k + 1`; in f32, where a knot's time rounds to either side of
+/// the f64 knot, still the first knot strictly after `t'` (so a step never ends where it
+/// starts), rounded once; beyond the knot index range or for NaN, `F::MAX` (no knot).
+#[test]
+fn the_drive_is_linear_up_to_its_next_knot() {
+    let p = RandomDrive {
+        mean: 1.6,
+        sigma: 0.2,
+        correlation_time: 0.37,
+        seed: 5,
+    };
+    let c = Fluctuating::<f64>::new(p).unwrap();
+    for k in [-2i64, 0, 3, 40] {
+        let (tk, next) = (c.knot_time(k), c.knot_time(k + 1));
+        assert_eq!(
+            c.linear_until(0.5 * (tk + next)),
+            Some(next),
+            "inside piece {k}"
+        );
+        assert_eq!(c.linear_until(tk), Some(next), "at knot {k}");
+    }
+    assert_eq!(c.linear_until(f64::NAN), Some(f64::MAX));
+    assert_eq!(c.linear_until(1e300), Some(f64::MAX));
+    let c32 = Fluctuating::<f32>::new(RandomDrive {
+        mean: 1.6f32,
+        sigma: 0.2,
+        correlation_time: 0.37,
+        seed: 5,
+    })
+    .unwrap();
+    let (mut below, mut above) = (0, 0);
+    for k in 0..400i64 {
+        let exact = c32.knot_time(k);
+        let t = exact as f32;
+        let next = c32.linear_until(t).unwrap();
+        assert!(next > t, "knot {k}: {next} after {t}");
+        assert_eq!(next, c32.knot_time(k + 1) as f32, "knot {k}");
+        if (t as f64) < exact {
+            below += 1;
+        } else if (t as f64) > exact {
+            above += 1;
+        }
+    }
+    // both roundings occur, so both branches ran
+    assert!(below > 0 && above > 0, "{below} below, {above} above");
 }

@@ -25,9 +25,14 @@ Settings:
 * default: MuJoCo's defaults: Newton solver, tolerance 1e-8, 100 iterations, pyramidal
   cones, soft contacts (solref 0.02 1, solimp 0.9 0.95 0.001), impratio 1, Euler integrator;
 * accurate: elliptic cones, impratio 100 (friction 100 times stiffer than the normal
-  direction), stiff contacts (solref timeconst 2 dt, solimp 0.99 0.999), tolerance 1e-12 and
-  1000 iterations, and noslip_iterations 100 (MuJoCo's post-pass that removes the soft
-  contacts' slip).
+  direction), stiff contacts (solref timeconst 2 dt, the stiffest MuJoCo accepts, and solimp
+  0.99 0.999), tolerance 1e-12 and 1000 iterations: the best of a scan on Figs. 5 and 7 at
+  dt = 0.01 (pyramidal or elliptic cones, impratio 1 to 1000, noslip_iterations 0 or 100,
+  solref 2 dt or direct stiffness 1e6; noslip made the locks worse, direct stiffness
+  diverged). None comes near the exact motion where a plane contact slides: MuJoCo's convex
+  contact model lets a sliding contact push its bodies apart (a normal velocity that grows
+  with the slip), so a cylinder whose plane contact slides hops, and the chain's contacts
+  open and close.
 """
 
 import mujoco
@@ -43,7 +48,7 @@ SETTINGS = {
     "default": "Newton, tolerance 1e-8, 100 iterations, pyramidal cones, solref 0.02 1, "
                "solimp 0.9 0.95 0.001, impratio 1, Euler",
     "accurate": "Newton, tolerance 1e-12, 1000 iterations, elliptic cones, impratio 100, "
-                "solref 2 dt 1, solimp 0.99 0.999 0.001, noslip_iterations 100, Euler",
+                "solref 2 dt 1, solimp 0.99 0.999 0.001, Euler",
 }
 
 
@@ -54,7 +59,7 @@ def model_xml(case, setting, dt):
     total = case["control"] == "total"
     if setting == "accurate":
         opt = (f'<option timestep="{dt}" gravity="0 0 -1" cone="elliptic" impratio="100" '
-               f'tolerance="1e-12" iterations="1000" noslip_iterations="100"/>')
+               f'tolerance="1e-12" iterations="1000"/>')
         sol = f'solref="{2 * dt} 1" solimp="0.99 0.999 0.001"'
     else:
         opt = f'<option timestep="{dt}" gravity="0 0 -1"/>'
@@ -132,6 +137,12 @@ class Chain:
     def step(self):
         self.data.qvel[self.belt] = 1.0
         mujoco.mj_step(self.model, self.data)
+
+    def native_steps(self, n):
+        """`n` steps in MuJoCo's own loop (`mj_step` with `nstep`), for the speed table (the
+        plane's velocity is not reset in between: its change over n steps is some n 1e-8)."""
+        self.data.qvel[self.belt] = 1.0
+        mujoco.mj_step(self.model, self.data, nstep=n)
 
     def omega(self):
         return [float(self.data.qvel[k]) for k in self.w]

@@ -99,6 +99,12 @@ class Chain:
         self.sim.computeOneStep()
         self.sim.nextStep()
 
+    def loop_only(self, n):
+        """The Python loop of `n` steps with one trivial call into Siconos each (the time the
+        simulation would reach next), for the speed table: the loop's own cost."""
+        for _ in range(n):
+            self.sim.nextTime()
+
     def omega(self):
         return [float(d.velocity()[2]) for d in self.disks]
 

@@ -51,6 +51,7 @@ struct Case {
 #[derive(Deserialize)]
 struct SpeedScene {
     cylinders: Vec<usize>,
+    compressions: Vec<f64>,
     dt: f64,
     steps: u64,
     warmup: u64,
@@ -259,7 +260,7 @@ fn run_case(case: &Case, setting: &str, dt: f64) -> Run {
     let (n0, nl) = chain.walls();
     (run.n0, run.nl) = (Some(n0), Some(nl));
     if run.omega.iter().flatten().any(|w| !w.is_finite()) {
-        run.status = "error: NaN".into();
+        run.status = "diverged: NaN".into();
     }
     run
 }
@@ -267,9 +268,11 @@ fn run_case(case: &Case, setting: &str, dt: f64) -> Run {
 fn speed(sp: &SpeedScene, setting: &str) -> Vec<SpeedRow> {
     sp.cylinders
         .iter()
-        .map(|&l| {
+        .zip(&sp.compressions)
+        .map(|(&l, &compression)| {
             let case = Case {
                 cylinders: l,
+                compression,
                 name: format!("speed L={l}"),
                 ..sp.scene.clone()
             };

@@ -111,8 +111,8 @@ pub fn cases(quick: bool) -> Vec<PeerCase> {
         ),
         case(
             "L8_wall",
-            "wall friction μ″ = 0.2",
-            chain(8, (0.4, 0.3, 0.2), Control::Left, 2.0),
+            "wall friction, to +-+-+-+-",
+            chain(8, (0.3, 0.3, 0.1), Control::Left, 1.0),
             60.0,
         ),
         case(
@@ -153,14 +153,24 @@ pub fn cases(quick: bool) -> Vec<PeerCase> {
         ),
     ];
     if quick {
-        all.into_iter().filter(|c| c.t_end <= 15.0).collect()
-    } else {
-        all
+        return all.into_iter().filter(|c| c.t_end <= 15.0).collect();
     }
+    // the long chains at 0.1 and 0.01 only: Siconos' 0.5 million steps of L = 16 and 64 at
+    // 0.001 would take hours
+    all.into_iter()
+        .map(|mut c| {
+            if c.scene.cylinders >= 16 {
+                c.time_steps.truncate(2);
+            }
+            c
+        })
+        .collect()
 }
 
-/// The speed scene: `L = 1, 4, 16, 64` under left control from rest, `steps` timed steps of
-/// `dt` after `warmup`.
+/// The speed scene: the bench scene of `rollchain bench` and the kernel's benches
+/// (`rollchain::floors::bench`: `mu = 0.05`, `mu' = 0.02`, frictionless walls, compression
+/// `0.02 L + 0.5` m g) at `L = 1, 4, 16, 64`, but under left control, which every engine can
+/// express; from rest, `steps` timed steps of `dt` after `warmup`.
 #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct SpeedScene {
     /// The lengths.
@@ -171,18 +181,28 @@ pub struct SpeedScene {
     pub steps: u64,
     /// Steps before the timing.
     pub warmup: u64,
-    /// The chain's coefficients, control and compression.
+    /// The compression at each length (m g).
+    pub compressions: Vec<f64>,
+    /// The chain's coefficients and control (its length and compression are set per row).
     pub scene: ChainRecord,
 }
 
 /// The speed scene (module docs).
 pub fn speed_scene(quick: bool) -> SpeedScene {
+    let cylinders = vec![1, 4, 16, 64];
+    use rollchain::floors::bench;
     SpeedScene {
-        cylinders: vec![1, 4, 16, 64],
-        dt: 0.01,
+        compressions: cylinders.iter().map(|&l| bench::compression(l)).collect(),
+        cylinders,
+        dt: bench::DT,
         steps: if quick { 100 } else { 1000 },
         warmup: 100,
-        scene: ChainRecord::of(&chain(1, (0.05, 0.1, 0.0), Control::Left, 10.0)),
+        scene: ChainRecord::of(&chain(
+            1,
+            (bench::MU, bench::MU_PLANE, 0.0),
+            Control::Left,
+            bench::compression(1),
+        )),
     }
 }
 

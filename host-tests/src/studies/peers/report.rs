@@ -134,9 +134,13 @@ fn fmt(x: f64) -> String {
     }
 }
 
-/// A run's status in a table cell.
+/// A run's status in a table cell (the precision report's short words for rollchain's
+/// errors; an engine's own status cut to 32 characters).
 fn short(status: &str) -> String {
-    status.chars().take(32).collect()
+    crate::studies::precision::short_status(status)
+        .chars()
+        .take(32)
+        .collect()
 }
 
 /// The accuracy table: per case, engine and setting, the mean error at each time step, and at
@@ -213,10 +217,17 @@ pub fn speed_table(file: &CaseFile, engines: &[EngineFile]) -> String {
                     .speed
                     .iter()
                     .find(|r| r.setting == st && r.cylinders == l);
+                let us = |t: Option<f64>| t.map_or("-".into(), |t| format!("{:.3}", t * 1e6));
                 let cell = match r {
-                    Some(r) if r.status == "ok" => r
-                        .seconds_per_step
-                        .map_or("-".into(), |t| format!("{:.3}", t * 1e6)),
+                    Some(r) if r.status == "ok" => match (r.native_steps, r.loop_only) {
+                        (Some(n), _) => {
+                            format!("{} ({} own loop)", us(r.seconds_per_step), us(Some(n)))
+                        }
+                        (_, Some(p)) => {
+                            format!("{} ({} loop alone)", us(r.seconds_per_step), us(Some(p)))
+                        }
+                        _ => us(r.seconds_per_step),
+                    },
                     Some(r) => short(&r.status),
                     None => "-".into(),
                 };
@@ -292,7 +303,7 @@ pub fn figure(path: &Path, file: &CaseFile, rows: &[Row]) -> Result<(), crate::p
         }
         panels.push((
             format!(
-                "{} ({}, t′_{{end}} = {:.0}): L = {}, μ = {}, μ′ = {}, μ″ = {}, {} = {}",
+                "{} ({}; t′_{{end}} = {:.0}): L = {}, μ = {}, μ′ = {}, μ″ = {}, {} = {}",
                 c.name.replace('_', "\\_"),
                 c.note,
                 c.t_end,
@@ -373,12 +384,14 @@ pub fn write(out: &Path, file: &CaseFile, engines: &[EngineFile]) -> Result<Stri
          run (a lock that creeps or chatters), the control's residual |N_0 + N_L − C| or \
          |N_0 − C| and N_0 (m g; where stuck contacts make the chain hyperstatic the forces are \
          not unique, so N_0 may differ between engines that are all right) and the time per \
-         step.\n\n{}\n## Speed\n\nMicroseconds per step of the speed scene (left control, \
-         μ = {}, μ′ = {}, N_0 = {}, from rest, Δt′ = {}, {} steps after {}).\n\n{}\n## Settings\n\n{}",
+         step.\n\n{}\n## Speed\n\nMicroseconds per step of the speed scene (the bench scene of \
+         `rollchain bench` under left control: μ = {}, μ′ = {}, N_0 = 0.02 L + 0.5, from rest, \
+         Δt′ = {}, {} steps after {}); for a Python loop, in brackets, the same steps in the \
+         engine's own loop (MuJoCo's `mj_step` with `nstep`) or the loop alone with one trivial \
+         call into the engine a step (Siconos).\n\n{}\n## Settings\n\n{}",
         accuracy_table(file, &rows),
         file.speed.scene.mu,
         file.speed.scene.mu_plane,
-        file.speed.scene.compression,
         file.speed.dt,
         file.speed.steps,
         file.speed.warmup,

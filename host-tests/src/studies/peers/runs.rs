@@ -65,6 +65,13 @@ pub struct SpeedRow {
     pub steps: u64,
     /// Seconds per step.
     pub seconds_per_step: Option<f64>,
+    /// Seconds per step in the engine's own loop of steps, where it has one (MuJoCo's
+    /// `mj_step` with `nstep`).
+    #[serde(default)]
+    pub native_steps: Option<f64>,
+    /// Seconds per step of the Python loop alone, with one trivial call into the engine.
+    #[serde(default)]
+    pub loop_only: Option<f64>,
     /// "ok" or the engine's error.
     pub status: String,
 }
@@ -141,16 +148,15 @@ pub fn run_case(c: &PeerCase, stepper: crate::run::StepperChoice, dt: f64) -> Ru
 fn speed_rows(sp: &SpeedScene, stepper: crate::run::StepperChoice) -> Vec<SpeedRow> {
     sp.cylinders
         .iter()
-        .map(|&l| {
+        .zip(&sp.compressions)
+        .map(|(&l, &c)| {
             let mut s = Scene::new(
                 l,
                 rollchain::Friction {
                     mu: sp.scene.mu,
                     mu_plane: sp.scene.mu_plane,
                 },
-                Drive::Constant {
-                    mean: sp.scene.compression,
-                },
+                Drive::Constant { mean: c },
                 sp.dt,
                 sp.steps,
             )
@@ -158,13 +164,24 @@ fn speed_rows(sp: &SpeedScene, stepper: crate::run::StepperChoice) -> Vec<SpeedR
             s.mu_wall = sp.scene.mu_wall;
             s.control = Control::Left;
             let t = seconds_per_step(&s, sp.warmup, sp.steps, 0.5);
+            // why it cannot run: the first step's error
+            let status = match t {
+                Some(_) => "ok".into(),
+                None => build(&s)
+                    .map_err(|e| e.to_string())
+                    .and_then(|mut ch| ch.step(None).map_err(|e| e.to_string()))
+                    .err()
+                    .unwrap_or_else(|| "failed".into()),
+            };
             SpeedRow {
                 cylinders: l,
                 setting: stepper.name().into(),
                 dt: sp.dt,
                 steps: sp.steps,
                 seconds_per_step: t,
-                status: if t.is_some() { "ok" } else { "failed" }.into(),
+                native_steps: None,
+                loop_only: None,
+                status,
             }
         })
         .collect()

@@ -14,4 +14,4 @@ mod table;
 
 pub use measure::{measure, report, run_count, Measurement};
 pub use problems::{problems, steppers, time_steps, Problem};
-pub use table::{condensed, equal_time_ratio, markdown, summary, write, ReportError};
+pub use table::{condensed, equal_time_ratio, markdown, short_status, summary, write, ReportError};

@@ -50,7 +50,7 @@ pub fn equal_time_ratio(ms: &[Measurement], scene: &str) -> Option<f64> {
 }
 
 /// A short word for a failed run's status.
-pub(super) fn short_status(status: &str) -> String {
+pub fn short_status(status: &str) -> String {
     if status == "ok" {
         "ok".into()
     } else if status.contains("stability bound") {
