@@ -125,8 +125,10 @@ impl Chain {
             return Err("total control needs a lever rapier cannot express".into());
         }
         let l = case.cylinders;
-        let mut world = PhysicsWorld::default();
-        world.gravity = Vector::new(0.0, -1.0);
+        let mut world = PhysicsWorld {
+            gravity: Vector::new(0.0, -1.0),
+            ..Default::default()
+        };
         let p = &mut world.integration_parameters;
         p.dt = dt;
         if setting == "accurate" {
