@@ -286,7 +286,7 @@ pub fn figure(path: &Path, file: &CaseFile, rows: &[Row]) -> Result<(), crate::p
         for (style, (engine, setting)) in keys.iter().enumerate() {
             let runs: Vec<&Row> = rows
                 .iter()
-                .filter(|r| &r.case == &c.name && &r.engine == engine && &r.setting == setting)
+                .filter(|r| r.case == c.name && &r.engine == engine && &r.setting == setting)
                 .filter(|r| r.status == "ok" && r.run_time > 0.0 && r.err_mean.is_finite())
                 .collect();
             if runs.is_empty() {
