@@ -193,6 +193,76 @@ pub fn accuracy_table(file: &CaseFile, rows: &[Row]) -> String {
     s
 }
 
+/// The summary: per engine and setting, the mean error at `dt' = 0.01` on a few cases (the
+/// event cases' worst), and the microseconds per step of the speed scene at the shortest and
+/// longest chain but one (`L = 4`, `L = 64`).
+pub fn summary_table(file: &CaseFile, rows: &[Row], engines: &[EngineFile]) -> String {
+    let cols = ["fig5", "fig7_1.4", "fig7_left", "L8_wall", "events", "L64"];
+    let mut s = String::from("| engine | setting |");
+    for c in cols {
+        s.push_str(&format!(
+            " {} |",
+            if c == "events" { "events (worst)" } else { c }
+        ));
+    }
+    s.push_str(" µs / step, L = 4 | µs / step, L = 64 |\n|---|---|");
+    s.push_str(&"---:|".repeat(cols.len() + 2));
+    s.push('\n');
+    let dt = 0.01;
+    for eng in engines {
+        let mut settings: Vec<&str> = Vec::new();
+        for r in rows.iter().filter(|r| r.engine == eng.peer) {
+            if !settings.contains(&r.setting.as_str()) {
+                settings.push(&r.setting);
+            }
+        }
+        for st in settings {
+            s.push_str(&format!("| {} | {st} |", eng.peer));
+            for c in cols {
+                let picked: Vec<&Row> = rows
+                    .iter()
+                    .filter(|r| r.engine == eng.peer && r.setting == st && r.dt == dt)
+                    .filter(|r| {
+                        if c == "events" {
+                            r.case.starts_with("events")
+                        } else {
+                            r.case == c
+                        }
+                    })
+                    .collect();
+                let present = file
+                    .cases
+                    .iter()
+                    .any(|k| k.name == c || (c == "events" && k.name.starts_with("events")));
+                let cell = if !present || picked.is_empty() {
+                    "-".to_string()
+                } else if let Some(bad) = picked.iter().find(|r| r.status != "ok") {
+                    short(&bad.status)
+                } else {
+                    fmt(picked.iter().map(|r| r.err_mean).fold(0.0, f64::max))
+                };
+                s.push_str(&format!(" {cell} |"));
+            }
+            for l in [4, 64] {
+                let r = eng
+                    .speed
+                    .iter()
+                    .find(|r| r.setting == st && r.cylinders == l);
+                let cell = match r {
+                    Some(r) if r.status == "ok" => r
+                        .seconds_per_step
+                        .map_or("-".into(), |t| format!("{:.3}", t * 1e6)),
+                    Some(r) => short(&r.status),
+                    None => "-".into(),
+                };
+                s.push_str(&format!(" {cell} |"));
+            }
+            s.push('\n');
+        }
+    }
+    s
+}
+
 /// The speed table: microseconds per step of the speed scene at each length.
 pub fn speed_table(file: &CaseFile, engines: &[EngineFile]) -> String {
     let ls = &file.speed.cylinders;
@@ -379,7 +449,9 @@ pub fn write(out: &Path, file: &CaseFile, engines: &[EngineFile]) -> Result<Stri
         .map_err(|e| csv::Error::from(e.into_error()))?;
     write_atomic(&out.join("peers.csv"), &csv)?;
     let md = format!(
-        "## Accuracy\n\nMean error of ω′ (units of v_p / R) over the samples at each Δt′; at the \
+        "## Summary\n\nMean error of ω′ (units of v_p / R) over the samples at Δt′ = 0.01 (the \
+         worst of the four event cases), '-' where the engine cannot express the case (rapier: \
+         total control); microseconds per step of the speed scene.\n\n{}\n## Accuracy\n\nMean error of ω′ (units of v_p / R) over the samples at each Δt′; at the \
          finest Δt′ the error at t′_end, the drift of the error over the last quarter of the \
          run (a lock that creeps or chatters), the control's residual |N_0 + N_L − C| or \
          |N_0 − C| and N_0 (m g; where stuck contacts make the chain hyperstatic the forces are \
@@ -389,6 +461,7 @@ pub fn write(out: &Path, file: &CaseFile, engines: &[EngineFile]) -> Result<Stri
          Δt′ = {}, {} steps after {}); for a Python loop, in brackets, the same steps in the \
          engine's own loop (MuJoCo's `mj_step` with `nstep`) or the loop alone with one trivial \
          call into the engine a step (Siconos).\n\n{}\n## Settings\n\n{}",
+        summary_table(file, &rows, engines),
         accuracy_table(file, &rows),
         file.speed.scene.mu,
         file.speed.scene.mu_plane,
