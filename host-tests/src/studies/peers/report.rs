@@ -353,7 +353,14 @@ pub fn figure(path: &Path, file: &CaseFile, rows: &[Row]) -> Result<(), crate::p
     let mut panels = Vec::new();
     for c in &file.cases {
         let mut series = Vec::new();
-        for (style, (engine, setting)) in keys.iter().enumerate() {
+        for (k, (engine, setting)) in keys.iter().enumerate() {
+            // rollchain's steppers in the first four colours; a peer's setting in black
+            // (default) or orange (accurate), its engine told by the marker
+            let style = match (engine.as_str(), setting.as_str()) {
+                ("rollchain", _) => k,
+                (_, "default") => 6,
+                _ => 5,
+            };
             let runs: Vec<&Row> = rows
                 .iter()
                 .filter(|r| r.case == c.name && &r.engine == engine && &r.setting == setting)
