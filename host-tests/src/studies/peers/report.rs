@@ -144,16 +144,16 @@ fn short(status: &str) -> String {
 }
 
 /// The accuracy table: per case, engine and setting, the mean error at each time step, and at
-/// the finest one the end error, the drift, the wall forces' error and the seconds per step.
+/// the case's finest one the end error, the drift, the control's residual, `N_0` and the
+/// seconds per step.
 pub fn accuracy_table(file: &CaseFile, rows: &[Row]) -> String {
     let dts: Vec<f64> = file.cases.first().map_or(vec![], |c| c.time_steps.clone());
-    let fine = dts.last().copied().unwrap_or(f64::NAN);
     let mut s = String::from("| case | engine | setting |");
     for dt in &dts {
         s.push_str(&format!(" mean err, Δt′ = {dt} |"));
     }
     s.push_str(&format!(
-        " end err | drift | control err | N_0 | µs / step (Δt′ = {fine}) |\n|---|---|---|"
+        " end err | drift | control err | N_0 | µs / step (at the case's finest Δt′) |\n|---|---|---|"
     ));
     s.push_str(&"---|".repeat(dts.len() + 5));
     s.push('\n');
@@ -179,6 +179,7 @@ pub fn accuracy_table(file: &CaseFile, rows: &[Row]) -> String {
             for &dt in &dts {
                 s.push_str(&format!(" {} |", cell(at(dt), &|r| r.err_mean)));
             }
+            let fine = c.time_steps.last().copied().unwrap_or(f64::NAN);
             let f = at(fine);
             s.push_str(&format!(
                 " {} | {} | {} | {} | {} |\n",
@@ -459,7 +460,7 @@ pub fn write(out: &Path, file: &CaseFile, engines: &[EngineFile]) -> Result<Stri
         "## Summary\n\nMean error of ω′ (units of v_p / R) over the samples at Δt′ = 0.01 (the \
          worst of the four event cases), '-' where the engine cannot express the case (rapier: \
          total control); microseconds per step of the speed scene.\n\n{}\n## Accuracy\n\nMean error of ω′ (units of v_p / R) over the samples at each Δt′; at the \
-         finest Δt′ the error at t′_end, the drift of the error over the last quarter of the \
+         case's finest Δt′ the error at t′_end, the drift of the error over the last quarter of the \
          run (a lock that creeps or chatters), the control's residual |N_0 + N_L − C| or \
          |N_0 − C| and N_0 (m g; where stuck contacts make the chain hyperstatic the forces are \
          not unique, so N_0 may differ between engines that are all right) and the time per \
