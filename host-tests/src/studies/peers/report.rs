@@ -152,9 +152,9 @@ pub fn accuracy_table(file: &CaseFile, rows: &[Row]) -> String {
     for dt in &dts {
         s.push_str(&format!(" mean err, Δt′ = {dt} |"));
     }
-    s.push_str(&format!(
-        " end err | drift | control err | N_0 | µs / step (at the case's finest Δt′) |\n|---|---|---|"
-    ));
+    s.push_str(
+        " end err | drift | control err | N_0 | µs / step (at the case's finest Δt′) |\n|---|---|---|",
+    );
     s.push_str(&"---|".repeat(dts.len() + 5));
     s.push('\n');
     for c in &file.cases {
