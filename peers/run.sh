@@ -30,9 +30,11 @@ export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1
 
 echo "== peers: install"
 MUJOCO_VERSION=4.2.0
-if ! /usr/bin/python3 -c "import siconos.kernel" 2> /dev/null; then
-  timeout 600 apt-get update
-  DEBIAN_FRONTEND=noninteractive timeout 1200 apt-get install -y python3-siconos python3-venv
+sudo=""
+[ "$(id -u)" -eq 0 ] || sudo=sudo
+if ! /usr/bin/python3 -c "import siconos.kernel, ensurepip" 2> /dev/null; then
+  timeout 600 $sudo apt-get update
+  DEBIAN_FRONTEND=noninteractive timeout 1200 $sudo apt-get install -y python3-siconos python3-venv
 fi
 venv=peers/.venv
 if ! "$venv/bin/python" -c "import mujoco, siconos.kernel" 2> /dev/null; then
