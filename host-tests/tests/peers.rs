@@ -119,6 +119,7 @@ fn run_of(omega: Vec<Vec<f64>>, n0: f64, nl: f64) -> Run {
         n0: Some(n0),
         nl: Some(nl),
         seconds_per_step: Some(1e-6),
+        forces: Vec::new(),
     }
 }
 
@@ -192,4 +193,145 @@ fn the_stick_capturing_stepper_is_exact_on_every_case() {
             c.name
         );
     }
+}
+
+/// The balance read-back against the kernel's own forces: at every sample of every case (the
+/// stick-capturing stepper's state at `dt' = 0.01`), the sign ansatz's forces and
+/// accelerations at that state (`DynChain::forces`, which computes `d omega' / d t'` from the
+/// forces by Eq. (10) and the forces by Eqs. (8), (9) and the Coulomb law) give residuals of
+/// a few roundings of forces of size `N <= C + 2` (`tolerance::closed_form`, twice for
+/// (10)'s doubled sum), and no force outside its cone beyond that. The cases have
+/// `mu'' != mu` (L8_wall, the events), sliding and stuck contacts, nonzero `S_i` and `T_k`.
+#[test]
+fn the_kernels_forces_satisfy_the_balance_read_back() {
+    use rollchain_host::studies::peers::balance::{balance, Cones};
+    for case in cases::cases(false) {
+        let mut scene = case
+            .scene
+            .clone()
+            .with_stepper(rollchain_host::run::StepperChoice::Implicit);
+        scene.dt = 0.01;
+        let c = cases::record(&case);
+        let ch = &c.chain;
+        let cones = Cones {
+            mu: ch.mu,
+            mu_plane: ch.mu_plane,
+            mu_wall: ch.mu_wall,
+        };
+        let tol = 2.0 * tolerance::closed_form(ch.compression + 2.0);
+        let mut chain = rollchain_host::run::build(&scene).unwrap();
+        let stride = (case.sample_every / scene.dt).round() as u64;
+        let (mut worst, mut sliding) = (0.0f64, 0.0f64);
+        for n in 1..=(case.t_end / scene.dt).round() as u64 {
+            chain.step(None).unwrap();
+            if n % stride == 0 {
+                let f = chain.forces().unwrap();
+                let b = balance(&f, ch.cylinders, cones).unwrap();
+                assert!(
+                    b.equations() <= tol && b.cone <= tol,
+                    "{}: {b:?} > {tol:e}",
+                    c.name
+                );
+                worst = worst.max(b.equations());
+                sliding = sliding.max(
+                    f.plane
+                        .iter()
+                        .chain(&f.tangential)
+                        .fold(0.0, |m, x| m.max(x.abs())),
+                );
+            }
+        }
+        assert!(sliding > 0.01, "{}: no friction force to check", c.name);
+        eprintln!("{}: worst residual {worst:e} (tolerance {tol:e})", c.name);
+    }
+}
+
+/// The balance of constructed forces: one cylinder sliding on the plane between frictionless
+/// contacts (`L = 1`, `mu' = 0.25`: `T = 0`, `R = 1`, `S = mu' R = 0.25`, so `N_1 = N_0 + S`
+/// by (8) and `d omega' / d t' = 2 S = 0.5` by (10); every number exact in binary) balances
+/// exactly; a change `delta` of one quantity shows in exactly the equations it
+/// enters, with its coefficient there (`S` in (8) and (10); `T_1` in (9) and (10); the
+/// acceleration in (10) with 1/2); a tangential force `delta` past its cone shows as that
+/// excess; forces of the wrong length are refused, naming the lengths.
+#[test]
+fn the_balance_of_constructed_forces() {
+    use rollchain_host::run::DynForces;
+    use rollchain_host::studies::peers::balance::{balance, BalanceError, Cones};
+    let cones = Cones {
+        mu: 0.5,
+        mu_plane: 0.25,
+        mu_wall: 0.1,
+    };
+    let sliding = DynForces {
+        compression: 2.25,
+        normal: vec![1.0, 1.25],
+        tangential: vec![0.0, 0.0],
+        reaction: vec![1.0],
+        plane: vec![0.25],
+        accel: vec![0.5],
+    };
+    let b = balance(&sliding, 1, cones).unwrap();
+    assert_eq!((b.equations(), b.cone), (0.0, 0.0), "{b:?}");
+    let tol = tolerance::one_operation(1.0);
+    let delta = 0.25; // exact in binary: the residuals are exact
+    let mut f = sliding.clone();
+    f.plane[0] -= delta;
+    let b = balance(&f, 1, cones).unwrap();
+    assert_eq!(
+        (b.horizontal, b.vertical, b.torque, b.cone),
+        (delta, 0.0, delta, 0.0)
+    );
+    let mut f = sliding.clone();
+    f.tangential[1] = delta;
+    let b = balance(&f, 1, cones).unwrap();
+    assert_eq!(
+        (b.horizontal, b.vertical, b.torque),
+        (0.0, delta, delta),
+        "{b:?}"
+    );
+    assert!(
+        (b.cone - (delta - 0.125)).abs() <= tol,
+        "right wall, mu'' N_1 = 0.125: {b:?}"
+    );
+    let mut f = sliding.clone();
+    f.tangential[0] = delta;
+    let b = balance(&f, 1, cones).unwrap();
+    assert_eq!(
+        (b.horizontal, b.vertical, b.torque),
+        (0.0, delta, delta),
+        "{b:?}"
+    );
+    assert!(
+        (b.cone - (delta - 0.1)).abs() <= tol,
+        "left wall, mu'' N_0 = 0.1: {b:?}"
+    );
+    let mut f = sliding.clone();
+    f.accel[0] += delta;
+    let b = balance(&f, 1, cones).unwrap();
+    assert_eq!(
+        (b.horizontal, b.vertical, b.torque, b.cone),
+        (0.0, 0.0, delta / 2.0, 0.0)
+    );
+    let mut f = sliding.clone();
+    f.reaction[0] = 0.5;
+    let b = balance(&f, 1, cones).unwrap();
+    assert!(
+        (b.vertical - 0.5).abs() <= tol && (b.cone - 0.125).abs() <= tol,
+        "{b:?}"
+    );
+    let mut f = sliding;
+    f.normal.pop();
+    let e = balance(&f, 1, cones).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            BalanceError::Shape {
+                cylinders: 1,
+                normal: 1,
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    assert!(e.to_string().contains("normal 1"), "{e}");
 }

@@ -19,7 +19,7 @@ const CAPACITY: usize = MAX_CYLINDERS;
 
 /// Forces of one solve with run-time length (index `k` of `normal`/`tangential` is contact
 /// `k = 0..=L`; index `i - 1` of the others is cylinder `i`).
-#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct DynForces {
     /// `C(t')`.
     pub compression: f64,

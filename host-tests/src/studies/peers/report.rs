@@ -3,6 +3,7 @@
 //! speed per length, each engine's settings) and the work-precision figure `peers.svg`
 //! (time-averaged error against the run time to `t'_end`, one panel per case).
 
+use super::balance::{balance, Balance, Cones};
 use super::cases::{CaseFile, CaseRecord};
 use super::runs::{EngineFile, Run};
 use crate::plot::{Heading, Marker, Series};
@@ -40,6 +41,11 @@ pub struct Row {
     /// The control's residual at the end, `|N_0 + N_L - C|` (total control) or `|N_0 - C|`
     /// (left control), m g.
     pub control_err: f64,
+    /// The largest residual of Eqs. (8)-(10) over the cylinders and the samples (m g;
+    /// [`super::balance`]); NaN where the engine reports no forces.
+    pub balance_err: f64,
+    /// The largest excess of a force read back over its Coulomb cone (m g).
+    pub cone_excess: f64,
     /// Seconds per step.
     pub seconds_per_step: f64,
     /// Run time to `t'_end` (s): seconds per step times steps.
@@ -63,6 +69,8 @@ pub fn row(engine: &str, run: &Run, case: &CaseRecord) -> Row {
         n0: run.n0.unwrap_or(nan),
         nl: run.nl.unwrap_or(nan),
         control_err: nan,
+        balance_err: nan,
+        cone_excess: nan,
         seconds_per_step: run.seconds_per_step.unwrap_or(nan),
         run_time: run.seconds_per_step.unwrap_or(nan) * run.steps as f64,
     };
@@ -107,7 +115,26 @@ pub fn row(engine: &str, run: &Run, case: &CaseRecord) -> Row {
     } else {
         (r.n0 - c).abs()
     };
+    if let Some(b) = balance_of(run, case) {
+        (r.balance_err, r.cone_excess) = (b.equations(), b.cone);
+    }
     r
+}
+
+/// The worst balance of `run`'s forces over its samples (None where it reports none, or
+/// forces of another length than the case's chain).
+fn balance_of(run: &Run, case: &CaseRecord) -> Option<Balance> {
+    let cones = Cones {
+        mu: case.chain.mu,
+        mu_plane: case.chain.mu_plane,
+        mu_wall: case.chain.mu_wall,
+    };
+    let mut worst: Option<Balance> = None;
+    for f in &run.forces {
+        let b = balance(f, case.chain.cylinders, cones).ok()?;
+        worst = Some(worst.map_or(b, |w| w.worst(b)));
+    }
+    worst
 }
 
 /// Every run of every engine, against the cases of `file`.
@@ -153,9 +180,9 @@ pub fn accuracy_table(file: &CaseFile, rows: &[Row]) -> String {
         s.push_str(&format!(" mean err, Δt′ = {dt} |"));
     }
     s.push_str(
-        " end err | drift | control err | N_0 | µs / step (at the case's finest Δt′) |\n|---|---|---|",
+        " end err | drift | control err | Eqs. (8)-(10) err | cone excess | N_0 | µs / step (at the case's finest Δt′) |\n|---|---|---|",
     );
-    s.push_str(&"---|".repeat(dts.len() + 5));
+    s.push_str(&"---|".repeat(dts.len() + 7));
     s.push('\n');
     for c in &file.cases {
         let mut keys: Vec<(&str, &str)> = Vec::new();
@@ -182,10 +209,12 @@ pub fn accuracy_table(file: &CaseFile, rows: &[Row]) -> String {
             let fine = c.time_steps.last().copied().unwrap_or(f64::NAN);
             let f = at(fine);
             s.push_str(&format!(
-                " {} | {} | {} | {} | {} |\n",
+                " {} | {} | {} | {} | {} | {} | {} |\n",
                 cell(f, &|r| r.err_end),
                 cell(f, &|r| r.drift),
                 cell(f, &|r| r.control_err),
+                cell(f, &|r| r.balance_err),
+                cell(f, &|r| r.cone_excess),
                 cell(f, &|r| r.n0),
                 cell(f, &|r| r.seconds_per_step * 1e6),
             ));

@@ -50,6 +50,13 @@ pub struct Run {
     pub nl: Option<f64>,
     /// Wall-clock seconds per step.
     pub seconds_per_step: Option<f64>,
+    /// The forces of the step that ends at each sample after the first (contacts `k =
+    /// 0..=L`, cylinders `i = 1..=L`, the paper's signs: [`super::balance`]), with `accel` the
+    /// step's `(omega'(t + dt) - omega'(t)) / dt`; empty where the engine reports none (and
+    /// for rollchain, whose stick-capturing step holds several force states, one per piece
+    /// between its events: the kernel's own tests check Eqs. (8)-(10) at every solve).
+    #[serde(default)]
+    pub forces: Vec<crate::run::DynForces>,
 }
 
 /// Time per step of the speed scene at one length.
@@ -120,6 +127,7 @@ pub fn run_case(c: &PeerCase, stepper: crate::run::StepperChoice, dt: f64) -> Ru
         n0: None,
         nl: None,
         seconds_per_step: None,
+        forces: Vec::new(),
     };
     let mut chain: Box<dyn DynChain> = match build(&scene) {
         Ok(ch) => ch,
