@@ -10,13 +10,23 @@ anticlockwise angular velocity, so a cylinder rolling on the plane without slip 
 omega' = +1, as in the paper.
 
 A peer module defines `SETTINGS` (name -> description) and `Chain(case, setting, dt)` with
-`step()`, `omega()` (list of L floats) and `walls()` (the normal forces N_0, N_L on the walls,
-m g, of the last step). `main(peer, version, loop, SETTINGS, Chain)` runs the cases of
+`step()`, `omega()` (list of L floats), `walls()` (the normal forces N_0, N_L on the walls,
+m g, of the last step) and `contact_forces()`: the last step's force (m g, world frame,
+(F_x, F_y)) on each cylinder at its left contact, its right contact and its plane contact,
+three lists of L pairs, each contact's impulse over dt as the engine reports it.
+`velocities()` gives each cylinder's translational velocity (v'_x, v'_y), whose change over
+the sampled step is reported beside the forces (the check that they are read back right in
+the engine's own equations of motion). `paper_forces` maps them to the paper's N_k, T_k (k = 0..L), R_i, S_i (i = 1..L) by where
+each contact sits on the cylinder, and nothing else (the checks of Eqs. (8)-(10) are in
+`rollchain peers report`, host-tests/src/studies/peers/balance.rs). `main(peer, version, loop, SETTINGS, Chain)` runs the cases of
 `cases.json` and writes `<out>.json`:
 
     {"peer", "version", "loop", "settings": {name: description},
      "runs": [{"case", "setting", "dt", "steps", "status", "omega": [[...] per sample],
-               "n0", "nl", "seconds_per_step"}],
+               "n0", "nl", "seconds_per_step",
+               "forces": [{"normal", "tangential", "reaction", "plane", "accel"} per sample
+                          after the first: the step that ends there, with "translation":
+                          [[dv'_x/dt', dv'_y/dt'] per cylinder]]}],
      "speed": [{"cylinders", "setting", "dt", "steps", "seconds_per_step", "status"}]}
 """
 
@@ -34,23 +44,50 @@ def sample_stride(every, dt):
     return n
 
 
+def paper_forces(left, right, plane, before, after, dt, compression):
+    """The paper's forces (host-tests/src/studies/peers/balance.rs) from the world-frame
+    forces (F_x, F_y) on each cylinder at its left, right and plane contact: N_{i-1} = F_x and
+    T_{i-1} = -F_y at the left contact (the neighbour on the left pushes along +x; T is the
+    upward force on the cylinder to the left of the contact), N_i = -F_x and T_i = F_y at the
+    right one, R_i = F_y and S_i = F_x at the plane; with d omega' / d t' as the step's
+    (omega'(t + dt) - omega'(t)) / dt and C (m g) the case's compression. Contact k between cylinders k and k + 1 is read from
+    cylinder k's side."""
+    l = len(plane)
+    return {"compression": compression,
+            "normal": [left[0][0]] + [-right[i][0] for i in range(l)],
+            "tangential": [-left[0][1]] + [right[i][1] for i in range(l)],
+            "reaction": [p[1] for p in plane],
+            "plane": [p[0] for p in plane],
+            "accel": [(a - b) / dt for a, b in zip(after, before)]}
+
+
 def run_case(Chain, case, setting, dt):
-    """One run: omega' at every sample time of the case, the wall forces at the end, and the
-    wall-clock time per step of the stepping loop (sampling included, which is a copy of L
-    floats every stride steps)."""
+    """One run: omega' at every sample time of the case, the forces of the step that ends
+    there, the wall forces at the end, and the wall-clock time per step of the stepping loop
+    (sampling included: a copy of L floats before and after the sampled step, and the
+    forces)."""
     stride = sample_stride(case["sample_every"], dt)
     n_samples = len(case["samples"])
     steps = stride * (n_samples - 1)
     run = {"case": case["name"], "setting": setting, "dt": dt, "steps": steps,
-           "status": "ok", "omega": [], "n0": None, "nl": None, "seconds_per_step": None}
+           "status": "ok", "omega": [], "n0": None, "nl": None, "seconds_per_step": None,
+           "forces": []}
     try:
         chain = Chain(case, setting, dt)
         omega = [chain.omega()]
+        forces = []
         start = time.perf_counter()
         for n in range(1, steps + 1):
+            if n % stride == 0:
+                before, v_before = chain.omega(), chain.velocities()
             chain.step()
             if n % stride == 0:
                 omega.append(chain.omega())
+                f = paper_forces(*chain.contact_forces(), before, omega[-1], dt,
+                                 case["compression"])
+                f["translation"] = [[(b[0] - a[0]) / dt, (b[1] - a[1]) / dt]
+                                    for a, b in zip(v_before, chain.velocities())]
+                forces.append(f)
         elapsed = time.perf_counter() - start
         n0, nl = chain.walls()
     except Exception as e:  # an engine's failure is a result, recorded
@@ -58,7 +95,8 @@ def run_case(Chain, case, setting, dt):
         return run
     if any(x != x for w in omega for x in w):
         run["status"] = "diverged: NaN"
-    run.update(omega=omega, n0=n0, nl=nl, seconds_per_step=elapsed / max(steps, 1))
+    run.update(omega=omega, n0=n0, nl=nl, seconds_per_step=elapsed / max(steps, 1),
+               forces=forces)
     return run
 
 

@@ -200,11 +200,12 @@ fn the_stick_capturing_stepper_is_exact_on_every_case() {
 /// accelerations at that state (`DynChain::forces`, which computes `d omega' / d t'` from the
 /// forces by Eq. (10) and the forces by Eqs. (8), (9) and the Coulomb law) give residuals of
 /// a few roundings of forces of size `N <= C + 2` (`tolerance::closed_form`, twice for
-/// (10)'s doubled sum), and no force outside its cone beyond that. The cases have
+/// (10)'s doubled sum), and no force outside its cone beyond that; the same in the equations
+/// of translation of cylinders that do not move. The cases have
 /// `mu'' != mu` (L8_wall, the events), sliding and stuck contacts, nonzero `S_i` and `T_k`.
 #[test]
 fn the_kernels_forces_satisfy_the_balance_read_back() {
-    use rollchain_host::studies::peers::balance::{balance, Cones};
+    use rollchain_host::studies::peers::balance::{balance, momentum, Cones};
     for case in cases::cases(false) {
         let mut scene = case
             .scene
@@ -232,6 +233,9 @@ fn the_kernels_forces_satisfy_the_balance_read_back() {
                     "{}: {b:?} > {tol:e}",
                     c.name
                 );
+                let still = vec![[0.0; 2]; ch.cylinders];
+                let m = momentum(&f, &still, ch.cylinders).unwrap();
+                assert!(m <= tol, "{}: own translation {m:e} > {tol:e}", c.name);
                 worst = worst.max(b.equations());
                 sliding = sliding.max(
                     f.plane
@@ -252,11 +256,13 @@ fn the_kernels_forces_satisfy_the_balance_read_back() {
 /// exactly; a change `delta` of one quantity shows in exactly the equations it
 /// enters, with its coefficient there (`S` in (8) and (10); `T_1` in (9) and (10); the
 /// acceleration in (10) with 1/2); a tangential force `delta` past its cone shows as that
-/// excess; forces of the wrong length are refused, naming the lengths.
+/// excess; the residual in the engine's own equations of translation is (8)'s and (9)'s less
+/// the cylinder's acceleration (zero for the acceleration those forces give); forces of the
+/// wrong length are refused, naming the lengths.
 #[test]
 fn the_balance_of_constructed_forces() {
     use rollchain_host::run::DynForces;
-    use rollchain_host::studies::peers::balance::{balance, BalanceError, Cones};
+    use rollchain_host::studies::peers::balance::{balance, momentum, BalanceError, Cones};
     let cones = Cones {
         mu: 0.5,
         mu_plane: 0.25,
@@ -318,6 +324,24 @@ fn the_balance_of_constructed_forces() {
     assert!(
         (b.vertical - 0.5).abs() <= tol && (b.cone - 0.125).abs() <= tol,
         "{b:?}"
+    );
+    // the engine's own translation: (8)'s residual is the cylinder's acceleration
+    let mut f = sliding.clone();
+    f.plane[0] -= delta;
+    assert_eq!(momentum(&f, &[[-delta, 0.0]], 1), Ok(0.0));
+    assert_eq!(momentum(&f, &[[0.0, 0.0]], 1), Ok(delta));
+    assert_eq!(momentum(&f, &[[0.0, delta]], 1), Ok(delta));
+    let mut f = sliding.clone();
+    f.tangential[1] = delta;
+    assert_eq!(momentum(&f, &[[0.0, delta]], 1), Ok(0.0));
+    assert_eq!(momentum(&f, &[[0.0, -delta]], 1), Ok(2.0 * delta));
+    assert!(momentum(&f, &[[f64::NAN, 0.0]], 1).unwrap().is_nan());
+    assert_eq!(
+        momentum(&f, &[], 1),
+        Err(BalanceError::Translation {
+            cylinders: 1,
+            got: 0
+        })
     );
     let mut f = sliding;
     f.normal.pop();

@@ -26,10 +26,15 @@ Settings:
   cones, soft contacts (solref 0.02 1, solimp 0.9 0.95 0.001), impratio 1, Euler integrator;
 * accurate: elliptic cones, impratio 100 (friction 100 times stiffer than the normal
   direction), stiff contacts (solref timeconst 2 dt, the stiffest MuJoCo accepts, and solimp
-  0.99 0.999), tolerance 1e-12 and 1000 iterations: the best of a scan on Figs. 5 and 7 at
+  0.99 0.999), tolerance 1e-17 and 1000 iterations: the best of a scan on Figs. 5 and 7 at
   dt = 0.01 (pyramidal or elliptic cones, impratio 1 to 1000, noslip_iterations 0 or 100,
   solref 2 dt or direct stiffness 1e6; noslip made the locks worse, direct stiffness
-  diverged). None comes near the exact motion where a plane contact slides: MuJoCo's convex
+  diverged). The tolerance is MuJoCo's relative one, scaled by the mean of the mass
+  matrix's diagonal, which the plane's mass makes 1e5: at 1e-12 Newton stopped after a few
+  iterations with its own momentum balance, M qacc = qfrc_smooth + qfrc_constraint, off by
+  up to 0.8 m g on the cylinders (the forces read back disagreed with the motion); at 1e-17
+  it holds to 1e-10 in as many iterations and the same time (omega' barely changes: the
+  errors are the contact model's). None comes near the exact motion where a plane contact slides: MuJoCo's convex
   contact model lets a sliding contact push its bodies apart (a normal velocity that grows
   with the slip), so a cylinder whose plane contact slides hops, and the chain's contacts
   open and close.
@@ -47,7 +52,7 @@ MARGIN = 'margin="1e-6"'
 SETTINGS = {
     "default": "Newton, tolerance 1e-8, 100 iterations, pyramidal cones, solref 0.02 1, "
                "solimp 0.9 0.95 0.001, impratio 1, Euler",
-    "accurate": "Newton, tolerance 1e-12, 1000 iterations, elliptic cones, impratio 100, "
+    "accurate": "Newton, tolerance 1e-17, 1000 iterations, elliptic cones, impratio 100, "
                 "solref 2 dt 1, solimp 0.99 0.999 0.001, Euler",
 }
 
@@ -59,7 +64,7 @@ def model_xml(case, setting, dt):
     total = case["control"] == "total"
     if setting == "accurate":
         opt = (f'<option timestep="{dt}" gravity="0 0 -1" cone="elliptic" impratio="100" '
-               f'tolerance="1e-12" iterations="1000"/>')
+               f'tolerance="1e-17" iterations="1000"/>')
         sol = f'solref="{2 * dt} 1" solimp="0.99 0.999 0.001"'
     else:
         opt = f'<option timestep="{dt}" gravity="0 0 -1"/>'
@@ -123,8 +128,9 @@ class Chain:
         self.model = mujoco.MjModel.from_xml_string(model_xml(case, setting, dt))
         self.data = mujoco.MjData(self.model)
         m, d = self.model, self.data
-        self.w = [m.jnt_dofadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, f"w{i}")]
-                  for i in range(l)]
+        dof = lambda name: m.jnt_dofadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, name)]
+        self.w = [dof(f"w{i}") for i in range(l)]
+        self.xz = [(dof(f"x{i}"), dof(f"z{i}")) for i in range(l)]
         omega0 = case["omega0"] or [0.0] * l
         for i in range(l):
             d.qvel[self.w[i]] = omega0[i]
@@ -133,6 +139,9 @@ class Chain:
             case["compression"]
         self.geom_left = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "wl")
         self.geom_right = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "wr")
+        self.geom_plane = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "plane")
+        self.geom_ball = {mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f"g{i}"): i
+                          for i in range(l)}
 
     def step(self):
         self.data.qvel[self.belt] = 1.0
@@ -146,6 +155,34 @@ class Chain:
 
     def omega(self):
         return [float(self.data.qvel[k]) for k in self.w]
+
+    def velocities(self):
+        return [(float(self.data.qvel[x]), float(self.data.qvel[z])) for x, z in self.xz]
+
+    def contact_forces(self):
+        """The last step's force (F_x, F_y) on each cylinder at its left, right and plane
+        contact (peers/common.py): `mj_contactForce` gives the force of a contact in its frame
+        (normal from geom1 to geom2, then the two tangents), the force that geom1 exerts on
+        geom2 (MuJoCo adds it to geom2's body and subtracts it from geom1's); the world's x
+        and z are the paper's x and y."""
+        zero = (0.0, 0.0)
+        out = {k: [zero] * self.l for k in ("left", "right", "plane")}
+        f = np.zeros(6)
+        for k in range(self.data.ncon):
+            c = self.data.contact[k]
+            mujoco.mj_contactForce(self.model, self.data, k, f)
+            world = np.asarray(c.frame).reshape(3, 3).T @ f[:3]
+            for geom, other, sign in ((c.geom1, c.geom2, -1.0), (c.geom2, c.geom1, 1.0)):
+                i = self.geom_ball.get(geom)
+                if i is None:
+                    continue
+                j = self.geom_ball.get(other)
+                which = ("plane" if other == self.geom_plane
+                         else "left" if other == self.geom_left or (j is not None and j < i)
+                         else "right")
+                fx, fy = out[which][i]
+                out[which][i] = (fx + sign * world[0], fy + sign * world[2])
+        return out["left"], out["right"], out["plane"]
 
     def walls(self):
         """N_0 and N_L (m g): the normal force of the last step's wall contacts."""

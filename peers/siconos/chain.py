@@ -39,9 +39,11 @@ SETTINGS = {
 
 
 def contact(H, b, mu):
-    """A frictional contact y = H q + b: normal gap, then tangential velocity."""
-    rel = sk.LagrangianLinearTIR(np.array(H, dtype=float), np.array(b, dtype=float))
-    return sk.Interaction(sk.NewtonImpactFrictionNSL(0.0, 0.0, mu, 2), rel)
+    """A frictional contact y = H q + b: normal gap, then tangential velocity; the
+    interaction and its H (the generalized impulse on the bodies is H^T lambda)."""
+    H = np.array(H, dtype=float)
+    rel = sk.LagrangianLinearTIR(H, np.array(b, dtype=float))
+    return sk.Interaction(sk.NewtonImpactFrictionNSL(0.0, 0.0, mu, 2), rel), H
 
 
 class Chain:
@@ -67,21 +69,32 @@ class Chain:
         wall = sk.LagrangianLinearTIDS([0.0], [0.0], WALL_MASS * np.eye(1))
         wall.setFExtPtr(np.array([c]))
         nsds.insertDynamicalSystem(wall)
-        for d in self.disks:
-            nsds.link(contact([[0, 1, 0, 0], [1, 0, R, -1]], [-R, 0], mup), d, belt)
-        for a, b in zip(self.disks, self.disks[1:]):
-            nsds.link(contact([[-1, 0, 0, 1, 0, 0], [0, -1, -R, 0, 1, -R]], [-2 * R, 0], mu),
-                      a, b)
+        # every contact with where its force is read: (interaction, H, [(list, cylinder,
+        # first column of that cylinder in H)]), the lists those of contact_forces()
+        self.links = []
+
+        def link(inter_h, reads, *bodies):
+            nsds.link(inter_h[0], *bodies)
+            self.links.append((*inter_h, reads))
+            return inter_h[0]
+
+        for i, d in enumerate(self.disks):
+            link(contact([[0, 1, 0, 0], [1, 0, R, -1]], [-R, 0], mup), [("plane", i, 0)],
+                 d, belt)
+        for i, (a, b) in enumerate(zip(self.disks, self.disks[1:])):
+            link(contact([[-1, 0, 0, 1, 0, 0], [0, -1, -R, 0, 1, -R]], [-2 * R, 0], mu),
+                 [("right", i, 0), ("left", i + 1, 3)], a, b)
         first, last = self.disks[0], self.disks[-1]
-        self.left = contact([[1, 0, 0, -1], [0, 1, -R, 0]], [-R, 0], muw)
-        nsds.link(self.left, first, wall)
+        self.left = link(contact([[1, 0, 0, -1], [0, 1, -R, 0]], [-R, 0], muw),
+                         [("left", 0, 0)], first, wall)
         if case["control"] == "total":
-            self.right = contact([[-1, 0, 0, -1], [0, 1, R, 0]], [x_right - R, 0], muw)
-            nsds.link(self.right, last, wall)
+            self.right = link(contact([[-1, 0, 0, -1], [0, 1, R, 0]], [x_right - R, 0], muw),
+                              [("right", l - 1, 0)], last, wall)
         else:
-            self.right = contact([[-1, 0, 0], [0, 1, R]], [x_right - R, 0], muw)
-            nsds.link(self.right, last)
+            self.right = link(contact([[-1, 0, 0], [0, 1, R]], [x_right - R, 0], muw),
+                              [("right", l - 1, 0)], last)
         self.sim = self.simulation(setting)
+        self.pending = False
 
     def simulation(self, setting):
         td = sk.TimeDiscretisation(0.0, self.dt)
@@ -96,8 +109,14 @@ class Chain:
         return sim
 
     def step(self):
+        """One step: the previous step's `nextStep` (which advances the time and updates the
+        contacts' index sets, resetting the impulses of contacts that leave them) and this
+        one's `computeOneStep`, so that the impulses read back are those of the step just
+        taken."""
+        if self.pending:
+            self.sim.nextStep()
         self.sim.computeOneStep()
-        self.sim.nextStep()
+        self.pending = True
 
     def loop_only(self, n):
         """The Python loop of `n` steps with one trivial call into Siconos each (the time the
@@ -107,6 +126,21 @@ class Chain:
 
     def omega(self):
         return [float(d.velocity()[2]) for d in self.disks]
+
+    def velocities(self):
+        return [(float(d.velocity()[0]), float(d.velocity()[1])) for d in self.disks]
+
+    def contact_forces(self):
+        """The last step's force (F_x, F_y) on each cylinder at its left, right and plane
+        contact (peers/common.py): the x and y rows of H^T lambda over dt for that cylinder's
+        columns of the contact's H."""
+        out = {k: [None] * len(self.disks) for k in ("left", "right", "plane")}
+        for inter, H, reads in self.links:
+            lam = np.asarray(inter.lambda_(1), dtype=float) / self.dt
+            for which, i, col in reads:
+                f = H[:, col:col + 2].T @ lam
+                out[which][i] = (float(f[0]), float(f[1]))
+        return out["left"], out["right"], out["plane"]
 
     def walls(self):
         """N_0 and N_L (m g): the normal impulses of the last step over dt."""

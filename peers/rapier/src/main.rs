@@ -75,6 +75,65 @@ struct Run {
     n0: Option<f64>,
     nl: Option<f64>,
     seconds_per_step: Option<f64>,
+    forces: Vec<PaperForces>,
+}
+
+/// The paper's forces of one step (m g; host-tests/src/studies/peers/balance.rs): `N_k`,
+/// `T_k` of the contacts `k = 0..=L`, `R_i`, `S_i` of the plane contacts and the step's
+/// `(omega'(t + dt) - omega'(t)) / dt`, as `peers/common.py` writes them.
+#[derive(Serialize)]
+struct PaperForces {
+    compression: f64,
+    /// Each cylinder's `[dv'_x/dt', dv'_y/dt']` of the step.
+    translation: Vec<[f64; 2]>,
+    normal: Vec<f64>,
+    tangential: Vec<f64>,
+    reaction: Vec<f64>,
+    plane: Vec<f64>,
+    accel: Vec<f64>,
+}
+
+/// The world-frame forces `(F_x, F_y)` of one step on each cylinder at its left, right and
+/// plane contact.
+struct ContactForces {
+    left: Vec<[f64; 2]>,
+    right: Vec<[f64; 2]>,
+    plane: Vec<[f64; 2]>,
+}
+
+impl ContactForces {
+    /// The paper's forces (the mapping of `peers/common.py`'s `paper_forces`): `N_{i-1} =
+    /// F_x`, `T_{i-1} = -F_y` at the left contact, `N_i = -F_x`, `T_i = F_y` at the right
+    /// one, `R_i = F_y`, `S_i = F_x` at the plane.
+    fn paper(
+        &self,
+        (before, after): (&[f64], &[f64]),
+        (v_before, v_after): (&[[f64; 2]], &[[f64; 2]]),
+        dt: f64,
+        compression: f64,
+    ) -> PaperForces {
+        let mut normal = vec![self.left[0][0]];
+        normal.extend(self.right.iter().map(|f| -f[0]));
+        let mut tangential = vec![-self.left[0][1]];
+        tangential.extend(self.right.iter().map(|f| f[1]));
+        PaperForces {
+            compression,
+            translation: v_after
+                .iter()
+                .zip(v_before)
+                .map(|(b, a)| [(b[0] - a[0]) / dt, (b[1] - a[1]) / dt])
+                .collect(),
+            normal,
+            tangential,
+            reaction: self.plane.iter().map(|f| f[1]).collect(),
+            plane: self.plane.iter().map(|f| f[0]).collect(),
+            accel: after
+                .iter()
+                .zip(before)
+                .map(|(a, b)| (a - b) / dt)
+                .collect(),
+        }
+    }
 }
 
 #[derive(Serialize)]
@@ -115,6 +174,7 @@ struct Chain {
     world: PhysicsWorld,
     cylinders: Vec<RigidBodyHandle>,
     balls: Vec<ColliderHandle>,
+    plane: ColliderHandle,
     left: ColliderHandle,
     right: ColliderHandle,
 }
@@ -169,7 +229,7 @@ impl Chain {
         let plane = RigidBodyBuilder::kinematic_velocity_based()
             .translation(Vector::new(0.0, -0.5 * R))
             .linvel(Vector::new(1.0, 0.0));
-        world.insert(
+        let (_, plane) = world.insert(
             plane,
             material(ColliderBuilder::cuboid(1e4, 0.5 * R), case.mu_plane / a),
         );
@@ -191,6 +251,7 @@ impl Chain {
             world,
             cylinders,
             balls,
+            plane,
             left,
             right,
         })
@@ -207,6 +268,16 @@ impl Chain {
             .collect()
     }
 
+    fn velocities(&self) -> Vec<[f64; 2]> {
+        self.cylinders
+            .iter()
+            .map(|h| {
+                let v = self.world.bodies[*h].linvel();
+                [v.x, v.y]
+            })
+            .collect()
+    }
+
     /// The normal impulse of the last step between two colliders over `dt`.
     fn normal_force(&self, a: ColliderHandle, b: ColliderHandle) -> f64 {
         let dt = self.world.integration_parameters.dt;
@@ -218,6 +289,49 @@ impl Chain {
                 .sum::<f64>()
                 / dt
         })
+    }
+
+    /// The last step's force on each cylinder at each of its contacts (world frame, m g):
+    /// rapier applies a manifold's point impulses `lambda_n` along `d = -n` (`n` the
+    /// manifold's normal, from collider 1 to collider 2) and `lambda_t` along `(-d_y, d_x)`
+    /// to collider 1's body, the opposite to collider 2's (its `writeback_impulses` and
+    /// `OrthonormalBasis` for `Vector2`); over `dt`, forces.
+    fn contact_forces(&self) -> ContactForces {
+        let dt = self.world.integration_parameters.dt;
+        let l = self.balls.len();
+        let mut out = ContactForces {
+            left: vec![[0.0; 2]; l],
+            right: vec![[0.0; 2]; l],
+            plane: vec![[0.0; 2]; l],
+        };
+        let index = |c: ColliderHandle| self.balls.iter().position(|b| *b == c);
+        for pair in self.world.narrow_phase.contact_pairs() {
+            let (c1, c2) = (pair.collider1, pair.collider2);
+            for m in pair.manifolds() {
+                let n = m.data.normal;
+                let d = [-n.x, -n.y];
+                let t = [-d[1], d[0]];
+                let (mut fx, mut fy) = (0.0, 0.0);
+                for pt in &m.points {
+                    let (ln, lt) = (pt.data.impulse, pt.data.tangent_impulse[0]);
+                    fx += (d[0] * ln + t[0] * lt) / dt;
+                    fy += (d[1] * ln + t[1] * lt) / dt;
+                }
+                for (me, other, sign) in [(c1, c2, 1.0), (c2, c1, -1.0)] {
+                    let Some(i) = index(me) else { continue };
+                    let which = if other == self.plane {
+                        &mut out.plane
+                    } else if other == self.left || index(other).is_some_and(|j| j < i) {
+                        &mut out.left
+                    } else {
+                        &mut out.right
+                    };
+                    which[i][0] += sign * fx;
+                    which[i][1] += sign * fy;
+                }
+            }
+        }
+        out
     }
 
     fn walls(&self) -> (f64, f64) {
@@ -242,6 +356,7 @@ fn run_case(case: &Case, setting: &str, dt: f64) -> Run {
         n0: None,
         nl: None,
         seconds_per_step: None,
+        forces: Vec::new(),
     };
     let mut chain = match Chain::new(case, setting, dt) {
         Ok(c) => c,
@@ -253,9 +368,18 @@ fn run_case(case: &Case, setting: &str, dt: f64) -> Run {
     run.omega.push(chain.omega());
     let start = Instant::now();
     for n in 1..=steps {
+        let before = (n % stride == 0).then(|| (chain.omega(), chain.velocities()));
         chain.step();
-        if n % stride == 0 {
-            run.omega.push(chain.omega());
+        if let Some((before, v_before)) = before {
+            let (after, v_after) = (chain.omega(), chain.velocities());
+            let f = chain.contact_forces();
+            run.forces.push(f.paper(
+                (&before, &after),
+                (&v_before, &v_after),
+                dt,
+                case.compression,
+            ));
+            run.omega.push(after);
         }
     }
     run.seconds_per_step = Some(start.elapsed().as_secs_f64() / steps.max(1) as f64);

@@ -23,11 +23,20 @@
 //! The Coulomb cones are read back beside them: `|T_k| <= mu_k N_k` (`mu_k = mu''` at the
 //! walls, `mu` between cylinders) and `|S_i| <= mu' R_i`; [`Balance::cone`] is the largest
 //! excess (m g), zero where every force lies in its cone.
+//!
+//! Eqs. (8) and (9) are the paper's closed chain, `d v_i / d t = 0`. Where an engine also
+//! reports each cylinder's translational acceleration `a_i = d v'_i / d t'` of the step (units
+//! of g), [`momentum`] is the residual of the same forces in its own equations of translation,
+//! `a_x = N_{i-1} - N_i + S_i` and `a_y = R_i - 1 + T_i - T_{i-1}`: round-off where the forces
+//! are read back right, whatever the chain does (a chain that opens moves its cylinders, and
+//! then (8) and (9) fail but these hold). Eq. (10) has no such companion here: where the
+//! contacts leave their places (`(+-R, 0)` and `(0, -R)` from the centre) a normal force gets a
+//! vertical component and a lever arm that the paper's `T` does not have.
 
 use crate::run::DynForces;
 
 /// Friction coefficients of a chain: between cylinders, on the plane, on the walls.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Cones {
     /// `mu`, between cylinders.
     pub mu: f64,
@@ -100,6 +109,42 @@ pub enum BalanceError {
         /// Length of `accel`.
         accel: usize,
     },
+    /// The translational accelerations are not one per cylinder.
+    #[error("translation of {cylinders} cylinders needs {cylinders} entries: got {got}")]
+    Translation {
+        /// `L`.
+        cylinders: usize,
+        /// Entries given.
+        got: usize,
+    },
+}
+
+/// The largest residual of `f` in the engine's own equations of translation with the
+/// cylinders' accelerations `a` (`[a_x, a_y]` per cylinder, units of g; module docs), m g.
+pub fn momentum(f: &DynForces, a: &[[f64; 2]], cylinders: usize) -> Result<f64, BalanceError> {
+    let l = cylinders;
+    if a.len() != l {
+        return Err(BalanceError::Translation {
+            cylinders: l,
+            got: a.len(),
+        });
+    }
+    balance(f, l, Cones::default())?;
+    let (n, t) = (&f.normal, &f.tangential);
+    let mut worst = 0.0f64;
+    for i in 0..l {
+        let (s, r) = (f.plane[i], f.reaction[i]);
+        let x = a[i][0] - (n[i] - n[i + 1] + s);
+        let y = a[i][1] - (r - 1.0 + t[i + 1] - t[i]);
+        for e in [x, y] {
+            worst = if e.is_nan() || worst.is_nan() {
+                f64::NAN
+            } else {
+                worst.max(e.abs())
+            };
+        }
+    }
+    Ok(worst)
 }
 
 /// The residuals of Eqs. (8)-(10) and the cone excess of `f` for a chain of `cylinders`

@@ -3,7 +3,7 @@
 //! speed per length, each engine's settings) and the work-precision figure `peers.svg`
 //! (time-averaged error against the run time to `t'_end`, one panel per case).
 
-use super::balance::{balance, Balance, Cones};
+use super::balance::{balance, momentum, Balance, Cones};
 use super::cases::{CaseFile, CaseRecord};
 use super::runs::{EngineFile, Run};
 use crate::plot::{Heading, Marker, Series};
@@ -44,8 +44,14 @@ pub struct Row {
     /// The largest residual of Eqs. (8)-(10) over the cylinders and the samples (m g;
     /// [`super::balance`]); NaN where the engine reports no forces.
     pub balance_err: f64,
+    /// The same at `t'_end` alone (the last step's forces): a transient spent, or not.
+    pub balance_end: f64,
     /// The largest excess of a force read back over its Coulomb cone (m g).
     pub cone_excess: f64,
+    /// The largest residual of the forces in the engine's own equations of translation, with
+    /// the cylinders' accelerations (m g; [`super::balance::momentum`]); NaN
+    /// where the engine reports no accelerations.
+    pub momentum_err: f64,
     /// Seconds per step.
     pub seconds_per_step: f64,
     /// Run time to `t'_end` (s): seconds per step times steps.
@@ -70,7 +76,9 @@ pub fn row(engine: &str, run: &Run, case: &CaseRecord) -> Row {
         nl: run.nl.unwrap_or(nan),
         control_err: nan,
         balance_err: nan,
+        balance_end: nan,
         cone_excess: nan,
+        momentum_err: nan,
         seconds_per_step: run.seconds_per_step.unwrap_or(nan),
         run_time: run.seconds_per_step.unwrap_or(nan) * run.steps as f64,
     };
@@ -115,24 +123,43 @@ pub fn row(engine: &str, run: &Run, case: &CaseRecord) -> Row {
     } else {
         (r.n0 - c).abs()
     };
-    if let Some(b) = balance_of(run, case) {
-        (r.balance_err, r.cone_excess) = (b.equations(), b.cone);
+    if let Some((worst, end)) = balance_of(run, case) {
+        (r.balance_err, r.balance_end, r.cone_excess) = (worst.equations(), end, worst.cone);
     }
+    r.momentum_err = momentum_of(run, case).unwrap_or(nan);
     r
 }
 
-/// The worst balance of `run`'s forces over its samples (None where it reports none, or
-/// forces of another length than the case's chain).
-fn balance_of(run: &Run, case: &CaseRecord) -> Option<Balance> {
+/// The worst balance of `run`'s forces over its samples and the residual of Eqs. (8)-(10)
+/// at the last one (None where it reports none, or forces of another length than the
+/// case's chain).
+fn balance_of(run: &Run, case: &CaseRecord) -> Option<(Balance, f64)> {
     let cones = Cones {
         mu: case.chain.mu,
         mu_plane: case.chain.mu_plane,
         mu_wall: case.chain.mu_wall,
     };
     let mut worst: Option<Balance> = None;
+    let mut end = f64::NAN;
     for f in &run.forces {
-        let b = balance(f, case.chain.cylinders, cones).ok()?;
+        let b = balance(&f.forces, case.chain.cylinders, cones).ok()?;
         worst = Some(worst.map_or(b, |w| w.worst(b)));
+        end = b.equations();
+    }
+    worst.map(|w| (w, end))
+}
+
+/// The worst residual of `run`'s forces in the engine's own equations of translation over its
+/// samples (None where a sample has no translational accelerations).
+fn momentum_of(run: &Run, case: &CaseRecord) -> Option<f64> {
+    let mut worst: Option<f64> = None;
+    for f in &run.forces {
+        let m = momentum(&f.forces, &f.translation, case.chain.cylinders).ok()?;
+        worst = Some(match worst {
+            Some(w) if w.is_nan() || m.is_nan() => f64::NAN,
+            Some(w) => w.max(m),
+            None => m,
+        });
     }
     worst
 }
@@ -170,19 +197,25 @@ fn short(status: &str) -> String {
         .collect()
 }
 
-/// The accuracy table: per case, engine and setting, the mean error at each time step, and at
-/// the case's finest one the end error, the drift, the control's residual, `N_0` and the
-/// seconds per step.
-pub fn accuracy_table(file: &CaseFile, rows: &[Row]) -> String {
-    let dts: Vec<f64> = file.cases.first().map_or(vec![], |c| c.time_steps.clone());
+/// A figure of a run, by name, for the tables.
+type Column<'a> = (&'a str, &'a dyn Fn(&Row) -> f64);
+
+/// A table with one row per case, engine and setting: the mean error at each time step where
+/// `per_dt`, then `cols` at the case's finest time step.
+fn case_table(file: &CaseFile, rows: &[Row], per_dt: bool, cols: &[Column]) -> String {
+    let dts: Vec<f64> = match file.cases.first() {
+        Some(c) if per_dt => c.time_steps.clone(),
+        _ => vec![],
+    };
     let mut s = String::from("| case | engine | setting |");
     for dt in &dts {
         s.push_str(&format!(" mean err, Δt′ = {dt} |"));
     }
-    s.push_str(
-        " end err | drift | control err | Eqs. (8)-(10) err | cone excess | N_0 | µs / step (at the case's finest Δt′) |\n|---|---|---|",
-    );
-    s.push_str(&"---|".repeat(dts.len() + 7));
+    for (name, _) in cols {
+        s.push_str(&format!(" {name} |"));
+    }
+    s.push_str("\n|---|---|---|");
+    s.push_str(&"---|".repeat(dts.len() + cols.len()));
     s.push('\n');
     for c in &file.cases {
         let mut keys: Vec<(&str, &str)> = Vec::new();
@@ -206,21 +239,48 @@ pub fn accuracy_table(file: &CaseFile, rows: &[Row]) -> String {
             for &dt in &dts {
                 s.push_str(&format!(" {} |", cell(at(dt), &|r| r.err_mean)));
             }
-            let fine = c.time_steps.last().copied().unwrap_or(f64::NAN);
-            let f = at(fine);
-            s.push_str(&format!(
-                " {} | {} | {} | {} | {} | {} | {} |\n",
-                cell(f, &|r| r.err_end),
-                cell(f, &|r| r.drift),
-                cell(f, &|r| r.control_err),
-                cell(f, &|r| r.balance_err),
-                cell(f, &|r| r.cone_excess),
-                cell(f, &|r| r.n0),
-                cell(f, &|r| r.seconds_per_step * 1e6),
-            ));
+            let fine = at(c.time_steps.last().copied().unwrap_or(f64::NAN));
+            for (_, f) in cols {
+                s.push_str(&format!(" {} |", cell(fine, f)));
+            }
+            s.push('\n');
         }
     }
     s
+}
+
+/// The accuracy table: per case, engine and setting, the mean error at each time step, and at
+/// the case's finest one the end error, the drift and the seconds per step.
+pub fn accuracy_table(file: &CaseFile, rows: &[Row]) -> String {
+    case_table(
+        file,
+        rows,
+        true,
+        &[
+            ("end err", &|r| r.err_end),
+            ("drift", &|r| r.drift),
+            ("µs / step", &|r| r.seconds_per_step * 1e6),
+        ],
+    )
+}
+
+/// The forces table: per case, engine and setting at the case's finest time step, the
+/// control's residual and `N_0`, the residuals of Eqs. (8)-(10) over the samples and at
+/// `t'_end`, the residual in the engine's own equations of translation and the cone excess.
+pub fn forces_table(file: &CaseFile, rows: &[Row]) -> String {
+    case_table(
+        file,
+        rows,
+        false,
+        &[
+            ("control err", &|r| r.control_err),
+            ("N_0", &|r| r.n0),
+            ("Eqs. (8)-(10) err, max", &|r| r.balance_err),
+            ("at t′_end", &|r| r.balance_end),
+            ("own translation err", &|r| r.momentum_err),
+            ("cone excess", &|r| r.cone_excess),
+        ],
+    )
 }
 
 /// The summary: per engine and setting, the mean error at `dt' = 0.01` on a few cases (the
@@ -472,6 +532,35 @@ pub fn read_json<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, Peers
     })
 }
 
+/// What the summary table holds.
+const SUMMARY: &str = "Mean error of ω′ (units of v_p / R) over the samples at Δt′ = 0.01 (the \
+     worst of the four event cases), '-' where the engine cannot express the case (rapier: \
+     total control); microseconds per step of the speed scene.";
+
+/// What the accuracy table holds.
+const ACCURACY: &str = "Mean error of ω′ (units of v_p / R) over the samples at each Δt′; at \
+     the case's finest Δt′ the error at t′_end, the drift of the error over the last quarter of \
+     the run (a lock that creeps or chatters) and the time per step.";
+
+/// What the forces table holds.
+const FORCES: &str = "At each case's finest Δt′, in the forces each engine reports for the \
+     step that ends at each sample (m g): the control's residual at t′_end, |N_0 + N_L − C| or \
+     |N_0 − C|, and N_0 (where stuck contacts make the chain hyperstatic the forces are not \
+     unique, so N_0 may differ between engines that are all right); the largest residual of \
+     the paper's per-cylinder balance, Eqs. (8)-(10), over the samples and at t′_end (a sign, \
+     inertia or lever arm that is not the paper's shows as a residual of order one, a cylinder \
+     that moves off its place as a residual of (8) or (9)); the largest residual of the same \
+     forces in the engine's own equations of translation, (8) and (9) with each cylinder's \
+     acceleration (round-off where the forces are read back right, whatever the chain does); \
+     the largest excess of a force over its Coulomb cone. '-' for rollchain, whose step holds \
+     one force state per piece between its events (its own tests check Eqs. (8)-(10) at every \
+     solve).";
+
+/// What the speed table holds (after the scene).
+const SPEED: &str = "for a Python loop, in brackets, the same steps in the engine's own loop \
+     (MuJoCo's `mj_step` with `nstep`) or the loop alone with one trivial call into the engine \
+     a step (Siconos).";
+
 /// Writes `peers.csv`, `peers.md` and `peers.svg` into `out` (each atomically); returns the
 /// markdown.
 pub fn write(out: &Path, file: &CaseFile, engines: &[EngineFile]) -> Result<String, PeersError> {
@@ -486,20 +575,13 @@ pub fn write(out: &Path, file: &CaseFile, engines: &[EngineFile]) -> Result<Stri
         .map_err(|e| csv::Error::from(e.into_error()))?;
     write_atomic(&out.join("peers.csv"), &csv)?;
     let md = format!(
-        "## Summary\n\nMean error of ω′ (units of v_p / R) over the samples at Δt′ = 0.01 (the \
-         worst of the four event cases), '-' where the engine cannot express the case (rapier: \
-         total control); microseconds per step of the speed scene.\n\n{}\n## Accuracy\n\nMean error of ω′ (units of v_p / R) over the samples at each Δt′; at the \
-         case's finest Δt′ the error at t′_end, the drift of the error over the last quarter of the \
-         run (a lock that creeps or chatters), the control's residual |N_0 + N_L − C| or \
-         |N_0 − C| and N_0 (m g; where stuck contacts make the chain hyperstatic the forces are \
-         not unique, so N_0 may differ between engines that are all right) and the time per \
-         step.\n\n{}\n## Speed\n\nMicroseconds per step of the speed scene (the bench scene of \
-         `rollchain bench` under left control: μ = {}, μ′ = {}, N_0 = 0.02 L + 0.5, from rest, \
-         Δt′ = {}, {} steps after {}); for a Python loop, in brackets, the same steps in the \
-         engine's own loop (MuJoCo's `mj_step` with `nstep`) or the loop alone with one trivial \
-         call into the engine a step (Siconos).\n\n{}\n## Settings\n\n{}",
+        "## Summary\n\n{SUMMARY}\n\n{}\n## Accuracy\n\n{ACCURACY}\n\n{}\n## Forces\n\n\
+         {FORCES}\n\n{}\n## Speed\n\nMicroseconds per step of the speed scene (the bench scene \
+         of `rollchain bench` under left control: μ = {}, μ′ = {}, N_0 = 0.02 L + 0.5, from \
+         rest, Δt′ = {}, {} steps after {}); {SPEED}\n\n{}\n## Settings\n\n{}",
         summary_table(file, &rows, engines),
         accuracy_table(file, &rows),
+        forces_table(file, &rows),
         file.speed.scene.mu,
         file.speed.scene.mu_plane,
         file.speed.dt,

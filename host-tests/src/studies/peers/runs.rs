@@ -56,7 +56,19 @@ pub struct Run {
     /// for rollchain, whose stick-capturing step holds several force states, one per piece
     /// between its events: the kernel's own tests check Eqs. (8)-(10) at every solve).
     #[serde(default)]
-    pub forces: Vec<crate::run::DynForces>,
+    pub forces: Vec<SampleForces>,
+}
+
+/// The forces of one sampled step as an engine reports them.
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
+pub struct SampleForces {
+    /// The paper's forces and `d omega' / d t'`.
+    #[serde(flatten)]
+    pub forces: crate::run::DynForces,
+    /// Each cylinder's translational acceleration `[d v'_x / d t', d v'_y / d t']` of the
+    /// step (units of g; empty where the engine reports none): [`super::balance::momentum`].
+    #[serde(default)]
+    pub translation: Vec<[f64; 2]>,
 }
 
 /// Time per step of the speed scene at one length.
