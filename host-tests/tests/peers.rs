@@ -6,7 +6,7 @@ mod common;
 use common::tolerance;
 use rollchain_host::reference::event_driven;
 use rollchain_host::studies::peers::cases::{self, events};
-use rollchain_host::studies::peers::report::row;
+use rollchain_host::studies::peers::rows::row;
 use rollchain_host::studies::peers::runs::Run;
 
 /// Fig. 5's cylinder (`L = 1`, `mu' = 0.3`, frictionless walls, from `omega' = -1`): its plane

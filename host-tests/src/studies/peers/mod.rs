@@ -9,10 +9,14 @@
 //! of the Coulomb cones in the forces read back at the samples ([`balance`]), and the
 //! wall-clock time per step; and the time per step of
 //! one speed scene at `L = 1, 4, 16, 64`. [`cases`] writes what the peers read
-//! (`cases.json`), [`runs`] reads what they write and runs rollchain's steppers, [`report`]
-//! writes `peers.md`, `peers.csv` and the work-precision figure `peers.svg`.
+//! (`cases.json`), [`runs`] reads what they write and runs rollchain's steppers, [`rows`]
+//! measures each run, [`report`]
+//! writes `peers.md` (its tables: [`tables`]), `peers.csv` and the work-precision figure
+//! `peers.svg`.
 
 pub mod balance;
 pub mod cases;
 pub mod report;
+pub mod rows;
 pub mod runs;
+pub mod tables;
