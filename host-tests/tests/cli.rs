@@ -1134,6 +1134,72 @@ fn experiment_writes_angles_figures_and_table() {
     );
 }
 
+/// `experiment --setup FILE` with the shipped file of `fig12` writes what `experiment fig12`
+/// writes, byte for byte; a bad file (a snapshot interval longer than the run, an unknown
+/// field) is refused with exit status 2 in one line naming the option, the file, the field
+/// and the value, and leaves no directory; a name and a file together are refused.
+#[test]
+fn experiment_reads_a_set_up_file_and_refuses_a_bad_one() {
+    let (a, b) = (tmpdir("setup-name"), tmpdir("setup-file"));
+    let named = rollchain(&["experiment", "fig12", "--out", a.to_str().unwrap()]);
+    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/setups/fig12.toml");
+    let filed = rollchain(&["experiment", "--setup", file, "--out", b.to_str().unwrap()]);
+    assert!(named.status.success() && filed.status.success());
+    assert_eq!(named.stdout, filed.stdout);
+    for f in [
+        "angles.csv",
+        "table.md",
+        "fig12_angles.svg",
+        "fig17_p_L1.svg",
+    ] {
+        assert_eq!(
+            std::fs::read(a.join(f)).unwrap(),
+            std::fs::read(b.join(f)).unwrap(),
+            "{f}"
+        );
+    }
+    let text = std::fs::read_to_string(file).unwrap();
+    let dir = tmpdir("setup-bad");
+    for (bad, named) in [
+        (
+            text.replace("snapshot = 9.0", "snapshot = 7000.0"),
+            "camera.snapshot = 7000",
+        ),
+        (
+            text.replace("mu = 0.4", "mu = 0.4\nmu_r = 0.1"),
+            "unknown field `mu_r`",
+        ),
+    ] {
+        let path = dir.join("bad.toml");
+        std::fs::write(&path, bad).unwrap();
+        let out_dir = dir.join("out");
+        let out = rollchain(&[
+            "experiment",
+            "--setup",
+            path.to_str().unwrap(),
+            "--out",
+            out_dir.to_str().unwrap(),
+        ]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert!(
+            err.contains("--setup") && err.contains("bad.toml") && err.contains(named),
+            "{err}"
+        );
+        assert!(!out_dir.exists());
+    }
+    let both = rollchain(&[
+        "experiment",
+        "fig2",
+        "--setup",
+        file,
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(both.status.code(), Some(2));
+}
+
 /// `rollchain bench --json`: one object with every figure keyed by each L of the report, each
 /// a positive finite time, and the ratios that follow from them (to round-off); no timing is
 /// asserted (speed is measured, not tested). `--repeats 0` is refused by name.

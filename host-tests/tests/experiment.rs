@@ -4,9 +4,8 @@
 //! against the true time fractions.
 
 use rollchain::Compression;
-use rollchain_host::experiment::setups::{
-    phase1_length, simulate, transitions, LogNormalPush, Name, Setup,
-};
+use rollchain_host::experiment::push::KnotPush;
+use rollchain_host::experiment::setups::{phase1_length, simulate, transitions, Name, Setup};
 
 /// `N_0 = mu_b M_b / m`: Fig. 2's 7.5 g block with `mu_b = 0.3` on 56.1 g cylinders.
 #[test]
@@ -24,7 +23,7 @@ fn the_block_pushes_with_its_friction() {
 /// 1e-13 relative).
 #[test]
 fn the_log_normal_push_is_piecewise_linear_and_positive() {
-    let p = LogNormalPush::new(0.04, 0.8, 100.0, 9).unwrap();
+    let p = KnotPush::log_normal(0.04, 0.8, 100.0, 9).unwrap();
     let mut t = 3.0;
     let mut knots = Vec::new();
     for _ in 0..50 {

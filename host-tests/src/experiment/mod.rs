@@ -1,8 +1,13 @@
-//! The paper's experiments (Secs. II and IV): the three set-ups simulated as the camera films
-//! them ([`setups`]), the analysis of rotation-angle series ([`analysis`]), angle files in and
-//! analysis files out ([`angle_files`]), and the report of `rollchain experiment` ([`report`]).
+//! Experiments of the paper's kind (Secs. II and IV): a set-up ([`setup`], read from a file by
+//! [`setup_file`]; the paper's three ship as files) simulated as the camera films it ([`setups`]), with the
+//! confinement's push of [`push`]; the analysis of rotation-angle series ([`analysis`]), angle
+//! files in and analysis files out ([`angle_files`]), and the report of `rollchain experiment`
+//! ([`report`]).
 
 pub mod analysis;
 pub mod angle_files;
+pub mod push;
 pub mod report;
+pub mod setup;
+pub mod setup_file;
 pub mod setups;

@@ -6,7 +6,7 @@
 
 use crate::experiment::analysis::Report;
 use crate::experiment::angle_files::{self, AngleUnit, TimeUnit, Units, WriteError};
-use crate::experiment::setups::{Name, Outcome, Setup, Transition};
+use crate::experiment::setups::{Confinement, Outcome, Setup, Transition};
 use crate::plot::{self, Column, Heading, Panel};
 use crate::run::files::write_atomic;
 use std::fmt::Write as _;
@@ -51,20 +51,28 @@ fn angles_csv(o: &Outcome) -> String {
 
 /// The set-up in one line, for the figures' headings.
 fn describe(s: &Setup) -> String {
+    let confinement = match s.confinement {
+        Confinement::Block { mass, friction } => {
+            format!("block {:.1} g (μ_b = {})", mass * 1e3, friction)
+        }
+        Confinement::Push { mean } => format!("a given push of {mean} m g"),
+    };
+    let walls = if s.mu_wall > 0.0 {
+        format!(", μ″ = {}", s.mu_wall)
+    } else {
+        String::new()
+    };
     format!(
-        "L = {}, R = {} mm, m = {:.1} g, v_p = {} µm/s, block {:.1} g (μ_b = {}), μ = {}, μ′ = {}, \
-         push: mean {:.4} m g, log-normal (log deviation {}), T = {} s",
+        "L = {}, R = {} mm, m = {:.1} g, v_p = {} µm/s, {confinement}, μ = {}, μ′ = {}{walls}, \
+         push: mean {:.4} m g, {}",
         s.cylinders,
         s.scales.radius() * 1e3,
         s.scales.mass() * 1e3,
         s.scales.plane_speed() * 1e6,
-        s.block_mass * 1e3,
-        s.block_friction,
         s.mu,
         s.mu_plane,
         s.push(),
-        s.noise,
-        s.correlation_time
+        s.push_model.describe()
     )
 }
 
@@ -230,11 +238,7 @@ fn cylinder_list(cylinders: &[usize]) -> String {
 /// The paper's features beside the simulation's values.
 fn table(s: &Setup, o: &Outcome, r: &Report, tr: &[Transition]) -> String {
     let mut t = String::new();
-    let name = match s.name {
-        Name::Fig2 => "fig2",
-        Name::Fig12 => "fig12",
-        Name::Fig16 => "fig16",
-    };
+    let name = &s.name;
     let _ = writeln!(
         t,
         "# Experiment {name}: the paper's features and the simulation's\n"

@@ -1,13 +1,21 @@
-//! `rollchain experiment NAME`: one of the paper's experiments simulated, filmed, analysed.
+//! `rollchain experiment NAME | --setup FILE`: an experiment (one of the paper's, or any set-up
+//! file) simulated, filmed, analysed.
 
 use crate::failure::Failure;
 use clap::Args;
 use std::path::PathBuf;
 #[derive(Args, Debug)]
 pub(crate) struct ExperimentArgs {
-    /// The set-up.
-    #[arg(value_enum)]
-    name: rollchain_host::experiment::setups::Name,
+    /// One of the paper's set-ups (the same as `--setup host-tests/setups/NAME.toml`).
+    #[arg(
+        value_enum,
+        required_unless_present = "setup",
+        conflicts_with = "setup"
+    )]
+    name: Option<rollchain_host::experiment::setups::Name>,
+    /// A set-up file (TOML; fields and units: `docs/experiment.md`).
+    #[arg(long)]
+    setup: Option<PathBuf>,
     /// Output directory.
     #[arg(long)]
     out: PathBuf,
@@ -15,7 +23,13 @@ pub(crate) struct ExperimentArgs {
 
 pub(crate) fn run(a: ExperimentArgs) -> Result<(), Failure> {
     use rollchain_host::experiment::setups;
-    let setup = setups::Setup::of(a.name);
+    let setup = match (&a.name, &a.setup) {
+        (Some(name), _) => setups::Setup::of(*name),
+        (None, Some(path)) => {
+            setups::Setup::read(path).map_err(|e| Failure::Usage(format!("--setup: {e}")))?
+        }
+        (None, None) => unreachable!("clap requires NAME or --setup"),
+    };
     let outcome = setups::simulate(&setup).map_err(|e| Failure::Run(e.into()))?;
     let report = setups::analyse(&setup, &outcome).map_err(|e| Failure::Run(e.into()))?;
     let transitions = setups::transitions(&setup).map_err(|e| Failure::Run(e.into()))?;
