@@ -1,8 +1,8 @@
 //! Experiments of the paper's kind (Secs. II and IV): a set-up ([`setup`], read from a file by
-//! [`setup_file`]; the paper's three ship as files) simulated as the camera films it ([`setups`]), with the
-//! confinement's push of [`push`]; the analysis of rotation-angle series ([`analysis`]), angle
-//! files in and analysis files out ([`angle_files`]), and the report of `rollchain experiment`
-//! ([`report`]).
+//! [`setup_file`]; the paper's three ship as files) simulated as the camera films it
+//! ([`setups`]), with the confinement's push of [`push`]; the analysis of rotation-angle series
+//! ([`analysis`]), angle files in and analysis files out ([`angle_files`]), the statistics a
+//! fit matches ([`statistics`]), and the report of `rollchain experiment` ([`report`]).
 
 pub mod analysis;
 pub mod angle_files;
@@ -11,3 +11,4 @@ pub mod report;
 pub mod setup;
 pub mod setup_file;
 pub mod setups;
+pub mod statistics;

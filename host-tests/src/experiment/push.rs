@@ -64,6 +64,40 @@ pub enum PushModel {
 }
 
 impl PushModel {
+    /// The same model with its random stream seeded by `seed` (a constant push has none).
+    pub fn with_seed(self, seed: u64) -> Self {
+        match self {
+            PushModel::Constant => PushModel::Constant,
+            PushModel::LogNormal {
+                log_deviation,
+                correlation_time,
+                ..
+            } => PushModel::LogNormal {
+                log_deviation,
+                correlation_time,
+                seed,
+            },
+            PushModel::Gaussian {
+                relative_deviation,
+                correlation_time,
+                ..
+            } => PushModel::Gaussian {
+                relative_deviation,
+                correlation_time,
+                seed,
+            },
+            PushModel::Telegraph {
+                contrast,
+                switching_rate,
+                ..
+            } => PushModel::Telegraph {
+                contrast,
+                switching_rate,
+                seed,
+            },
+        }
+    }
+
     /// The model in words, with its parameters (for headings and `table.md`).
     pub fn describe(&self) -> String {
         match *self {

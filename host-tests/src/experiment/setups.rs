@@ -59,6 +59,9 @@ pub enum ExperimentError {
     /// A step failed (the time is reduced).
     #[error(transparent)]
     Step(#[from] StepError),
+    /// The analysis of the filmed angles failed.
+    #[error(transparent)]
+    Analysis(#[from] analysis::AnalysisError),
     /// More cylinders than the largest storage (256).
     #[error("cylinders: {0} (at most 256)")]
     Cylinders(usize),
