@@ -359,7 +359,7 @@ impl TelegraphPush {
         }
         Self { times, values }
     }
-    /// The corners after the first: `(t, push)` at the start and end of every ramp.
+    /// The corners `(t, push)`: the start at `t = 0`, then the start and the end of every ramp.
     pub fn corners(&self) -> impl Iterator<Item = (f64, f64)> + '_ {
         self.times.iter().copied().zip(self.values.iter().copied())
     }
