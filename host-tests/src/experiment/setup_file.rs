@@ -191,14 +191,16 @@ pub fn parse(text: &str, source_name: &str, default_name: &str) -> Result<Setup,
     Check { source_name }.setup(file, default_name)
 }
 
-/// The parser's message in one line, with the line it points at: `line 6: unknown field
-/// `mu_r`, expected one of ...`.
+/// The parser's message in one line, with the line it points at and that line's text (which
+/// names the field): ``line 7 (`cylinders = "ten"`): invalid type: string "ten", expected
+/// i64``.
 fn one_line(text: &str, e: &toml::de::Error) -> String {
     let message = e.message().split_whitespace().collect::<Vec<_>>().join(" ");
     match e.span() {
         Some(span) => {
             let line = 1 + text[..span.start.min(text.len())].matches('\n').count();
-            format!("line {line}: {message}")
+            let written = text.lines().nth(line - 1).unwrap_or("").trim();
+            format!("line {line} (`{written}`): {message}")
         }
         None => message,
     }
