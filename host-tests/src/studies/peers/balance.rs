@@ -119,6 +119,26 @@ pub enum BalanceError {
     },
 }
 
+/// `f` holds `L + 1` contacts and `L` cylinders.
+fn check_shape(f: &DynForces, l: usize) -> Result<(), BalanceError> {
+    if f.normal.len() != l + 1
+        || f.tangential.len() != l + 1
+        || f.reaction.len() != l
+        || f.plane.len() != l
+        || f.accel.len() != l
+    {
+        return Err(BalanceError::Shape {
+            cylinders: l,
+            normal: f.normal.len(),
+            tangential: f.tangential.len(),
+            reaction: f.reaction.len(),
+            plane: f.plane.len(),
+            accel: f.accel.len(),
+        });
+    }
+    Ok(())
+}
+
 /// The largest residual of `f` in the engine's own equations of translation with the
 /// cylinders' accelerations `a` (`[a_x, a_y]` per cylinder, units of g; module docs), m g.
 pub fn momentum(f: &DynForces, a: &[[f64; 2]], cylinders: usize) -> Result<f64, BalanceError> {
@@ -129,7 +149,7 @@ pub fn momentum(f: &DynForces, a: &[[f64; 2]], cylinders: usize) -> Result<f64, 
             got: a.len(),
         });
     }
-    balance(f, l, Cones::default())?;
+    check_shape(f, l)?;
     let (n, t) = (&f.normal, &f.tangential);
     let mut worst = 0.0f64;
     for i in 0..l {
@@ -151,21 +171,7 @@ pub fn momentum(f: &DynForces, a: &[[f64; 2]], cylinders: usize) -> Result<f64, 
 /// (module docs).
 pub fn balance(f: &DynForces, cylinders: usize, cones: Cones) -> Result<Balance, BalanceError> {
     let l = cylinders;
-    if f.normal.len() != l + 1
-        || f.tangential.len() != l + 1
-        || f.reaction.len() != l
-        || f.plane.len() != l
-        || f.accel.len() != l
-    {
-        return Err(BalanceError::Shape {
-            cylinders: l,
-            normal: f.normal.len(),
-            tangential: f.tangential.len(),
-            reaction: f.reaction.len(),
-            plane: f.plane.len(),
-            accel: f.accel.len(),
-        });
-    }
+    check_shape(f, l)?;
     let (n, t) = (&f.normal, &f.tangential);
     let mut b = Balance::default();
     for i in 0..l {
