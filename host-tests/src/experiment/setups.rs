@@ -62,6 +62,20 @@ pub enum ExperimentError {
     /// The analysis of the filmed angles failed.
     #[error(transparent)]
     Analysis(#[from] analysis::AnalysisError),
+    /// The oracle had no finite value for the chain's patterns.
+    #[error("{0}")]
+    Oracle(String),
+    /// The quasi-static chain met a push with no steady pattern
+    /// ([`crate::experiment::quasi_static`]).
+    #[error(
+        "push N_0 = {push:.4e} m g at t = {time:.3} s: no steady pattern (the chain lifts off)"
+    )]
+    NoPattern {
+        /// The push (m g).
+        push: f64,
+        /// When (s).
+        time: f64,
+    },
     /// More cylinders than the largest storage (256).
     #[error("cylinders: {0} (at most 256)")]
     Cylinders(usize),
@@ -166,14 +180,19 @@ pub fn series(setup: &Setup, out: &Outcome) -> Series {
     }
 }
 
-/// The analysis of the measured angles (lag 1, 20 autocorrelation lags, `omega_p` in deg/s).
+/// The analysis of the measured angles ([`options`]).
 pub fn analyse(setup: &Setup, out: &Outcome) -> Result<Report, analysis::AnalysisError> {
-    let opt = analysis::Options {
+    analysis::analyze(&series(setup, out), &options(setup))
+}
+
+/// The analysis options of a set-up's records: lag 1, 20 autocorrelation lags, `omega_p` in
+/// deg/s.
+pub fn options(setup: &Setup) -> analysis::Options {
+    analysis::Options {
         lag: 1,
         max_lag: 20,
         omega_p: setup.omega_p(),
-    };
-    analysis::analyze(&series(setup, out), &opt)
+    }
 }
 
 /// A measured transition: the push jumps from `from` to `to` (units of m g) on a chain in the

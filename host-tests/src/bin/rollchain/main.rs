@@ -11,6 +11,7 @@ mod bench;
 mod experiment;
 mod failure;
 mod figure;
+mod fit;
 mod oracle;
 mod peers;
 mod precision;
@@ -69,6 +70,12 @@ enum Command {
     /// and 12-17, and table.md (the paper's features beside the simulation's).
     #[command(after_help = EXIT_CODES)]
     Experiment(experiment::ExperimentArgs),
+    /// Infer the confinement's push from a measured angle record (columns t in s, theta1..
+    /// in deg) and its set-up file: each push model's parameters with 90 % intervals (ABC on
+    /// simulated records), each statistic against the replicas at the estimate, the models
+    /// compared (AIC of the synthetic likelihood); fit.md, fit.json and figures with --out.
+    #[command(after_help = EXIT_CODES)]
+    Fit(fit::FitArgs),
     /// Time the sign and stick-capturing steps at L = 4, 16, 64, 256 beside the solve's latency
     /// floors, in one process (medians of repeated batches): ns per step and the ratios.
     #[command(after_help = EXIT_CODES)]
@@ -129,6 +136,7 @@ fn main() -> ExitCode {
         Command::Peers(a) => peers::run(a),
         Command::Analyze(a) => analyze::run(a),
         Command::Experiment(a) => experiment::run(a),
+        Command::Fit(a) => fit::run(a),
         Command::Bench(a) => bench::run(a),
         Command::Sweep(a) => sweep::run(a),
     };
