@@ -105,6 +105,11 @@ impl Patterns {
         self.bands.get(b).and_then(|p| p.as_deref())
     }
 
+    /// The pushes (m g) where the pattern changes, ascending.
+    pub fn edges(&self) -> impl Iterator<Item = f64> + '_ {
+        self.edges.iter().map(|e| e.exp())
+    }
+
     /// The push (m g) at the lower edge of band `b`.
     fn edge(&self, b: usize) -> f64 {
         self.edges[b - 1].exp()
