@@ -206,3 +206,84 @@ fn a_fit_is_the_same_on_any_number_of_threads() {
     assert_eq!(one, on(2, 5));
     assert_ne!(one, on(2, 6));
 }
+
+fn rollchain(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_rollchain"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+/// `rollchain fit`: a record of `experiment` fitted (a short fit: 200 draws, 20 replicas), the
+/// same fit as JSON and as files, and refusals that name the option or the mismatch and leave
+/// no directory.
+#[test]
+fn the_fit_command_reads_a_record_and_refuses_bad_input() {
+    let dir = std::env::temp_dir().join(format!("rollchain-fit-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let exp = dir.join("exp");
+    assert!(
+        rollchain(&["experiment", "fig2", "--out", exp.to_str().unwrap()])
+            .status
+            .success()
+    );
+    let angles = exp.join("angles.csv");
+    let setup = concat!(env!("CARGO_MANIFEST_DIR"), "/setups/fig2.toml");
+    let short = [
+        "--setup",
+        setup,
+        "--simulations",
+        "200",
+        "--replicas",
+        "20",
+        "--models",
+        "log-normal",
+    ];
+    let mut args = vec!["fit", angles.to_str().unwrap()];
+    args.extend(short);
+    let json = rollchain(&[args.as_slice(), &["--json"]].concat());
+    assert!(
+        json.status.success(),
+        "{}",
+        String::from_utf8_lossy(&json.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+    assert_eq!(v["models"][0]["estimates"].as_array().unwrap().len(), 3);
+    let out = dir.join("fit");
+    let files = rollchain(&[args.as_slice(), &["--out", out.to_str().unwrap()]].concat());
+    assert!(files.status.success());
+    for f in [
+        "fit.md",
+        "fit.json",
+        "fit_cross_correlation.svg",
+        "fit_two_d.svg",
+        "fit_p_L1.svg",
+        "fit_temporal.svg",
+    ] {
+        assert!(out.join(f).metadata().unwrap().len() > 0, "{f}");
+    }
+    let written: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("fit.json")).unwrap()).unwrap();
+    assert_eq!(written, v);
+    let fig12 = concat!(env!("CARGO_MANIFEST_DIR"), "/setups/fig12.toml");
+    let refused = dir.join("refused");
+    for (extra, named) in [
+        (vec!["--setup", setup, "--accept", "2"], "accept = 2"),
+        (vec!["--setup", fig12], "cylinders"),
+    ] {
+        let mut a = vec![
+            "fit",
+            angles.to_str().unwrap(),
+            "--out",
+            refused.to_str().unwrap(),
+        ];
+        a.extend(extra);
+        let o = rollchain(&a);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert!(err.contains(named), "{err}");
+        assert!(!refused.exists());
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
