@@ -118,6 +118,23 @@ impl Patterns {
 
 /// Simulates `setup` quasi-statically (module docs), with the patterns of its chain.
 pub fn simulate(setup: &Setup, patterns: &Patterns) -> Result<Outcome, ExperimentError> {
+    run(setup, patterns, false).map(|r| r.0)
+}
+
+/// [`simulate`], and the times (s) at which each cylinder's rotation changes sign: the events
+/// of the paper's Eqs. (22)-(23), exact for the piecewise-linear push.
+pub fn sign_changes(
+    setup: &Setup,
+    patterns: &Patterns,
+) -> Result<(Outcome, Vec<Vec<f64>>), ExperimentError> {
+    run(setup, patterns, true)
+}
+
+fn run(
+    setup: &Setup,
+    patterns: &Patterns,
+    events: bool,
+) -> Result<(Outcome, Vec<Vec<f64>>), ExperimentError> {
     let sc = setup.scales;
     let n = setup.cylinders;
     let push = setup.drive()?;
@@ -141,6 +158,8 @@ pub fn simulate(setup: &Setup, patterns: &Patterns) -> Result<Outcome, Experimen
         last_l1: None,
         changes: 0,
         per_second: sc.reduced_time(1.0),
+        events: events.then(|| vec![Vec::new(); n]),
+        last_band: None,
     };
     walk.check(0.0, walk.value, walk.band)?;
     for k in 0..=snapshots {
@@ -159,7 +178,7 @@ pub fn simulate(setup: &Setup, patterns: &Patterns) -> Result<Outcome, Experimen
         *f = t / total;
     }
     out.changes = walk.changes;
-    Ok(out)
+    Ok((out, walk.events.unwrap_or_default()))
 }
 
 /// The push walked corner by corner, the time in each pattern integrated.
@@ -177,6 +196,10 @@ struct Walk<'a> {
     changes: u64,
     /// Reduced time units per second.
     per_second: f64,
+    /// Sign changes of each cylinder (s), when recorded.
+    events: Option<Vec<Vec<f64>>>,
+    /// The band of the last dwell.
+    last_band: Option<usize>,
 }
 
 impl Walk<'_> {
@@ -216,6 +239,17 @@ impl Walk<'_> {
         for (th, s) in self.theta.iter_mut().zip(p) {
             *th += s * dt;
         }
+        if let (Some(events), Some(last)) = (&mut self.events, self.last_band) {
+            if last != b {
+                let before = self.patterns.pattern(last).unwrap_or(p);
+                for ((e, now), was) in events.iter_mut().zip(p).zip(before) {
+                    if now != was {
+                        e.push(self.t / self.per_second);
+                    }
+                }
+            }
+        }
+        self.last_band = Some(b);
         let l1 = phase1_length(p).unwrap_or(p.len() + 1);
         self.time_in[l1] += dt;
         if self.last_l1.is_some_and(|l| l != l1) {

@@ -258,7 +258,7 @@ fn group_figure(
     plot::lines(path, &heading, x_label, &[column], (900, 560))
 }
 
-/// The number in a statistic's name: `C(3,4)` -> 3, `2D_5` -> 5, `p(L1=2)` -> 2.
+/// The first number in `name`: `C(3,4)` -> 3 (and `5` -> 5).
 fn index_in(name: &str) -> f64 {
     let digits: String = name
         .chars()
@@ -291,7 +291,7 @@ fn figures(out: &Path, _setup: &Setup, fit: &Fit) -> Result<(), PlotError> {
         "p(L1",
         "phase-I length distribution p(L₁), Eqs. (24)-(27) (Fig. 17)",
         ("phase-I length L₁", "p(L₁)"),
-        &index_in,
+        &|n: &str| index_in(n.split('=').nth(1).unwrap_or("")),
     )?;
     temporal(&out.join("fit_temporal.svg"), fit)
 }
