@@ -111,3 +111,73 @@ fn time_above(t0: f64, v0: f64, t1: f64, v1: f64, e: f64) -> f64 {
         }
     }
 }
+
+/// Eqs. (22)-(23) on a push whose events are known exactly: a telegraph push whose two levels
+/// lie on either side of one pattern edge (`N = edge`, levels `0.7 edge`, `1.3 edge`: within
+/// one band's factor `(1 + mu)/(1 - mu) = 2.33` of it), so every switch flips the last
+/// cylinder once. Its sign changes are then the push's crossings of the edge, read from the
+/// push's corners (to 1e-9 s over 1e6 s; measured 1e-12); their intervals are the dwell times, exponential
+/// (Eq. (23), with `1 / tau_bar`: the Kolmogorov-Smirnov distance within its 99 % critical
+/// value `1.63 / sqrt(n)`); and the angles' `2D` gives `tau_bar` by Eq. (22) for a velocity
+/// that flips at every event, `tau_bar = 2 D / omega_p^2`, within 5 times the estimate's
+/// relative error `sqrt(2 W / T_run)` (`W` the widest lag of the slope's fit, `T_run` the
+/// run), and the paper's bound `tau_bar >= D / omega_p^2`.
+#[test]
+fn sign_changes_follow_eqs_22_and_23_under_a_telegraph_push() {
+    use rollchain_host::experiment::setups::Confinement;
+    use rollchain_host::studies::inference::events::intervals;
+    let mut setup = Setup::of(Name::Fig2);
+    let edge = Patterns::of(&setup)
+        .unwrap()
+        .edges()
+        .find(|&e| e > 0.03)
+        .unwrap();
+    setup.confinement = Confinement::Push { mean: edge };
+    setup.push_model = PushModel::Telegraph {
+        contrast: 0.3,
+        switching_rate: 0.05,
+        seed: 11,
+    };
+    setup.duration = 1e6;
+    let e = intervals(&setup, setup.cylinders, 1e-2).unwrap();
+    // the crossings of the edge, from the push's corners
+    let push = setup.drive().unwrap();
+    let Push::Telegraph(p) = &push else {
+        panic!("a telegraph push")
+    };
+    let per_s = setup.scales.reduced_time(1.0);
+    let end = setup.scales.reduced_time(setup.duration);
+    let corners: Vec<(f64, f64)> = p.corners().filter(|c| c.0 < end).collect();
+    let crossings: Vec<f64> = corners
+        .windows(2)
+        .filter(|w| (w[0].1 - edge) * (w[1].1 - edge) < 0.0)
+        .map(|w| (w[0].0 + (w[1].0 - w[0].0) * (edge - w[0].1) / (w[1].1 - w[0].1)) / per_s)
+        .collect();
+    assert_eq!(e.events, crossings.len());
+    let (_, events) = quasi_static::sign_changes(&setup, &Patterns::of(&setup).unwrap()).unwrap();
+    let late = events[setup.cylinders - 1]
+        .iter()
+        .zip(&crossings)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(late <= 1e-9, "sign changes off the crossings by {late} s");
+    let tau: Vec<f64> = crossings.windows(2).map(|w| w[1] - w[0]).collect();
+    let worst = tau
+        .iter()
+        .zip(&e.intervals)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(worst <= 1e-9, "intervals differ by {worst} s");
+    let n = e.intervals.len() as f64;
+    assert!(e.ks <= 1.63 / n.sqrt(), "KS {} > {}", e.ks, 1.63 / n.sqrt());
+    let w = setup.omega_p();
+    let from_2d = e.two_d / (w * w);
+    let widest = 100.0 * setup.snapshot;
+    let rel = (2.0 * widest / setup.duration).sqrt();
+    assert!(
+        (e.mean_interval / from_2d - 1.0).abs() <= 5.0 * rel,
+        "tau_bar {} vs 2D / omega_p^2 = {from_2d} (5 x {rel})",
+        e.mean_interval
+    );
+    assert!(e.mean_interval >= e.bound);
+}

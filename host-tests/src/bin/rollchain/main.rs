@@ -12,6 +12,7 @@ mod experiment;
 mod failure;
 mod figure;
 mod fit;
+mod inference;
 mod oracle;
 mod peers;
 mod precision;
@@ -76,6 +77,11 @@ enum Command {
     /// compared (AIC of the synthetic likelihood); fit.md, fit.json and figures with --out.
     #[command(after_help = EXIT_CODES)]
     Fit(fit::FitArgs),
+    /// The fit validated: recovery of known records (full simulation), coverage of its
+    /// intervals, the paper's printed numbers as a worked example, Eqs. (22)-(23) against the
+    /// simulation's sign changes; a markdown table (and coverage.svg) in DIR.
+    #[command(after_help = EXIT_CODES)]
+    Inference(inference::InferenceArgs),
     /// Time the sign and stick-capturing steps at L = 4, 16, 64, 256 beside the solve's latency
     /// floors, in one process (medians of repeated batches): ns per step and the ratios.
     #[command(after_help = EXIT_CODES)]
@@ -137,6 +143,7 @@ fn main() -> ExitCode {
         Command::Analyze(a) => analyze::run(a),
         Command::Experiment(a) => experiment::run(a),
         Command::Fit(a) => fit::run(a),
+        Command::Inference(a) => inference::run(a),
         Command::Bench(a) => bench::run(a),
         Command::Sweep(a) => sweep::run(a),
     };
