@@ -98,6 +98,9 @@ pub fn draws(draws: usize, tick: &(dyn Fn() + Sync)) -> Result<Vec<Draw>, Experi
     Ok(out.into_iter().flatten().collect())
 }
 
+/// Which draws a row of the table keeps.
+type Condition = dyn Fn(&Draw) -> bool;
+
 /// The worked example's table (markdown).
 pub fn table(draws: &[Draw], total: usize) -> String {
     let mut s = format!(
@@ -107,7 +110,7 @@ pub fn table(draws: &[Draw], total: usize) -> String {
         total,
         draws.len()
     );
-    let rows: [(&str, &dyn Fn(&Draw) -> bool); 4] = [
+    let rows: [(&str, &Condition); 4] = [
         ("the prior (every draw)", &|_| true),
         ("Fig. 12: 2D_7 in [0.03, 0.05] deg²/s", &Draw::fig12),
         ("Fig. 3: the profile", &Draw::fig3),
