@@ -102,9 +102,25 @@ pub(crate) fn run(a: InferenceArgs) -> Result<(), Failure> {
             t
         }
         Study::Events => {
-            let setup = Setup::of(Name::Fig12);
-            let e = events::intervals(&setup, setup.cylinder, 1e-2).map_err(run_err)?;
-            let t = events_table(&setup, &e);
+            // the shipped push, and the first draw of the worked example (`inference paper`)
+            // that both of the paper's summaries accept: its 2D is the paper's ~0.04 deg^2/s
+            let shipped = Setup::of(Name::Fig12);
+            let d = paper::draws(if a.quick { 400 } else { 2000 }, &|| {}).map_err(run_err)?;
+            let mut setups = vec![shipped.clone()];
+            if let Some(d) = d.iter().find(|d| d.fig12() && d.fig3()) {
+                let mut s = paper::setup_of(&shipped, &d.x, d.seed);
+                s.name = format!(
+                    "fig12 with a push the paper's summaries accept (mu_b = {:.3}, seed {})",
+                    d.x[0], d.seed
+                );
+                setups.push(s);
+            }
+            let mut t = String::new();
+            for setup in setups {
+                let e = events::intervals(&setup, setup.cylinder, 1e-2).map_err(run_err)?;
+                t.push_str(&events_table(&setup, &e));
+                t.push('\n');
+            }
             write("events.md", &t)?;
             t
         }
@@ -115,8 +131,8 @@ pub(crate) fn run(a: InferenceArgs) -> Result<(), Failure> {
 
 fn events_table(s: &Setup, e: &events::Intervals) -> String {
     format!(
-        "# Eqs. (22)-(23) against the simulation's sign changes\n\n\
-         {} set-up (its push: {}), cylinder {}: {} sign changes in {} s.\n\n\
+        "## Eqs. (22)-(23) against the simulation's sign changes: {}\n\n\
+         Push: {}; cylinder {}: {} sign changes in {} s.\n\n\
          | quantity | Eq. (22)-(23) from 2D | the simulation |\n|---|---|---|\n\
          | mean interval tau_bar (s) | >= D / omega_p^2 = {:.4} (2D = {:.4} deg²/s) | {:.4} |\n\
          | intervals < 1e-2 s | {:.1} % (at the bound) | {:.1} % (Eq. (23) at the true tau_bar: {:.1} %) |\n\

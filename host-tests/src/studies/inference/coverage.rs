@@ -135,11 +135,13 @@ pub fn figure(path: &Path, results: &[Coverage], setup: &Setup) -> Result<(), Pl
     };
     let mut series = vec![
         Series::new("nominal", LEVELS.iter().map(|&l| (l, l)).collect(), 0),
-        Series::new(format!("± 2 binomial σ ({n} records)"), band(1.0), 7),
+        Series::new(
+            format!("nominal + 2 binomial σ ({n} records)"),
+            band(1.0),
+            7,
+        ),
+        Series::new("nominal − 2 binomial σ", band(-1.0), 7),
     ];
-    let mut lower = Series::new("", band(-1.0), 7);
-    lower.label = "(lower edge)".into();
-    series.push(lower);
     let mut style = 1;
     for c in results {
         for (p, name) in c.names.iter().enumerate() {

@@ -29,6 +29,8 @@ use std::fmt::Write as _;
 pub struct Draw {
     /// `mu_b`, `s`, `T` (s).
     pub x: [f64; 3],
+    /// The seed of its Fig. 12 record (Fig. 2's is `mix(seed) >> 1`).
+    pub seed: u64,
     /// Fig. 12's `2D_7` (deg^2/s).
     pub two_d: f64,
     /// Fig. 2's `C(i, i+1)`, `i = 1..9`.
@@ -53,9 +55,14 @@ impl Draw {
     }
 }
 
-fn record(base: &Setup, patterns: &Patterns, x: &[f64; 3], seed: u64) -> Option<Statistics> {
+/// The set-up `base` with the log-normal push of `x` = `(mu_b, s, T)` seeded by `seed`.
+pub fn setup_of(base: &Setup, x: &[f64; 3], seed: u64) -> Setup {
     let n = x[0] * block_mass(base) / base.scales.mass();
-    let s = Model::LogNormal.setup_at(base, &[n, x[1], x[2]], seed);
+    Model::LogNormal.setup_at(base, &[n, x[1], x[2]], seed)
+}
+
+fn record(base: &Setup, patterns: &Patterns, x: &[f64; 3], seed: u64) -> Option<Statistics> {
+    let s = setup_of(base, x, seed);
     let out = quasi_static::simulate(&s, patterns).ok()?;
     Some(Statistics::of(&analyse(&s, &out).ok()?, s.cylinder))
 }
@@ -88,6 +95,7 @@ pub fn draws(draws: usize, tick: &(dyn Fn() + Sync)) -> Result<Vec<Draw>, Experi
             let (a, b) = (a?, b?);
             Some(Draw {
                 x,
+                seed,
                 two_d: a.get("2D_7")?,
                 profile: (1..10)
                     .filter_map(|i| b.get(&format!("C({i},{})", i + 1)))
