@@ -55,8 +55,8 @@ impl DynForces {
     }
 }
 
-/// A chain of run-time length.
-pub trait DynChain {
+/// A chain of run-time length; `Send`, so that a binding can step it with its lock released.
+pub trait DynChain: Send {
     /// One step; with `forces`, also the forces of the solve at the start of the step.
     fn step(&mut self, forces: Option<&mut DynForces>) -> Result<(), StepError>;
     /// Current forces without stepping.
@@ -79,7 +79,10 @@ struct Host<M: Stepper<f64, CAPACITY>> {
     forces: Forces<f64, CAPACITY>,
 }
 
-impl<M: Stepper<f64, CAPACITY>> DynChain for Host<M> {
+impl<M: Stepper<f64, CAPACITY> + Send> DynChain for Host<M>
+where
+    M::Work: Send,
+{
     fn step(&mut self, forces: Option<&mut DynForces>) -> Result<(), StepError> {
         match forces {
             None => self.chain.step(),
@@ -158,10 +161,11 @@ impl From<rollchain::ParamError> for BuildError {
 }
 
 /// The chain of `scene` with the stepper `stepper`, in the storage of [`CAPACITY`].
-fn build_with<M: Stepper<f64, CAPACITY> + 'static>(
-    scene: &Scene,
-    stepper: M,
-) -> Result<Box<dyn DynChain>, BuildError> {
+fn build_with<M>(scene: &Scene, stepper: M) -> Result<Box<dyn DynChain>, BuildError>
+where
+    M: Stepper<f64, CAPACITY> + Send + 'static,
+    M::Work: Send,
+{
     let n = cylinder_count(i64::try_from(scene.cylinders).unwrap_or(i64::MAX))?;
     let params = Params::with_wall_friction(
         Friction {
