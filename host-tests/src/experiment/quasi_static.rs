@@ -139,14 +139,8 @@ fn run(
     let n = setup.cylinders;
     let push = setup.drive()?;
     let interval = sc.reduced_time(setup.snapshot);
-    let snapshots = (setup.duration / setup.snapshot).round() as usize;
-    let mut out = Outcome {
-        t: Vec::with_capacity(snapshots + 1),
-        measured: vec![Vec::with_capacity(snapshots + 1); n],
-        exact: vec![Vec::with_capacity(snapshots + 1); n],
-        fractions: vec![0.0; n + 2],
-        changes: 0,
-    };
+    let snapshots = setup.snapshots();
+    let mut out = Outcome::empty(n, snapshots);
     let mut walk = Walk {
         patterns,
         push: &push,
@@ -166,12 +160,7 @@ fn run(
         if k > 0 {
             walk.advance(k as f64 * interval)?;
         }
-        out.t.push(k as f64 * setup.snapshot);
-        for (i, th) in walk.theta.iter().enumerate() {
-            let d = sc.radians(*th).to_degrees();
-            out.exact[i].push(d);
-            out.measured[i].push((d / setup.resolution).round() * setup.resolution);
-        }
+        out.record(setup, &walk.theta, k);
     }
     let total = snapshots as f64 * interval;
     for (f, t) in out.fractions.iter_mut().zip(&walk.time_in) {

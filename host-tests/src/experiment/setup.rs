@@ -84,6 +84,11 @@ impl Setup {
         }
     }
 
+    /// Snapshots after the first: `duration / snapshot`, rounded.
+    pub fn snapshots(&self) -> usize {
+        (self.duration / self.snapshot).round() as usize
+    }
+
     /// Rolling angular velocity `omega_p = v_p / R` (deg/s).
     pub fn omega_p(&self) -> f64 {
         self.scales.rad_per_second(1.0).to_degrees()

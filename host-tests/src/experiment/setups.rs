@@ -49,6 +49,30 @@ pub struct Outcome {
     pub changes: u64,
 }
 
+impl Outcome {
+    /// No snapshot yet, room for `snapshots + 1` of `n` cylinders.
+    pub fn empty(n: usize, snapshots: usize) -> Self {
+        Outcome {
+            t: Vec::with_capacity(snapshots + 1),
+            measured: vec![Vec::with_capacity(snapshots + 1); n],
+            exact: vec![Vec::with_capacity(snapshots + 1); n],
+            fractions: vec![0.0; n + 2],
+            changes: 0,
+        }
+    }
+
+    /// Snapshot `k` of `setup`'s camera: reduced `angles` in degrees, and rounded to its
+    /// resolution.
+    pub fn record(&mut self, setup: &Setup, angles: &[f64], k: usize) {
+        self.t.push(k as f64 * setup.snapshot);
+        for (i, th) in angles.iter().enumerate() {
+            let d = setup.scales.radians(*th).to_degrees();
+            self.exact[i].push(d);
+            self.measured[i].push((d / setup.resolution).round() * setup.resolution);
+        }
+    }
+}
+
 /// Why an experiment could not be simulated.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
@@ -134,24 +158,9 @@ fn run<const L: usize, W: Walls<f64>>(
         .with_length(n)?
         .with_stepper(Implicit::<L>::new(8 + 4 * n as u16))
         .with_angles();
-    let snapshots = (s.duration / s.snapshot).round() as usize;
-    let deg = |th: f64| sc.radians(th).to_degrees();
-    let mut out = Outcome {
-        t: Vec::with_capacity(snapshots + 1),
-        measured: vec![Vec::with_capacity(snapshots + 1); n],
-        exact: vec![Vec::with_capacity(snapshots + 1); n],
-        fractions: vec![0.0; n + 2],
-        changes: 0,
-    };
-    let record = |angles: &[f64], k: usize, out: &mut Outcome| {
-        out.t.push(k as f64 * s.snapshot);
-        for (i, th) in angles.iter().enumerate() {
-            let d = deg(*th);
-            out.exact[i].push(d);
-            out.measured[i].push((d / s.resolution).round() * s.resolution);
-        }
-    };
-    record(&chain.angles()[..n], 0, &mut out);
+    let snapshots = s.snapshots();
+    let mut out = Outcome::empty(n, snapshots);
+    out.record(s, &chain.angles()[..n], 0);
     let mut last = None;
     for k in 1..=snapshots {
         for _ in 0..s.substeps {
@@ -165,7 +174,7 @@ fn run<const L: usize, W: Walls<f64>>(
                 last = p;
             }
         }
-        record(&chain.angles()[..n], k, &mut out);
+        out.record(s, &chain.angles()[..n], k);
     }
     let total = (snapshots * s.substeps) as f64;
     out.fractions.iter_mut().for_each(|f| *f /= total);

@@ -214,11 +214,14 @@ pub fn replica_seed(seed: u64, model: Model, purpose: Purpose, j: u64) -> u64 {
     mix(mix(mix(seed) ^ tag) ^ j) | 1 << 63
 }
 
+/// The `i`-th uniform number in `[0, 1)` of the stream `stream` (53 bits of [`mix`]).
+pub fn uniform(stream: u64, i: u64) -> f64 {
+    (mix(stream ^ mix(i + 1)) >> 11) as f64 / (1u64 << 53) as f64
+}
+
 /// Uniform numbers in `[0, 1)` for the prior draw of simulation `j` (one per parameter), from
 /// the same stream as its seed.
 pub fn uniforms(seed: u64, model: Model, j: u64, k: usize) -> Vec<f64> {
     let base = replica_seed(seed, model, Purpose::Prior, j);
-    (0..k as u64)
-        .map(|i| (mix(base ^ mix(i + 1)) >> 11) as f64 / (1u64 << 53) as f64)
-        .collect()
+    (0..k as u64).map(|i| uniform(base, i)).collect()
 }

@@ -10,7 +10,7 @@
 //! ```
 
 use crate::experiment::fit::abc::quantile;
-use crate::experiment::fit::prior::{mix, Model};
+use crate::experiment::fit::prior::{mix, uniform, Model};
 use crate::experiment::fit::{self, FitError, Options};
 use crate::experiment::quasi_static::{self, Patterns};
 use crate::experiment::setups::{analyse, Setup};
@@ -61,10 +61,8 @@ pub fn coverage(
     for j in 0..records as u64 {
         // the truth's seed and uniforms, below 2^63
         let seed = mix(0xC0FF_EE00 ^ j) >> 1;
-        let u: Vec<f64> = (0..params.len() as u64)
-            .map(|i| {
-                params[i as usize].draw((mix(seed ^ mix(i + 1)) >> 11) as f64 / (1u64 << 53) as f64)
-            })
+        let u: Vec<f64> = (0..params.len())
+            .map(|i| params[i].draw(uniform(seed, i as u64)))
             .collect();
         let x: Vec<f64> = params.iter().zip(&u).map(|(p, &u)| p.natural(u)).collect();
         let s = model.setup_at(setup, &x, seed);

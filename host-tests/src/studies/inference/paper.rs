@@ -17,7 +17,7 @@
 //! quasi-static chain, seeds below `2^63`.
 
 use crate::experiment::fit::abc::quantile;
-use crate::experiment::fit::prior::{mix, Model};
+use crate::experiment::fit::prior::{mix, uniform, Model};
 use crate::experiment::quasi_static::{self, Patterns};
 use crate::experiment::setups::{analyse, ExperimentError, Name, Setup};
 use crate::experiment::statistics::Statistics;
@@ -83,7 +83,7 @@ pub fn draws(draws: usize, tick: &(dyn Fn() + Sync)) -> Result<Vec<Draw>, Experi
         .into_par_iter()
         .map(|j| {
             let seed = mix(0x5EED_2000 ^ j) >> 1;
-            let v = |i: u64| (mix(seed ^ mix(i + 1)) >> 11) as f64 / (1u64 << 53) as f64;
+            let v = |i: u64| uniform(seed, i);
             let x = [
                 (0.05f64.ln() + (1.0f64 / 0.05).ln() * v(0)).exp(),
                 1.5 * v(1),
